@@ -1,0 +1,126 @@
+# iCub (iCubGazeboV2_5 from the icub-models package) for wpgen.
+# Every number carries its source. Units: SI, angles in rad.
+name: icub
+urdf:
+  package: icub_models          # python package that ships the URDF and meshes (CC BY-SA 4.0)
+  model: iCubGazeboV2_5         # icub_models.get_model_file(model)
+
+frames:
+  base: root_link               # URDF root link; its x axis points backwards (the robot faces -x of its base)
+  left_sole: l_sole
+  right_sole: r_sole
+  chest: chest
+  # URDF collision boxes of the feet: the sole rectangles below are taken from them
+  left_foot_box: l_foot_0
+  right_foot_box: r_foot_0
+
+# The 23 joints the paper controls: legs 2x6, torso 3, arms 2x4. Every other URDF joint is locked at 0 rad.
+joints:
+  - l_hip_pitch
+  - l_hip_roll
+  - l_hip_yaw
+  - l_knee
+  - l_ankle_pitch
+  - l_ankle_roll
+  - r_hip_pitch
+  - r_hip_roll
+  - r_hip_yaw
+  - r_knee
+  - r_ankle_pitch
+  - r_ankle_roll
+  - torso_pitch
+  - torso_roll
+  - torso_yaw
+  - l_shoulder_pitch
+  - l_shoulder_roll
+  - l_shoulder_yaw
+  - l_elbow
+  - r_shoulder_pitch
+  - r_shoulder_roll
+  - r_shoulder_yaw
+  - r_elbow
+
+# Sole rectangle in each sole frame [m], from the URDF collision boxes l_foot_0 / r_foot_0
+# (half sides 0.08 x 0.036, centre 0.0265 ahead of the sole origin, 0.005 outwards).
+# Regenerated and checked against the URDF by `wpgen models build` and tests/test_robot.py.
+sole_rectangle:
+  left:  {x_min: -0.0535, x_max: 0.1065, y_min: -0.031, y_max: 0.041}
+  right: {x_min: -0.0535, x_max: 0.1065, y_min: -0.041, y_max: 0.031}
+
+# Nominal standing posture. Legs: the knee and ankle angles of the paper-era IK regularisation posture
+# (walkingV2Coordinator.ini [IK] jointRegularization: knees -45.2 deg, ankles -26.5 deg), with the hip pitch
+# chosen so that the sole is flat (hip = ankle - knee). Arms: slightly forward and away from the body so that
+# they clear the torso and hips. With this posture the CoM is 0.519 m above the soles and 2.7 cm ahead of the
+# sole frames, i.e. over the centre of the sole rectangles (2.65 cm): mpc.com_height = 0.52 m keeps the knees
+# bent by about 45 deg while walking (far from the straight-knee singularity of the 0.546 m straight-leg CoM).
+nominal_posture:
+  l_hip_pitch: 0.327
+  l_knee: -0.789
+  l_ankle_pitch: -0.462
+  r_hip_pitch: 0.327
+  r_knee: -0.789
+  r_ankle_pitch: -0.462
+  l_shoulder_pitch: -0.15
+  l_shoulder_roll: 0.4
+  l_elbow: 0.6
+  r_shoulder_pitch: -0.15
+  r_shoulder_roll: 0.4
+  r_elbow: 0.6
+
+planner:
+  t_min: 1.3              # paper IV-B (a step lasts between 1.3 s and 5.0 s)
+  t_max: 5.0              # paper IV-B
+  d_max: 0.175            # paper IV-B (swing foot lands within 0.175 m of the stance foot)
+  theta_max: 0.17453      # 10 deg, walkingV2Unicycle.ini maxAngleVariation
+  w_min: 0.12             # walkingV2Unicycle.ini minWidth
+  k_t: 2.5                # walkingV2Unicycle.ini timeWeight
+  k_x: 1.0                # walkingV2Unicycle.ini positionWeight
+  nominal_width: 0.14     # walkingV2Unicycle.ini nominalWidth (iCub hip width 0.1403 m)
+  step_height: 0.02       # walkingV2Unicycle.ini stepHeight
+  switch_ratio: 0.5       # switchOverSwingRatio 1.0 -> DS share r/(1+r) = 50 %
+  horizon: 6.0            # walkingV2Unicycle.ini plannerHorizon
+  joystick_reach: 0.5     # wpgen choice, see planner README section of the main README
+  unicycle_gain: 0.15     # wpgen choice (reference uses 10 with a fixed goal), see README
+  reference_offset: 0.1   # walkingV2Unicycle.ini referencePosition (0.1, 0)
+  min_step_length: 0.05   # walkingV2Unicycle.ini minStepLength
+  min_step_turn: 0.08727  # 5 deg, minAngleVariation
+  v_max_factor: 0.9       # UFP saturation factors
+  omega_max_factor: 0.7
+  last_switch_time: 0.8   # lastStepSwitchTime
+  swing_apex_ratio: 0.5   # footApexTime
+  merge_point_ratio: 0.5  # UFP default mergePointRatio
+  zmp_offset_x: 0.0265    # sole rectangle centre
+  zmp_offset_y: 0.0
+
+mpc:
+  kind: mpc
+  backend: auto
+  horizon_samples: 100    # walkingV2MPC.ini: 100 samples of 0.01 s
+  com_height: 0.52        # CoM height of the nominal posture (0.519 m), see above
+  zmp_weight: 500.0       # walkingV2MPC.ini ZMP_Weight
+  jerk_weight: 1.0        # walkingV2MPC.ini CoMJerk_Weight
+  zmp_margin: 0.01        # wpgen choice: 1 cm inside the physical sole
+  slack_weight: 1.0e6
+
+ik:
+  backend: placo
+  max_iterations: 10
+  tolerance: 1.0e-5
+  torso_weight: 1.0
+  posture_weight: 0.05
+  com_tolerance: 1.0e-3
+  foot_tolerance: 1.0e-3
+  yaw_tolerance: 0.01
+
+controller:
+  position_kp: 300.0      # wpgen choice for MuJoCo position actuators
+  position_kv: 10.0
+  com_kp: [60.0, 70.0, 70.0]                          # WBC Kp_CoM
+  feet_kp: [75.0, 75.0, 100.0, 500.0, 500.0, 500.0]   # WBC Kp_feet
+  torso_weight: 0.1       # WBC w_rot
+  torque_weight: 0.1      # WBC w_tau
+  force_weight: 0.01      # WBC w_fL = w_fR
+  friction: 0.3333        # WBC mu = 1/3
+  torsional_friction: 0.01333  # WBC 1/75
+  fz_min: 10.0            # WBC f_z,min
+  torque_max: 50.0        # WBC tau_max

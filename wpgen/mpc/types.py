@@ -1,0 +1,31 @@
+"""Typed output of the ZMP MPC (paper III-B)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+
+@dataclass(frozen=True, eq=False)
+class ComTrajectory:
+    """Planned CoM motion at every control sample.
+
+    Attributes:
+        t: (N,) sample times [s].
+        com: (N, 3) CoM position, world [m] (z constant at the table-cart height).
+        com_vel: (N, 3) [m/s].
+        com_acc: (N, 3) [m/s^2].
+        zmp: (N, 2) ZMP of the planned motion, C chi of eq. 8 [m].
+        slack: (N,) support-polygon slack the solver needed at each applied sample [m] (0 when feasible).
+        stats: Solver statuses, iterations, slack summary for meta.json ``solver``.
+    """
+
+    t: np.ndarray
+    com: np.ndarray
+    com_vel: np.ndarray
+    com_acc: np.ndarray
+    zmp: np.ndarray
+    slack: np.ndarray
+    stats: dict[str, Any] = field(default_factory=dict)

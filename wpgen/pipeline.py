@@ -1,0 +1,158 @@
+"""The planning pipeline: scenario -> footsteps -> CoM -> joints -> run folder.
+
+Each stage is a plain function over typed values (see DESIGN in the README):
+
+    plan_walk (planner/)  ->  WalkPlan        footholds, contact schedule, replans
+    track_zmp (mpc/)      ->  ComTrajectory   CoM and ZMP at 100 Hz
+    solve_trajectory (ik/)->  JointTrajectory base pose and 23 joint angles
+
+This module only chains them, times them and lays their outputs out in the
+columns of CONTRACT.md.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import pandas as pd
+
+import wpgen
+from wpgen.io import FORMAT_VERSION, RunFiles, write_run
+from wpgen.params import DT, to_dict
+from wpgen.robot import Robot, load_robot
+from wpgen.scenario import Scenario, stage_params
+from wpgen.timing import Timings
+
+ProgressCallback = Callable[[str, float], None]
+"""Called with (stage, fraction done in [0, 1])."""
+
+STAGES = ("planner", "mpc", "ik")
+
+
+@dataclass(frozen=True, eq=False)
+class PlanResult:
+    """Everything `wpgen plan` computed for one scenario."""
+
+    scenario: Scenario
+    robot: Robot
+    params: dict[str, Any]
+    plan: Any  # WalkPlan
+    com: Any  # ComTrajectory
+    joints: Any  # JointTrajectory
+    timings: Timings
+
+
+def plan_scenario(scenario: Scenario, *, on_progress: ProgressCallback | None = None) -> PlanResult:
+    """Run planner, MPC and IK on `scenario` (paper Fig. 4: the unicycle planner feeding the RH controller and IK)."""
+    from wpgen.ik import solve_trajectory
+    from wpgen.mpc import track_zmp
+    from wpgen.planner import plan_walk
+
+    report = on_progress or (lambda stage, fraction: None)
+    robot = load_robot(scenario.robot)
+    params = stage_params(scenario, robot.defaults)
+    timings = Timings()
+    with timings.measure("planner"):
+        plan = plan_walk(
+            scenario.reference,
+            scenario.duration,
+            params["planner"],
+            dt=DT,
+            on_progress=lambda t: report("planner", min(1.0, t / scenario.duration)),
+        )
+    report("planner", 1.0)
+    com = track_zmp(
+        plan, params["mpc"], robot.soles, dt=DT, timings=timings,
+        on_progress=lambda done, total: report("mpc", done / max(total, 1)),
+    )
+    report("mpc", 1.0)
+    joints = solve_trajectory(
+        robot, plan.schedule, com, params["ik"], timings=timings,
+        on_progress=lambda done, total: report("ik", done / max(total, 1)),
+    )
+    report("ik", 1.0)
+    return PlanResult(scenario, robot, params, plan, com, joints, timings)
+
+
+def footsteps_frame(plan: Any) -> pd.DataFrame:
+    """footsteps.csv rows: foot, x, y, yaw, impact_time, lift_time (empty for the initial feet)."""
+    rows = [
+        {
+            "foot": f.foot,
+            "x": f.x,
+            "y": f.y,
+            "yaw": f.yaw,
+            "impact_time": f.impact_time,
+            "lift_time": np.nan if f.lift_time is None else f.lift_time,
+        }
+        for f in plan.footholds
+    ]
+    return pd.DataFrame(rows, columns=["foot", "x", "y", "yaw", "impact_time", "lift_time"])
+
+
+def trajectory_frame(result: PlanResult) -> pd.DataFrame:
+    """trajectory.parquet columns of CONTRACT.md, one row per 10 ms sample."""
+    s, c, j = result.plan.schedule, result.com, result.joints
+    columns: dict[str, np.ndarray] = {
+        "t": s.t,
+        "com_x": c.com[:, 0], "com_y": c.com[:, 1], "com_z": c.com[:, 2],
+        "zmp_x": c.zmp[:, 0], "zmp_y": c.zmp[:, 1],
+        "zmp_ref_x": s.zmp_ref[:, 0], "zmp_ref_y": s.zmp_ref[:, 1],
+    }
+    for prefix, pose in (("lfoot", s.lfoot), ("rfoot", s.rfoot)):
+        for i, axis in enumerate(("x", "y", "z", "yaw")):
+            columns[f"{prefix}_{axis}"] = pose[:, i]
+    columns["lfoot_contact"] = s.lfoot_contact.astype(np.int8)
+    columns["rfoot_contact"] = s.rfoot_contact.astype(np.int8)
+    columns["left_load"] = s.left_load
+    columns.update({"com_vx": c.com_vel[:, 0], "com_vy": c.com_vel[:, 1], "com_ax": c.com_acc[:, 0], "com_ay": c.com_acc[:, 1]})
+    columns["zmp_slack"] = c.slack
+    for i, axis in enumerate(("x", "y", "z")):
+        columns[f"base_{axis}"] = j.base_position[:, i]
+    for i, axis in enumerate(("qw", "qx", "qy", "qz")):
+        columns[f"base_{axis}"] = j.base_quat_wxyz[:, i]
+    for i, name in enumerate(j.joints):
+        columns[f"q_{name}"] = j.q[:, i]
+    return pd.DataFrame(columns)
+
+
+def meta_dict(result: PlanResult) -> dict[str, Any]:
+    """meta.json of CONTRACT.md plus wpgen's extensions (reference_kind, lag, ik residuals)."""
+    plan, robot = result.plan, result.robot
+    planner_params = to_dict(result.params["planner"])
+    planner_params["reference_kind"] = plan.reference_kind
+    return {
+        "format_version": FORMAT_VERSION,
+        "scenario": result.scenario.name,
+        "description": result.scenario.description,
+        "robot": robot.name,
+        "dt": DT,
+        "duration": result.scenario.duration,
+        "reference_kind": plan.reference_kind,
+        "joints": list(result.joints.joints),
+        "foot_polygon": {"left": robot.soles["left"].to_dict(), "right": robot.soles["right"].to_dict()},
+        "planner": planner_params,
+        "mpc": to_dict(result.params["mpc"]),
+        "ik": to_dict(result.params["ik"]),
+        "planner_lag": plan.lag,
+        "planner_stats": plan.stats,
+        "timings": result.timings.summary(),
+        "solver": {"mpc": result.com.stats, "ik": result.joints.stats},
+        "wpgen_version": wpgen.__version__,
+    }
+
+
+def run_files(result: PlanResult) -> RunFiles:
+    return RunFiles(footsteps=footsteps_frame(result.plan), trajectory=trajectory_frame(result), meta=meta_dict(result))
+
+
+def plan_to_folder(scenario: Scenario, out_dir: Path, *, on_progress: ProgressCallback | None = None) -> tuple[Path, PlanResult]:
+    """Plan `scenario` and write its run folder atomically."""
+    result = plan_scenario(scenario, on_progress=on_progress)
+    return write_run(out_dir, run_files(result)), result
+
+
+__all__ = ["STAGES", "PlanResult", "meta_dict", "plan_scenario", "plan_to_folder", "run_files", "trajectory_frame"]

@@ -1,0 +1,236 @@
+"""The robot: Pinocchio model of the 23 controlled joints, frames, soles, defaults.
+
+A robot is a folder ``models/<name>/`` holding ``robot.yaml`` (joints, frames,
+nominal posture, stage defaults) and the MuJoCo files built from the same URDF.
+The URDF itself comes from an installed package (``icub-models`` for iCub),
+never from a hand-written copy.
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from wpgen.errors import ModelError, UnknownRobotError
+
+MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
+"""Folder holding one sub-folder per robot."""
+
+ROBOT_NAME_PATTERN = re.compile(r"^[a-z0-9_-]+$")
+
+
+@dataclass(frozen=True)
+class SoleRectangle:
+    """Sole rectangle in the sole frame [m] (x forward, y left)."""
+
+    x_min: float
+    x_max: float
+    y_min: float
+    y_max: float
+
+    def corners(self) -> np.ndarray:
+        """(4, 2) corners, counter-clockwise, in the sole frame [m]."""
+        return np.array(
+            [[self.x_min, self.y_min], [self.x_max, self.y_min], [self.x_max, self.y_max], [self.x_min, self.y_max]]
+        )
+
+    def corners_world(self, x: float, y: float, yaw: float) -> np.ndarray:
+        """(4, 2) corners in the world for a sole at (x, y) with yaw [rad]."""
+        c, s = math.cos(yaw), math.sin(yaw)
+        rot = np.array([[c, -s], [s, c]])
+        return self.corners() @ rot.T + np.array([x, y])
+
+    def shrunk(self, margin: float) -> "SoleRectangle":
+        """The rectangle moved `margin` [m] inwards on every side."""
+        return SoleRectangle(self.x_min + margin, self.x_max - margin, self.y_min + margin, self.y_max - margin)
+
+    def to_dict(self) -> dict[str, float]:
+        return {"x_min": self.x_min, "x_max": self.x_max, "y_min": self.y_min, "y_max": self.y_max}
+
+
+@dataclass(frozen=True)
+class RobotFrames:
+    base: str
+    left_sole: str
+    right_sole: str
+    chest: str
+    left_foot_box: str
+    right_foot_box: str
+
+
+@dataclass(frozen=True, eq=False)
+class Robot:
+    """A robot ready for planning: reduced Pinocchio model and its metadata.
+
+    Attributes:
+        name: Folder name under models/.
+        folder: The robot folder.
+        urdf_path: The URDF (from the installed package).
+        package_dir: Folder that resolves ``package://`` mesh URIs.
+        joints: The controlled joints, in the order of every ``q`` array of wpgen.
+        frames: Frame names.
+        soles: Sole rectangle per foot ("left", "right"), in the sole frame.
+        nominal_posture: Joint angles [rad] of the nominal standing posture, in ``joints`` order.
+        defaults: Stage defaults from robot.yaml ("planner", "mpc", "ik", "controller").
+        model: Pinocchio model with a free-flyer root and only ``joints`` (others locked at 0 rad).
+        collision_model: Pinocchio collision model of ``model``.
+    """
+
+    name: str
+    folder: Path
+    urdf_path: Path
+    package_dir: Path
+    joints: tuple[str, ...]
+    frames: RobotFrames
+    soles: dict[str, SoleRectangle]
+    nominal_posture: np.ndarray
+    defaults: dict[str, dict[str, Any]]
+    model: Any = field(repr=False)
+    collision_model: Any = field(repr=False)
+
+    @property
+    def mass(self) -> float:
+        """Total mass [kg]."""
+        return float(sum(inertia.mass for inertia in self.model.inertias))
+
+    def q_from_joints(self, base_position: np.ndarray, base_quat_xyzw: np.ndarray, joints: np.ndarray) -> np.ndarray:
+        """Pinocchio configuration from a base pose (world) and joint angles in ``joints`` order."""
+        q = np.empty(self.model.nq)
+        q[:3] = base_position
+        q[3:7] = base_quat_xyzw
+        q[7:] = joints
+        return q
+
+    def frame_id(self, name: str) -> int:
+        fid = self.model.getFrameId(name)
+        if fid >= self.model.nframes:
+            raise ModelError(f"robot '{self.name}' has no frame '{name}'")
+        return fid
+
+
+def available_robots(models_dir: Path = MODELS_DIR) -> list[str]:
+    """Names of the robot folders (those holding a robot.yaml)."""
+    if not models_dir.is_dir():
+        return []
+    return sorted(p.name for p in models_dir.iterdir() if (p / "robot.yaml").is_file())
+
+
+def robot_folder(name: str, models_dir: Path = MODELS_DIR) -> Path:
+    """The folder of robot `name`, refusing names that would escape models/."""
+    if not isinstance(name, str) or not ROBOT_NAME_PATTERN.match(name):
+        raise UnknownRobotError(str(name), available_robots(models_dir))
+    folder = models_dir / name
+    if not (folder / "robot.yaml").is_file():
+        raise UnknownRobotError(name, available_robots(models_dir))
+    return folder
+
+
+def read_robot_yaml(name: str, models_dir: Path = MODELS_DIR) -> dict[str, Any]:
+    """The parsed robot.yaml of robot `name`."""
+    path = robot_folder(name, models_dir) / "robot.yaml"
+    try:
+        spec = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ModelError(f"{path}: not valid YAML: {exc}") from exc
+    if not isinstance(spec, dict):
+        raise ModelError(f"{path}: expected a mapping")
+    return spec
+
+
+def urdf_location(spec: dict[str, Any]) -> tuple[Path, Path]:
+    """(URDF path, package dir) of a robot.yaml ``urdf`` section."""
+    package = spec["urdf"]["package"]
+    if package != "icub_models":
+        raise ModelError(f"unsupported URDF package '{package}'; supported: icub_models")
+    module = importlib.import_module(package)
+    urdf = Path(module.get_model_file(spec["urdf"]["model"]))
+    share = Path(module.get_models_path()).parent.parent
+    if not urdf.is_file():
+        raise ModelError(f"URDF not found: {urdf}")
+    return urdf, share
+
+
+def sole_rectangles_from_urdf(model: Any, collision_model: Any, frames: RobotFrames) -> dict[str, SoleRectangle]:
+    """Sole rectangles from the URDF foot collision boxes, in each sole frame [m]."""
+    import pinocchio as pin
+
+    data = model.createData()
+    q = pin.neutral(model)
+    pin.forwardKinematics(model, data, q)
+    pin.updateFramePlacements(model, data)
+    gdata = pin.GeometryData(collision_model)
+    pin.updateGeometryPlacements(model, data, collision_model, gdata)
+    out: dict[str, SoleRectangle] = {}
+    for side, sole, box in (("left", frames.left_sole, frames.left_foot_box), ("right", frames.right_sole, frames.right_foot_box)):
+        T_world_sole = data.oMf[model.getFrameId(sole)]
+        gid = collision_model.getGeometryId(box)
+        if gid >= len(collision_model.geometryObjects):
+            raise ModelError(f"no collision geometry '{box}' in the URDF")
+        T_sole_box = T_world_sole.actInv(gdata.oMg[gid])
+        half = np.asarray(collision_model.geometryObjects[gid].geometry.halfSide)
+        # Box axes may be flipped w.r.t. the sole; take the extent of the box in the sole x-y plane.
+        extent = np.abs(T_sole_box.rotation) @ half
+        c = T_sole_box.translation
+        out[side] = SoleRectangle(
+            float(c[0] - extent[0]), float(c[0] + extent[0]), float(c[1] - extent[1]), float(c[1] + extent[1])
+        )
+    return out
+
+
+@functools.lru_cache(maxsize=4)
+def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
+    """Load robot `name` from ``models/<name>/robot.yaml`` and its package URDF."""
+    import pinocchio as pin
+
+    folder = robot_folder(name, models_dir)
+    spec = read_robot_yaml(name, models_dir)
+    urdf, share = urdf_location(spec)
+    frames = RobotFrames(**spec["frames"])
+    joints = tuple(spec["joints"])
+    full, full_collision, _ = pin.buildModelsFromUrdf(
+        str(urdf), package_dirs=[str(share)], root_joint=pin.JointModelFreeFlyer()
+    )
+    full_joint_names = list(full.names)
+    unknown = [j for j in joints if j not in full_joint_names]
+    if unknown:
+        raise ModelError(f"robot.yaml joints not in the URDF: {unknown}")
+    lock = [full.getJointId(n) for n in full_joint_names[2:] if n not in joints]
+    q_lock = pin.neutral(full)  # every locked joint at 0 rad
+    model, collision = pin.buildReducedModel(full, full_collision, lock, q_lock)
+    order = [model.names[j] for j in range(2, model.njoints)]
+    if tuple(order) != joints:
+        # Keep wpgen's joint order as in robot.yaml; Pinocchio's order follows the kinematic tree.
+        joints_in_model = tuple(order)
+    else:
+        joints_in_model = joints
+    posture = np.zeros(len(joints_in_model))
+    for jname, value in (spec.get("nominal_posture") or {}).items():
+        if jname not in joints_in_model:
+            raise ModelError(f"nominal_posture names unknown joint '{jname}'")
+        posture[joints_in_model.index(jname)] = float(value)
+    soles = sole_rectangles_from_urdf(model, collision, frames)
+    defaults = {k: dict(spec.get(k) or {}) for k in ("planner", "mpc", "ik", "controller")}
+    return Robot(
+        name=name,
+        folder=folder,
+        urdf_path=urdf,
+        package_dir=share,
+        joints=joints_in_model,
+        frames=frames,
+        soles=soles,
+        nominal_posture=posture,
+        defaults=defaults,
+        model=model,
+        collision_model=collision,
+    )
+
+
+__all__ = ["MODELS_DIR", "Robot", "RobotFrames", "SoleRectangle", "available_robots", "load_robot", "read_robot_yaml"]
