@@ -119,11 +119,7 @@ class Push(_Model):
 
     t: Time
     body: Annotated[str, Field(pattern=r"^[A-Za-z0-9_]+$", max_length=64)]
-    force: tuple[
-        Annotated[float, Field(ge=-2000.0, le=2000.0)],
-        Annotated[float, Field(ge=-2000.0, le=2000.0)],
-        Annotated[float, Field(ge=-2000.0, le=2000.0)],
-    ]
+    force: Annotated[list[Annotated[float, Field(ge=-2000.0, le=2000.0)]], Field(min_length=3, max_length=3)]
     duration: Annotated[float, Field(gt=0.0, le=10.0)]
 
 
@@ -180,7 +176,7 @@ def _override_model(cls: type, name: str) -> type[BaseModel]:
             annotation = Literal[choices] if choices else Annotated[str, Field(pattern=r"^[a-z0-9_]+$", max_length=32)]  # type: ignore[valid-type]
         elif isinstance(default, tuple):
             item = Annotated[float, Field(**constraint)]
-            annotation = tuple[(item,) * len(default)]  # type: ignore[misc]
+            annotation = Annotated[list[item], Field(min_length=len(default), max_length=len(default))]  # type: ignore[valid-type]
         else:  # pragma: no cover - a new parameter type must be added here
             raise TypeError(f"unsupported parameter type for {cls.__name__}.{f.name}")
         fields[f.name] = (annotation | None, None)
@@ -395,7 +391,7 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise ScenarioError(source, "", f"not valid YAML: {problem}", mark.line + 1 if mark else None) from None
     if node is None:
-        raise ScenarioError(source, "", "the file holds no YAML document; expected a scenario mapping")
+        raise ScenarioError(source, "", "the file is empty (no YAML document); expected a scenario mapping")
     try:
         lines = _line_map(node)
     except _YamlProblem as exc:

@@ -1,0 +1,59 @@
+"""Run folders are written atomically: a failure leaves neither half-written files nor a destroyed previous run."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from wpgen.errors import RunFolderError
+from wpgen.io import RunFiles, atomic_folder, read_run, write_run
+
+
+def _files(value: float) -> RunFiles:
+    return RunFiles(
+        footsteps=pd.DataFrame({"foot": ["left", "right"], "x": [0.0, 0.0], "y": [0.07, -0.07], "yaw": [0.0, 0.0],
+                                "impact_time": [0.0, 0.0], "lift_time": [float("nan")] * 2}),
+        trajectory=pd.DataFrame({"t": [0.0, 0.01], "com_x": [value, value]}),
+        meta={"format_version": 1, "value": value},
+    )
+
+
+def test_write_and_read_back(tmp_path: Path) -> None:
+    run = write_run(tmp_path / "run", _files(1.0))
+    back = read_run(run)
+    assert back.meta["value"] == 1.0
+    assert back.trajectory.com_x.tolist() == [1.0, 1.0]
+    assert pd.isna(back.footsteps.lift_time).all()
+
+
+def test_failure_keeps_previous_run(tmp_path: Path) -> None:
+    run = write_run(tmp_path / "run", _files(1.0))
+    with pytest.raises(RuntimeError):
+        with atomic_folder(run) as tmp:
+            (tmp / "meta.json").write_text("{half")
+            raise RuntimeError("interrupted")
+    assert read_run(run).meta["value"] == 1.0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+
+
+def test_rewrite_replaces_whole_folder(tmp_path: Path) -> None:
+    run = write_run(tmp_path / "run", _files(1.0))
+    (run / "stale.txt").write_text("old")
+    write_run(run, _files(2.0))
+    assert read_run(run).meta["value"] == 2.0
+    assert not (run / "stale.txt").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+
+
+def test_deterministic_parquet(tmp_path: Path) -> None:
+    a = write_run(tmp_path / "a", _files(3.0))
+    b = write_run(tmp_path / "b", _files(3.0))
+    assert (a / "trajectory.parquet").read_bytes() == (b / "trajectory.parquet").read_bytes()
+
+
+def test_read_incomplete_folder(tmp_path: Path) -> None:
+    (tmp_path / "meta.json").write_text("{}")
+    with pytest.raises(RunFolderError, match="missing footsteps.csv, trajectory.parquet"):
+        read_run(tmp_path)
