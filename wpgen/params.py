@@ -62,7 +62,8 @@ class MpcParams:
     zmp_weight: float = 500.0  # Q of eq. 11 [1/m^2]
     jerk_weight: float = 1.0  # R of eq. 11 [s^6/m^2]
     zmp_margin: float = 0.01  # [m] the ZMP is kept this far inside the sole rectangle
-    slack_weight: float = 1.0e6  # penalty of the polygon slack [1/m^2] (and a linear 1e3 [1/m])
+    slack_weight: float = 1.0e6  # w_s, quadratic penalty of the polygon slack [1/m^2]
+    slack_linear_weight: float = 1.0e3  # w_l, linear penalty of the polygon slack [1/m] (exact penalty)
 
 
 @dataclass(frozen=True)
@@ -83,8 +84,8 @@ class IkParams:
 class ControllerParams:
     """Joint-position and torque-QP controllers (paper III-C; WBC initStateMachineWalking.m)."""
 
-    position_kp: float = 300.0  # [N m/rad] MuJoCo position actuator stiffness
-    position_kv: float = 10.0  # [N m s/rad] damping
+    position_kp: float = 1000.0  # [N m/rad] MuJoCo position actuator stiffness
+    position_kv: float = 30.0  # [N m s/rad] damping
     com_kp: tuple[float, float, float] = (60.0, 70.0, 70.0)  # [1/s^2] CoM task PD (WBC Kp_CoM)
     feet_kp: tuple[float, float, float, float, float, float] = (75.0, 75.0, 100.0, 500.0, 500.0, 500.0)
     torso_weight: float = 0.1  # w_rot

@@ -103,18 +103,18 @@ mpc:
   slack_weight: 1.0e6
 
 ik:
-  backend: placo
-  max_iterations: 10
-  tolerance: 1.0e-5
-  torso_weight: 1.0
-  posture_weight: 0.05
-  com_tolerance: 1.0e-3
-  foot_tolerance: 1.0e-3
-  yaw_tolerance: 0.01
+  backend: placo          # placo QP 0.03-0.05 ms vs 0.40 ms for Pinocchio + clarabel (wpgen/ik/whole_body.py)
+  max_iterations: 10      # QP solves per sample; 1.0 on average with the constant-velocity warm start
+  tolerance: 1.0e-5       # [m]/[rad] a sample stops iterating when every hard task is this close
+  torso_weight: 1.0       # chest upright (soft); WC QP-IK also weighs its chest task above the regularisation
+  posture_weight: 0.05    # regularisation toward nominal_posture (soft); chest stays within 2 deg of upright
+  com_tolerance: 1.0e-3   # [m] issue 5 accuracy goal; beyond it the IK raises (target unreachable)
+  foot_tolerance: 1.0e-3  # [m] issue 5
+  yaw_tolerance: 0.01     # [rad] issue 5 (applied to the whole sole rotation error)
 
 controller:
-  position_kp: 300.0      # wpgen choice for MuJoCo position actuators
-  position_kv: 10.0
+  position_kp: 1000.0     # [N m/rad] wpgen choice: standing error 9 mrad (300 leaves 33 mrad, still oscillating), models/icub/README.md
+  position_kv: 30.0       # [N m s/rad] well damped at kp 1000
   com_kp: [60.0, 70.0, 70.0]                          # WBC Kp_CoM
   feet_kp: [75.0, 75.0, 100.0, 500.0, 500.0, 500.0]   # WBC Kp_feet
   torso_weight: 0.1       # WBC w_rot

@@ -18,8 +18,10 @@ class JointTrajectory:
         base_quat_wxyz: (N, 4) root link orientation, world, (w, x, y, z).
         q: (N, n_joints) joint angles [rad], in ``joints`` order.
         joints: Joint names.
-        residuals: Per-sample task errors: {"com": (N,), "lfoot": (N,), "rfoot": (N,), "lfoot_yaw": ..., } [m]/[rad].
-        stats: Iterations, solver figures for meta.json.
+        residuals: Per-sample task errors, each (N,): "com", "lfoot", "rfoot" (positions) [m],
+            "lfoot_orientation", "rfoot_orientation" (whole rotation, yaw included), "chest" (soft task) [rad].
+        stats: Iterations, solver figures for meta.json: "max" and "p95" of each residual,
+            "iterations", "joint_limit_margin_min" [rad], "joint_speed_max" [rad/s] (see wpgen.ik.trajectory).
     """
 
     t: np.ndarray

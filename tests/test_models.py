@@ -1,0 +1,264 @@
+"""The MuJoCo model of iCub: same robot as Pinocchio's, stands under position control, committed XML up to date."""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from wpgen.errors import ModelError
+from wpgen.robot import MODELS_DIR, load_robot
+from wpgen.sim.mjcf_settings import MjcfSettings
+from wpgen.sim.mujoco_model import (
+    STAND_KEY,
+    build_mjcf,
+    load_mjcf,
+    load_scene,
+    mujoco_index,
+    standing_state,
+    use_actuators,
+)
+
+N_RANDOM_CONFIGURATIONS = 20
+SCENES = sorted(MODELS_DIR.glob("*/scene*.xml"))
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_robot("icub")
+
+
+@pytest.fixture(scope="module")
+def model(robot):
+    return load_scene(robot)
+
+
+@pytest.fixture(scope="module")
+def index(robot, model):
+    return mujoco_index(robot, model)
+
+
+def random_configurations(robot, count: int, seed: int = 0):
+    """(Pinocchio q, base position, base quaternion w-x-y-z, joints) within the joint limits."""
+    rng = np.random.default_rng(seed)
+    lower, upper = robot.model.lowerPositionLimit[7:], robot.model.upperPositionLimit[7:]
+    for _ in range(count):
+        position = rng.uniform(-1.0, 1.0, 3)
+        quat_wxyz = rng.normal(size=4)
+        quat_wxyz /= np.linalg.norm(quat_wxyz)
+        joints = rng.uniform(lower, upper)
+        q = robot.q_from_joints(position, np.roll(quat_wxyz, -1), joints)
+        yield q, position, quat_wxyz, joints
+
+
+def mujoco_state(model, index, position, quat_wxyz, joints) -> mujoco.MjData:
+    data = mujoco.MjData(model)
+    data.qpos[index.base_qpos : index.base_qpos + 3] = position
+    data.qpos[index.base_qpos + 3 : index.base_qpos + 7] = quat_wxyz
+    data.qpos[index.qpos] = joints
+    mujoco.mj_forward(model, data)
+    return data
+
+
+def rotation_error(R_a: np.ndarray, R_b: np.ndarray) -> float:
+    """Angle [rad] of the rotation between two orientations."""
+    return float(np.linalg.norm(pin.log3(R_a.T @ R_b)))
+
+
+def test_model_has_free_base_and_the_23_joints(robot, model, index) -> None:
+    assert (model.nq, model.nv) == (7 + 23, 6 + 23)
+    assert model.njnt == 1 + 23 and model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
+    assert model.body(model.jnt_bodyid[0]).name == robot.frames.base
+    assert sorted(model.joint(j).name for j in range(1, model.njnt)) == sorted(robot.joints)
+    assert model.nu == 2 * 23
+    assert len(set(index.qpos)) == len(set(index.qvel)) == 23
+
+
+def test_total_mass_matches_pinocchio(robot, model) -> None:
+    assert model.body_subtreemass[0] == pytest.approx(robot.mass, rel=0.005)
+
+
+def test_com_and_frames_match_pinocchio_at_random_configurations(robot, model, index) -> None:
+    data_pin = robot.model.createData()
+    frames = {
+        index.sole_sites["left"]: robot.frame_id(robot.frames.left_sole),
+        index.sole_sites["right"]: robot.frame_id(robot.frames.right_sole),
+        index.chest_site: robot.frame_id(robot.frames.chest),
+    }
+    for q, position, quat_wxyz, joints in random_configurations(robot, N_RANDOM_CONFIGURATIONS):
+        data = mujoco_state(model, index, position, quat_wxyz, joints)
+        com_pin = pin.centerOfMass(robot.model, data_pin, q)
+        pin.updateFramePlacements(robot.model, data_pin)
+        assert np.linalg.norm(data.subtree_com[index.base_body] - com_pin) <= 1e-3
+        for site, frame in frames.items():
+            T_world_frame = data_pin.oMf[frame]
+            assert np.linalg.norm(data.site_xpos[site] - T_world_frame.translation) <= 1e-3, model.site(site).name
+            assert rotation_error(data.site_xmat[site].reshape(3, 3), T_world_frame.rotation) <= 1e-3
+
+
+def test_joint_space_inertia_matches_pinocchio(robot, model, index) -> None:
+    """The 23x23 joint block of the mass matrix (armature removed): every link inertia as in the URDF."""
+    data_pin = robot.model.createData()
+    for q, position, quat_wxyz, joints in random_configurations(robot, 5, seed=1):
+        data = mujoco_state(model, index, position, quat_wxyz, joints)
+        M = np.zeros((model.nv, model.nv))
+        mujoco.mj_fullM(model, data, M)
+        M_joints = M[np.ix_(index.qvel, index.qvel)] - np.diag(model.dof_armature[index.qvel])
+        M_pin = pin.crba(robot.model, data_pin, q)[6:, 6:]
+        M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
+        assert np.abs(M_joints - M_pin).max() <= 1e-4 * np.abs(M_pin).max()
+
+
+def test_foot_boxes_equal_the_urdf_collision_boxes(robot, model, index) -> None:
+    q, position, quat_wxyz, joints = next(random_configurations(robot, 1, seed=2))
+    data = mujoco_state(model, index, position, quat_wxyz, joints)
+    data_pin = robot.model.createData()
+    pin.forwardKinematics(robot.model, data_pin, q)
+    geometry_data = pin.GeometryData(robot.collision_model)
+    pin.updateGeometryPlacements(robot.model, data_pin, robot.collision_model, geometry_data)
+    for side, box in (("left", robot.frames.left_foot_box), ("right", robot.frames.right_foot_box)):
+        geom = index.foot_geoms[side]
+        gid = robot.collision_model.getGeometryId(box)
+        T_world_box = geometry_data.oMg[gid]
+        assert model.geom_type[geom] == mujoco.mjtGeom.mjGEOM_BOX
+        assert np.allclose(model.geom_size[geom], robot.collision_model.geometryObjects[gid].geometry.halfSide)
+        assert np.linalg.norm(data.geom_xpos[geom] - T_world_box.translation) <= 1e-6
+        assert rotation_error(data.geom_xmat[geom].reshape(3, 3), T_world_box.rotation) <= 1e-5
+
+
+def test_foot_contacts_are_elliptic_and_only_the_floor_touches_the_robot(model, index) -> None:
+    assert model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC and model.opt.impratio >= 10
+    robot_geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] != 0]
+    for g in robot_geoms:
+        assert model.geom_contype[g] == 0, model.geom(g).name  # never collides with another robot geom
+    for geom in index.foot_geoms.values():
+        assert model.geom_conaffinity[geom] & model.geom_contype[index.floor_geom]
+        assert model.geom_condim[geom] == 3 and model.geom_priority[geom] > model.geom_priority[index.floor_geom]
+
+
+def test_effort_limits_come_from_the_urdf_or_torque_max(robot, model, index) -> None:
+    torque_max = robot.defaults["controller"]["torque_max"]
+    pin_model = robot.model
+    effort = {pin_model.names[j]: pin_model.effortLimit[pin_model.joints[j].idx_v] for j in range(2, pin_model.njoints)}
+    for k, name in enumerate(robot.joints):
+        expected = effort[name] if effort[name] < MjcfSettings().effort_placeholder else torque_max
+        assert model.actuator_ctrlrange[index.motor_actuators[k]] == pytest.approx([-expected, expected])
+        assert model.actuator_forcerange[index.position_actuators[k]] == pytest.approx([-expected, expected])
+        assert model.jnt_actfrcrange[model.dof_jntid[index.qvel[k]]] == pytest.approx([-expected, expected])
+    legs = [effort[n] for n in robot.joints if "hip" in n or "knee" in n or "ankle" in n]
+    assert 37.0 <= min(legs) and max(legs) <= 55.5
+
+
+def test_standing_state_puts_soles_flat_on_the_ground_facing_x(robot, model, index) -> None:
+    data = mujoco.MjData(model)
+    data.qpos[:] = standing_state(robot, model)
+    mujoco.mj_kinematics(model, data)
+    soles = [index.sole_sites[side] for side in ("left", "right")]
+    for site in soles:
+        assert abs(data.site_xpos[site][2]) <= 1e-4
+        assert rotation_error(data.site_xmat[site].reshape(3, 3), np.eye(3)) <= 1e-6
+    assert np.allclose(data.site_xpos[soles].mean(axis=0)[:2], 0.0, atol=1e-9)
+    assert data.site_xpos[soles[0]][1] > data.site_xpos[soles[1]][1]  # left foot at +y
+    assert np.allclose(data.qpos[index.qpos], robot.nominal_posture)
+    key = model.key(STAND_KEY)
+    assert np.allclose(key.qpos, data.qpos, atol=1e-5)
+    assert np.allclose(key.ctrl[index.position_actuators], robot.nominal_posture)
+
+
+def step_without_warnings(model, data, seconds: float, on_step=None) -> None:
+    for _ in range(round(seconds / model.opt.timestep)):
+        if on_step is not None:
+            on_step(data)
+        mujoco.mj_step(model, data)
+    warnings = {mujoco.mjtWarning(i).name: w.number for i, w in enumerate(data.warning) if w.number}
+    assert not warnings, f"MuJoCo warnings: {warnings}"
+
+
+def test_robot_stands_2s_under_position_control(robot, model, index) -> None:
+    model = copy.copy(model)
+    use_actuators(model, "position")
+    data = mujoco.MjData(model)
+    data.qpos[:] = standing_state(robot, model)
+    data.ctrl[index.position_actuators] = robot.nominal_posture
+    mujoco.mj_forward(model, data)
+    base_height_start = data.qpos[index.base_qpos + 2]
+    soles_start = data.site_xpos[list(index.sole_sites.values())].copy()
+    lowest = [base_height_start]
+    touching: set[str] = set()
+
+    def record(data: mujoco.MjData) -> None:
+        lowest[0] = min(lowest[0], data.qpos[index.base_qpos + 2])
+        for contact in data.contact[: data.ncon]:
+            touching.update({model.geom(contact.geom1).name, model.geom(contact.geom2).name})
+
+    step_without_warnings(model, data, 2.0, record)
+    assert lowest[0] > 0.95 * base_height_start
+    assert touching == {"floor", robot.frames.left_foot_box, robot.frames.right_foot_box}
+    slip = np.linalg.norm(data.site_xpos[list(index.sole_sites.values())] - soles_start, axis=1)
+    assert slip.max() <= 1e-3  # [m] the feet do not creep
+
+
+def test_torque_mode_disables_the_position_actuators(robot, model, index) -> None:
+    model = copy.copy(model)
+    use_actuators(model, "torque")
+    data = mujoco.MjData(model)
+    data.qpos[:] = standing_state(robot, model)
+    data.ctrl[index.position_actuators] = 0.0  # far from the posture: would pull hard if enabled
+    data.ctrl[index.motor_actuators] = 1.0
+    mujoco.mj_forward(model, data)
+    assert np.allclose(data.qfrc_actuator[index.qvel], 1.0)
+    use_actuators(model, "position")
+    mujoco.mj_forward(model, data)
+    assert not np.allclose(data.qfrc_actuator[index.qvel], 0.0)
+    assert np.allclose(data.actuator_force[index.motor_actuators], 0.0)
+
+
+def test_mujoco_index_names_what_is_missing(robot, model) -> None:
+    renamed = dataclasses.replace(robot, frames=dataclasses.replace(robot.frames, chest="no_such_link"))
+    with pytest.raises(ModelError, match="has no body 'no_such_link'"):
+        mujoco_index(renamed, model)
+
+
+def test_missing_mjcf_says_how_to_build_it(robot, tmp_path) -> None:
+    with pytest.raises(ModelError, match="run `wpgen models build --robot icub`"):
+        load_mjcf(robot, tmp_path / "scene.xml")
+
+
+@pytest.mark.parametrize("scene", SCENES, ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_every_scene_loads_and_steps_without_warnings(scene: Path) -> None:
+    """Menagerie-style smoke test: 0.1 s of random controls within the control ranges."""
+    robot = load_robot(scene.parent.name)
+    model = load_mjcf(robot, scene)
+    data = mujoco.MjData(model)
+    if model.nkey:
+        mujoco.mj_resetDataKeyframe(model, data, 0)
+    rng = np.random.default_rng(0)
+    low, high = model.actuator_ctrlrange.T
+
+    def random_controls(data: mujoco.MjData) -> None:
+        data.ctrl[:] = rng.uniform(low, high)
+
+    step_without_warnings(model, data, 0.1, random_controls)
+
+
+def test_committed_mjcf_is_what_models_build_generates(robot, tmp_path) -> None:
+    """Nobody hand-edits icub.xml / scene.xml: the compiled models are identical."""
+    written = build_mjcf(robot, tmp_path)
+    assert [p.name for p in written] == [f"{robot.name}.xml", "scene.xml"]
+    fresh = load_mjcf(robot, tmp_path / "scene.xml")
+    committed = load_mjcf(robot, robot.folder / "scene.xml")
+    for path in written:
+        text = path.read_text()
+        assert str(robot.package_dir) not in text and str(robot.folder) not in text  # no machine paths
+    assert committed.names == fresh.names, "names differ: run `wpgen models build`"
+    for name in dir(fresh):
+        value = getattr(fresh, name)
+        if isinstance(value, np.ndarray) and value.dtype.kind in "fiub":
+            np.testing.assert_allclose(
+                getattr(committed, name), value, rtol=1e-9, atol=1e-12, err_msg=f"{name}: run `wpgen models build`"
+            )
