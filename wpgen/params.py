@@ -37,8 +37,8 @@ class PlannerParams:
     step_height: float = 0.02  # [m] swing apex height
     switch_ratio: float = 0.5  # [-] share of a step spent in double support
     horizon: float = 6.0  # [s] planner horizon T
-    joystick_reach: float = 0.5  # [m] distance of F* from F at full joystick
-    unicycle_gain: float = 0.15  # [1/s] K of eq. 5
+    joystick_reach: float = 0.145  # [m] distance of F* from F at full joystick (unicycle_gain * reach = v_max)
+    unicycle_gain: float = 0.5  # [1/s] K of eq. 5 (forward; the lateral gain is scaled, see planner/unicycle.py)
     reference_offset: float = 0.1  # [m] d_1 of Fig. 1 (F ahead of the unicycle)
     min_step_length: float = 0.05  # [m] a step shorter than this (and turning less than min_step_turn) is not taken
     min_step_turn: float = math.radians(5.0)  # [rad]
@@ -49,6 +49,8 @@ class PlannerParams:
     merge_point_ratio: float = 0.5  # [-] position of the merge point inside a double support
     zmp_offset_x: float = 0.0265  # [m] ZMP reference in the sole frame, x (sole rectangle centre)
     zmp_offset_y: float = 0.0  # [m] ZMP reference in the sole frame, y (towards the inside foot edge > 0 for the left)
+    rest_time: float = 1.5  # [s] standing still after a stop (and before the scenario ends) so the CoM comes to rest
+    standing_replan_period: float = 0.5  # [s] while standing, the planner re-reads the reference this often
 
 
 @dataclass(frozen=True)
@@ -63,7 +65,7 @@ class MpcParams:
     jerk_weight: float = 1.0  # R of eq. 11 [s^6/m^2]
     zmp_margin: float = 0.01  # [m] the ZMP is kept this far inside the sole rectangle
     slack_weight: float = 1.0e6  # w_s, quadratic penalty of the polygon slack [1/m^2]
-    slack_linear_weight: float = 1.0e3  # w_l, linear penalty of the polygon slack [1/m] (exact penalty)
+    slack_linear_weight: float = 2.0e5  # w_l, linear penalty of the polygon slack [1/m] (exact penalty)
 
 
 @dataclass(frozen=True)

@@ -135,6 +135,7 @@ _BOUNDS: dict[type, dict[str, tuple[float, float, bool]]] = {
         "omega_max_factor": (0.0, 1.0, False), "last_switch_time": (0.0, 10.0, False),
         "swing_apex_ratio": (0.05, 0.95, True), "merge_point_ratio": (0.05, 0.95, True),
         "zmp_offset_x": (-0.2, 0.2, True), "zmp_offset_y": (-0.1, 0.1, True),
+        "rest_time": (0.0, 30.0, True), "standing_replan_period": (0.01, 10.0, True),
     },
     MpcParams: {
         "horizon_samples": (10, 1000, True), "com_height": (0.1, 2.0, True), "zmp_weight": (0.0, 1e9, False),
@@ -213,12 +214,6 @@ class Scenario(_Model):
                     f"reference.{'keyframes' if isinstance(ref, JoystickReference) else 'points'}.{i}.t",
                     f"time {item.t} s is after the scenario's end (duration {self.duration} s)",
                 )
-        if isinstance(ref, StepsReference) and ref.count * ref.duration >= self.duration:
-            raise _FieldError(
-                "reference.count",
-                f"{ref.count} steps of {ref.duration} s need {ref.count * ref.duration:.2f} s plus time to stop, "
-                f"but the scenario lasts {self.duration} s",
-            )
         for i, push in enumerate(self.pushes):
             if push.t > self.duration:
                 raise _FieldError(f"pushes.{i}.t", f"push at {push.t} s is after the scenario's end ({self.duration} s)")
@@ -369,6 +364,18 @@ def _check_robot_and_params(scenario: Scenario, source: str, lines: dict[tuple[A
         problems.append(("w_min", f"w_min ({planner.w_min} m) must not exceed nominal_width ({planner.nominal_width} m)"))
     if planner.horizon < planner.t_max:
         problems.append(("horizon", f"horizon ({planner.horizon} s) must be at least t_max ({planner.t_max} s)"))
+    ref = scenario.reference
+    if isinstance(ref, StepsReference):
+        # count steps, one closing step that squares the feet, the last switch and the rest before the end
+        needed = (ref.count + 1) * ref.duration - ref.double_support / 2 + planner.last_switch_time + planner.rest_time
+        if needed > scenario.duration:
+            raise ScenarioError(
+                source, "reference.count",
+                f"{ref.count} steps of {ref.duration} s (plus the closing step, the last switch of "
+                f"{planner.last_switch_time} s and {planner.rest_time} s standing) need {needed:.2f} s, "
+                f"but the scenario lasts {scenario.duration} s",
+                _nearest_line(lines, ("reference", "count")),
+            )
     if problems:
         key, message = problems[0]
         path = ("planner", key) if ("planner", key) in lines else ("planner",)

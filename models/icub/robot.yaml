@@ -79,8 +79,8 @@ planner:
   step_height: 0.02       # walkingV2Unicycle.ini stepHeight
   switch_ratio: 0.5       # switchOverSwingRatio 1.0 -> DS share r/(1+r) = 50 %
   horizon: 6.0            # walkingV2Unicycle.ini plannerHorizon
-  joystick_reach: 0.5     # wpgen choice, see planner README section of the main README
-  unicycle_gain: 0.15     # wpgen choice (reference uses 10 with a fixed goal), see README
+  joystick_reach: 0.145   # wpgen: = v_max / unicycle_gain (0.0727 / 0.5), so a full press just reaches v_max and speed grows linearly with the press
+  unicycle_gain: 0.5      # wpgen: K of eq. 5, time constant 2 s ~ one step at full speed (the reference's 10 only suits its fixed goal far ahead)
   reference_offset: 0.1   # walkingV2Unicycle.ini referencePosition (0.1, 0)
   min_step_length: 0.05   # walkingV2Unicycle.ini minStepLength
   min_step_turn: 0.08727  # 5 deg, minAngleVariation
@@ -91,16 +91,19 @@ planner:
   merge_point_ratio: 0.5  # UFP default mergePointRatio
   zmp_offset_x: 0.0265    # sole rectangle centre
   zmp_offset_y: 0.0
+  rest_time: 1.5          # wpgen: standing still after a stop / before the end: ZMP settled, CoM at rest >= 0.5 s despite the 1 s MPC preview
+  standing_replan_period: 0.5  # wpgen: while standing the reference is re-read every 0.5 s (the shortest step takes 1.3 s)
 
 mpc:
   kind: mpc
   backend: auto
   horizon_samples: 100    # walkingV2MPC.ini: 100 samples of 0.01 s
   com_height: 0.52        # CoM height of the nominal posture (0.519 m), see above
-  zmp_weight: 500.0       # walkingV2MPC.ini ZMP_Weight
+  zmp_weight: 5.0e+4      # wpgen, measured: walkingV2MPC.ini ZMP_Weight 500 (with CoMJerk_Weight 1) lets the ZMP lag its reference by 1-2 cm and a walk of 1.18 s steps turning 7 deg diverges sideways (8 cm of slack); 5e4 tracks within 5-10 mm rms and no public or random walk needs slack
   jerk_weight: 1.0        # walkingV2MPC.ini CoMJerk_Weight
   zmp_margin: 0.01        # wpgen choice: 1 cm inside the physical sole
-  slack_weight: 1.0e6
+  slack_weight: 1.0e+7    # wpgen, measured: w_s [1/m^2] = 200 x zmp_weight; higher buys the polygon with jerk (an unreachable 0.3 s step then breaks the 5 mm table-cart check), lower lets walks use slack
+  slack_linear_weight: 2.0e+5  # wpgen, measured: w_l [1/m], exact penalty (no slack while the edge multipliers of a sample, cost scaled by 1/(2 dt), sum below w_l/2): the largest sum is 1.9e4 on the public scenarios, 5.9e4 on a random walk of 1.18 s steps turning 7 deg
 
 ik:
   backend: placo          # placo QP 0.03-0.05 ms vs 0.40 ms for Pinocchio + clarabel (wpgen/ik/whole_body.py)

@@ -1,0 +1,93 @@
+"""A fixed footstep sequence, without optimisation (reference kind ``steps``, paper IV-A).
+
+``{count, length, duration, double_support, turn}``: the unicycle advances ``length`` [m]
+along its heading and turns ``turn`` [rad] per step; each footfall is the foothold of
+eq. 14 at the new unicycle pose, the feet alternating (the left first, the right first
+when turning right). After the ``count`` steps one more step brings the trailing foot
+parallel to the other at nominal width, and the robot stands. Every step lasts
+``duration`` from impact to impact with ``double_support`` of it spent in double support;
+the first switch, from standing, lasts half of that.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from wpgen.errors import InputError
+from wpgen.params import PlannerParams
+from wpgen.planner.segment import MIDDLE_LOAD, GaitSamples, MergeState
+from wpgen.planner.timeline import MergePoint, SolePose, Step, Timeline, Transfer, full_load, other
+from wpgen.planner.types import Foot
+from wpgen.planner.unicycle import UnicycleState, state_from_sole
+
+
+def step_targets(reference: Any, start: UnicycleState, params: PlannerParams) -> list[tuple[Foot, SolePose]]:
+    """The footholds of the sequence, the closing (parallel) step included, in order."""
+    foot: Foot = "right" if reference.turn < 0 else "left"
+    m = params.nominal_width / 2.0
+    x, y, theta = start.x, start.y, start.theta
+    targets: list[tuple[Foot, SolePose]] = []
+    for _ in range(int(reference.count)):
+        heading = theta + reference.turn / 2.0  # advance along the mean heading of the arc
+        x, y = x + reference.length * math.cos(heading), y + reference.length * math.sin(heading)
+        theta += reference.turn
+        side = m if foot == "left" else -m
+        targets.append((foot, SolePose(x - side * math.sin(theta), y + side * math.cos(theta), theta)))
+        foot = other(foot)
+    last_foot, last_pose = targets[-1]
+    targets.append((foot, last_pose.parallel(last_foot, params.nominal_width)))
+    return targets
+
+
+def fixed_steps_timeline(
+    reference: Any, state: MergeState, params: PlannerParams, *, k_end: int, k_stop: int, dt: float
+) -> Timeline:
+    """The whole walk of a ``steps`` reference, from the initial state to the scenario end.
+
+    Raises:
+        InputError: The sequence does not end (last impact) by ``k_stop``, i.e. the scenario is too short
+            to walk it and stand still for last_switch_time + rest_time afterwards.
+    """
+    gait = GaitSamples.from_params(params, dt)
+    step = round(reference.duration / dt)
+    double = round(reference.double_support / dt)
+    left = state.feet["left"]
+    targets = step_targets(reference, state_from_sole(left.x, left.y, left.yaw, "left", params), params)
+    first_lift = max(1, double // 2)
+    last_impact = first_lift + step - double + (len(targets) - 1) * step
+    if last_impact > k_stop:
+        raise InputError(
+            f"planner: {int(reference.count)} steps of {reference.duration} s plus the closing step end at "
+            f"t={last_impact * dt:.2f} s, but the walk must be over by t={k_stop * dt:.2f} s to stand still "
+            f"{params.last_switch_time + params.rest_time:.2f} s before the scenario ends"
+        )
+    feet = dict(state.feet)
+    steps, transfers, merges = [], [], []
+    load, switch_start, lift = MIDDLE_LOAD, 0, first_lift
+    for i, (foot, target) in enumerate(targets):
+        impact = lift + step - double
+        transfers.append(Transfer(switch_start, lift, load, full_load(other(foot))))
+        if i > 0:
+            merges.append(MergePoint(switch_start + round(gait.merge_ratio * (lift - switch_start))))
+        steps.append(Step(foot, feet[foot], target, lift, impact))
+        feet[foot] = target
+        load, switch_start, lift = full_load(other(foot)), impact, impact + double
+    settled = switch_start + gait.final_switch
+    transfers.append(Transfer(switch_start, settled, load, MIDDLE_LOAD))
+    merges.append(MergePoint(switch_start + round(gait.merge_ratio * gait.final_switch)))
+    standing = range(settled + gait.standing_replan, k_end + 1, gait.standing_replan)
+    merges.extend(MergePoint(k, settled, settled + gait.rest) for k in standing)
+    return Timeline(
+        start=state.k,
+        end=k_end,
+        feet=dict(state.feet),
+        impacts=dict(state.impacts),
+        initial_load=state.load,
+        steps=tuple(steps),
+        transfers=tuple(transfers),
+        merges=tuple(m for m in merges if state.k < m.k <= k_end),
+    )
+
+
+__all__ = ["fixed_steps_timeline", "step_targets"]

@@ -1,0 +1,198 @@
+"""The receding-horizon footstep planner over a whole scenario (paper III-A, "merge points").
+
+A replan covers ``horizon`` seconds, but only its part up to its first merge point (the
+middle of the next double support, or the next check while standing) is executed: there
+the next replan takes over, from the state of the robot at that instant and the newest
+reference, as if the joystick had been read online. The new plan starts from the same
+feet, load and load rate, so feet, ZMP reference and load are continuous across the merge
+(the feet do not move in a double support, so no velocity needs matching). A caller that
+measures the feet (torque control, paper IV-C) passes them to :func:`merge_state` and the
+new plan starts from the measured footholds instead.
+
+:func:`plan_walk` runs the loop offline; :func:`initial_state`, :func:`replan` and
+:func:`merge_state` are the same steps for a closed loop that interleaves them with a simulation.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any, Callable
+
+import numpy as np
+
+from wpgen.errors import InfeasibleError, InputError
+from wpgen.params import DT, PlannerParams
+from wpgen.planner.fixed_steps import fixed_steps_timeline
+from wpgen.planner.interpolation import concatenate, interpolate, load_profile, slice_schedule
+from wpgen.planner.lag import lag_metrics, stitch_unicycles
+from wpgen.planner.references import reference_kind
+from wpgen.planner.segment import MergeState, Replan, initial_state, replan
+from wpgen.planner.timeline import FEET, MergePoint, SolePose, Step, Timeline
+from wpgen.planner.types import ContactSchedule, Foot, Foothold, PlanSegment, WalkPlan
+from wpgen.planner.unicycle import UnicycleTrajectory
+
+
+def check_planner_params(params: PlannerParams) -> None:
+    """Refuse parameter combinations the planner cannot honour, with :class:`InputError`."""
+    problems = []
+    if params.t_min > params.t_max:
+        problems.append(f"t_min ({params.t_min} s) is larger than t_max ({params.t_max} s)")
+    if params.nominal_width >= params.d_max:
+        problems.append(f"nominal_width ({params.nominal_width} m) must be below d_max ({params.d_max} m)")
+    if params.w_min > params.nominal_width:
+        problems.append(
+            f"w_min ({params.w_min} m) exceeds nominal_width ({params.nominal_width} m): "
+            "standing square would break eq. 17e"
+        )
+    if params.rest_time < 0.0 or params.standing_replan_period <= 0.0:
+        problems.append(
+            f"rest_time ({params.rest_time} s) must be >= 0 and standing_replan_period "
+            f"({params.standing_replan_period} s) > 0"
+        )
+    if problems:
+        raise InputError("planner: " + "; ".join(problems))
+
+
+def merge_state(
+    timeline: Timeline, merge: MergePoint, dt: float, measured_feet: dict[str, Any] | None = None
+) -> MergeState:
+    """The robot at a merge point of a replan, optionally with measured sole poses.
+
+    Args:
+        timeline: The active replan.
+        merge: One of its merge points.
+        dt: Control period [s].
+        measured_feet: {"left": (x, y, yaw), "right": (x, y, yaw)} measured sole poses [m, rad] that replace
+            the planned footholds (both feet are on the ground at a merge point).
+    """
+    feet = dict(timeline.feet)
+    impacts = dict(timeline.impacts)
+    for step in timeline.steps:
+        if step.impact <= merge.k:
+            feet[step.foot], impacts[step.foot] = step.target, step.impact
+    if measured_feet is not None:
+        feet = {foot: SolePose(*map(float, measured_feet[foot])) for foot in FEET}
+    load, rate = load_profile(timeline, np.array([merge.k]), dt)
+    return MergeState(
+        merge.k, feet, impacts, float(load[0]), float(rate[0]), merge.standing_since, merge.earliest_start
+    )
+
+
+def _footholds(initial: dict[Foot, SolePose], steps: list[Step], dt: float) -> tuple[Foothold, ...]:
+    """footsteps.csv rows: the initial feet (impact 0, no lift), then every executed step in time order."""
+    rows = [Foothold(foot, initial[foot].x, initial[foot].y, initial[foot].yaw, 0.0) for foot in FEET]
+    rows += [
+        Foothold(s.foot, s.target.x, s.target.y, s.target.yaw, s.impact * dt, s.lift * dt)
+        for s in sorted(steps, key=lambda s: s.impact)
+    ]
+    return tuple(rows)
+
+
+def _step_stats(footholds: tuple[Foothold, ...]) -> dict[str, Any]:
+    """Step durations (impact to the other foot's previous impact) and swing lengths of the executed walk."""
+    last: dict[str, Foothold] = {}
+    durations, lengths = [], []
+    for f in footholds:
+        stance = last.get("right" if f.foot == "left" else "left")
+        if f.lift_time is not None and stance is not None:
+            if stance.impact_time > 0:
+                durations.append(f.impact_time - stance.impact_time)
+            previous = last[f.foot]
+            lengths.append(math.hypot(f.x - previous.x, f.y - previous.y))
+        last[f.foot] = f
+    summary: dict[str, Any] = {"steps": len(lengths)}
+    if durations:
+        summary.update(step_duration_min=min(durations), step_duration_max=max(durations))
+    if lengths:
+        summary.update(swing_length_mean=float(np.mean(lengths)), swing_length_max=max(lengths))
+    return summary
+
+
+def _fixed_walk(reference: Any, state: MergeState, params: PlannerParams, n: int, k_stop: int, dt: float) -> WalkPlan:
+    """A ``steps`` reference: one plan for the whole walk, cut at its merge points into segments."""
+    timeline = fixed_steps_timeline(reference, state, params, k_end=n, k_stop=k_stop, dt=dt)
+    schedule = interpolate(timeline, params, dt)
+    horizon = round(params.horizon / dt)
+    starts = [0] + [m.k for m in timeline.merges if m.k < n]
+    segments = tuple(PlanSegment(k * dt, slice_schedule(schedule, k, min(k + horizon, n) + 1)) for k in starts)
+    footholds = _footholds(timeline.feet, list(timeline.steps), dt)
+    stats = {"replans": len(segments), **_step_stats(footholds)}
+    return WalkPlan(footholds, schedule, segments, "steps", lag={}, stats=stats)
+
+
+def plan_walk(
+    reference: Any,
+    duration: float,
+    params: PlannerParams,
+    *,
+    dt: float = DT,
+    measured_feet: dict[str, Any] | None = None,
+    on_progress: Callable[[float], None] | None = None,
+) -> WalkPlan:
+    """Plan footholds, phases, feet, load and ZMP reference for a scenario (paper III-A).
+
+    Args:
+        reference: A joystick, waypoints or steps reference (wpgen.scenario, or any object with its attributes).
+        duration: Scenario length [s]; the schedule covers t = 0, dt, ..., duration and ends standing still,
+            the last impact at least last_switch_time + rest_time before the end.
+        params: Planner parameters.
+        dt: Control period [s].
+        measured_feet: Optional measured sole poses at t = 0, {"left": (x, y, yaw), "right": (x, y, yaw)}.
+        on_progress: Called with the time [s] of every merge point as the plan advances.
+
+    Returns:
+        The executed footholds, the stitched schedule, every replan and the lag of the unicycle.
+
+    Raises:
+        InputError: Unknown reference kind, impossible parameters, or a steps sequence too long for the scenario.
+        InfeasibleError: A replan has no merge point within its horizon.
+    """
+    kind = reference_kind(reference)
+    check_planner_params(params)
+    n = round(duration / dt)
+    k_stop = math.floor((duration - params.last_switch_time - params.rest_time) / dt + 1e-9)
+    state = initial_state(params, measured_feet)
+    if kind == "steps":
+        return _fixed_walk(reference, state, params, n, k_stop, dt)
+    horizon = round(params.horizon / dt)
+    # a replan that reaches the last regular steps plans up to the end, so it squares the feet in time
+    k_final = k_stop - math.ceil(params.t_min / dt - 1e-9) - horizon
+    start_feet = state.feet
+    parts: list[ContactSchedule] = []
+    segments: list[PlanSegment] = []
+    executed: list[Step] = []
+    pieces: list[tuple[UnicycleTrajectory, int, int]] = []
+    replan_ms: list[float] = []
+    while True:
+        if on_progress is not None:
+            on_progress(state.k * dt)
+        started = time.perf_counter()
+        k_end = n if state.k >= k_final else min(n, state.k + horizon)
+        result: Replan = replan(state, reference, kind, params, k_end=k_end, k_stop=k_stop, dt=dt)
+        schedule = interpolate(result.timeline, params, dt)
+        replan_ms.append(1e3 * (time.perf_counter() - started))
+        segments.append(PlanSegment(state.k * dt, schedule))
+        merge = next((m for m in result.timeline.merges if m.k < n), None)
+        if merge is None and k_end < n:
+            raise InfeasibleError("planner", state.k * dt, f"no merge point within the {params.horizon} s horizon")
+        stop = merge.k if merge is not None else n + 1
+        parts.append(slice_schedule(schedule, 0, stop - state.k))
+        executed += [s for s in result.timeline.steps if s.impact <= stop]  # merge points are never in a swing
+        pieces.append((result.unicycle, state.k, stop))
+        if merge is None:
+            break
+        state = merge_state(result.timeline, merge, dt)
+    footholds = _footholds(start_feet, executed, dt)
+    final_left = next((s.target for s in reversed(executed) if s.foot == "left"), start_feet["left"])
+    lag = lag_metrics(stitch_unicycles(pieces), final_left, params, dt)
+    stats = {
+        "replans": len(segments),
+        **_step_stats(footholds),
+        "replan_ms_p50": float(np.percentile(replan_ms, 50)),
+        "replan_ms_max": float(np.max(replan_ms)),
+    }
+    return WalkPlan(footholds, concatenate(parts), tuple(segments), kind, lag=lag, stats=stats)
+
+
+__all__ = ["check_planner_params", "merge_state", "plan_walk"]

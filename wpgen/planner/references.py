@@ -1,0 +1,65 @@
+"""What the unicycle follows: the desired point F* of each reference kind (CONTRACT.md, paper IV-B).
+
+- ``joystick``: axes (x, y) in [-1, 1], linear between keyframes and held after the last.
+  F* = F + R(theta) (x, y) joystick_reach. Online, a replan at time t knows only the value at t
+  and holds it over its horizon (the future of a joystick is unknown).
+- ``waypoints``: a world-frame trajectory of F*, linear between points and held after the last
+  (and before the first). It is a known path, so a replan uses its future over the horizon.
+- ``steps``: a fixed footstep list, planned without the unicycle (see fixed_steps.py).
+
+The planner reads only attributes of the reference object (``kind``, ``keyframes[i].t/x/y``,
+``points[i].t/x/y``, ``count/length/duration/double_support/turn``), so any object with them works.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from wpgen.errors import InputError
+
+REFERENCE_KINDS = ("joystick", "waypoints", "steps")
+
+
+def reference_kind(reference: Any) -> str:
+    """The kind of a reference object, refusing unknown ones with :class:`InputError`."""
+    kind = getattr(reference, "kind", None)
+    if kind not in REFERENCE_KINDS:
+        raise InputError(f"planner: unknown reference kind {kind!r}; expected one of: {', '.join(REFERENCE_KINDS)}")
+    return str(kind)
+
+
+def joystick_axes(reference: Any, t: float) -> tuple[float, float]:
+    """Joystick axes (x, y) [-] at time t [s]: linear between keyframes, held outside them."""
+    times = [float(f.t) for f in reference.keyframes]
+    return (
+        float(np.interp(t, times, [float(f.x) for f in reference.keyframes])),
+        float(np.interp(t, times, [float(f.y) for f in reference.keyframes])),
+    )
+
+
+def waypoint_path(reference: Any, t: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """F* and its rate at sample times t, for a waypoints reference.
+
+    Args:
+        reference: Object with ``points[i].t/x/y``, strictly increasing in t.
+        t: (n,) sample times [s].
+        dt: Sample period [s].
+
+    Returns:
+        (n, 2) F* [m] and (n, 2) x_F*' [m/s], the latter as the change of F* over the next sample
+        (the slope of the path between points, zero after the last; bounded even where points are
+        closer than a sample, i.e. where F* jumps).
+    """
+    times = np.array([float(p.t) for p in reference.points])
+    xy = np.array([[float(p.x), float(p.y)] for p in reference.points])
+
+    def at(when: np.ndarray) -> np.ndarray:
+        return np.column_stack((np.interp(when, times, xy[:, 0]), np.interp(when, times, xy[:, 1])))
+
+    point = at(t)
+    return point, (at(t + dt) - point) / dt
+
+
+__all__ = ["REFERENCE_KINDS", "joystick_axes", "reference_kind", "waypoint_path"]
