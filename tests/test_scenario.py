@@ -146,6 +146,7 @@ def _mutated(path: str, value: object, delete: bool = False) -> str:
         ("planner", [1, 2], "planner", "mapping"),
         ("mpc", {"kind": "lqr"}, "mpc.kind", "'mpc' or 'preview'"),
         ("mpc", {"horizon_samples": 10.5}, "mpc.horizon_samples", "whole number"),
+        ("mpc", {"backend": "gurobi"}, "mpc.backend", "unknown QP backend 'gurobi'; available: auto, "),
         ("controller", {"friction": 0.0}, "controller.friction", "greater than 0"),
         ("pushes", [{"t": 1.0, "body": "chest", "force": [0, 40], "duration": 0.1}], "pushes.0.force", ""),
         ("pushes", [{"t": 99.0, "body": "chest", "force": [0, 40, 0], "duration": 0.1}], "pushes.0.t", "after"),

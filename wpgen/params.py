@@ -61,10 +61,10 @@ class MpcParams:
     backend: str = "auto"  # QP backend name; see `wpgen bench mpc`
     horizon_samples: int = 100  # [-] N, 1 s at 10 ms (the paper's value)
     com_height: float = 0.52  # [m] constant CoM height above the ground (table-cart model)
-    zmp_weight: float = 500.0  # Q of eq. 11 [1/m^2]
+    zmp_weight: float = 5.0e4  # Q of eq. 11 [1/m^2] (the paper-era 500 lets walks diverge; robot.yaml explains)
     jerk_weight: float = 1.0  # R of eq. 11 [s^6/m^2]
     zmp_margin: float = 0.01  # [m] the ZMP is kept this far inside the sole rectangle
-    slack_weight: float = 1.0e6  # w_s, quadratic penalty of the polygon slack [1/m^2]
+    slack_weight: float = 1.0e7  # w_s, quadratic penalty of the polygon slack [1/m^2]
     slack_linear_weight: float = 2.0e5  # w_l, linear penalty of the polygon slack [1/m] (exact penalty)
 
 
@@ -112,16 +112,29 @@ def build_params(cls: type[P], defaults: dict[str, Any], overrides: dict[str, An
 
     Unknown names raise :class:`InputError` listing the valid ones.
     """
-    valid = field_names(cls)
+    types = {f.name: type(f.default) for f in dataclasses.fields(cls)}
     merged: dict[str, Any] = {}
     for source in (defaults or {}), (overrides or {}):
         for key, value in source.items():
-            if key not in valid:
-                raise InputError(f"{where or cls.__name__}: unknown parameter '{key}'; valid: {', '.join(valid)}")
-            if isinstance(value, list):
-                value = tuple(value)
-            merged[key] = value
+            if key not in types:
+                raise InputError(f"{where or cls.__name__}: unknown parameter '{key}'; valid: {', '.join(types)}")
+            merged[key] = _typed(value, types[key], f"{where or cls.__name__}.{key}")
     return cls(**merged)  # type: ignore[call-arg]
+
+
+def _typed(value: Any, kind: type, name: str) -> Any:
+    """`value` as a parameter of type `kind` (int accepted for float, list for tuple); InputError otherwise."""
+    if kind is float and isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if kind is int and isinstance(value, int) and not isinstance(value, bool):
+        return value
+    if kind is str and isinstance(value, str):
+        return value
+    if kind is tuple and isinstance(value, (list, tuple)) and all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) for v in value
+    ):
+        return tuple(float(v) for v in value)
+    raise InputError(f"{name}: expected {kind.__name__}, got {value!r} ({type(value).__name__})")
 
 
 def to_dict(params: Any) -> dict[str, Any]:

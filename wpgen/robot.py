@@ -20,6 +20,7 @@ import numpy as np
 import yaml
 
 from wpgen.errors import ModelError, UnknownRobotError
+from wpgen.yaml12 import safe_load
 
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
 """Folder holding one sub-folder per robot."""
@@ -137,7 +138,7 @@ def read_robot_yaml(name: str, models_dir: Path = MODELS_DIR) -> dict[str, Any]:
     """The parsed robot.yaml of robot `name`."""
     path = robot_folder(name, models_dir) / "robot.yaml"
     try:
-        spec = yaml.safe_load(path.read_text())
+        spec = safe_load(path.read_text())
     except yaml.YAMLError as exc:
         raise ModelError(f"{path}: not valid YAML: {exc}") from exc
     if not isinstance(spec, dict):

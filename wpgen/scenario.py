@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import re
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
@@ -21,6 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model
 from wpgen.errors import InputError, ScenarioError, UnknownRobotError
 from wpgen.params import ControllerParams, IkParams, MpcParams, PlannerParams, build_params
 from wpgen.robot import read_robot_yaml
+from wpgen.yaml12 import SafeLoader12
 
 MAX_DURATION = 3600.0
 """Longest scenario [s] (one hour of walking; longer is surely a typo)."""
@@ -140,6 +140,7 @@ _BOUNDS: dict[type, dict[str, tuple[float, float, bool]]] = {
     MpcParams: {
         "horizon_samples": (10, 1000, True), "com_height": (0.1, 2.0, True), "zmp_weight": (0.0, 1e9, False),
         "jerk_weight": (0.0, 1e9, False), "zmp_margin": (0.0, 0.05, True), "slack_weight": (0.0, 1e12, False),
+        "slack_linear_weight": (0.0, 1e12, True),
     },
     IkParams: {
         "max_iterations": (1, 1000, True), "tolerance": (0.0, 0.01, False), "torso_weight": (0.0, 1e6, True),
@@ -246,22 +247,6 @@ def scenario_json_schema() -> dict[str, Any]:
 # YAML loading with line numbers
 
 
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that also reads YAML 1.2 floats such as ``1e-3`` (YAML 1.1 would make them strings)."""
-
-
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(
-        r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-        |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-        |\.[0-9_]+(?:[eE][-+][0-9]+)?
-        |[-+]?\.(?:inf|Inf|INF)
-        |\.(?:nan|NaN|NAN))$""",
-        re.X,
-    ),
-    list("-+0123456789."),
-)
 
 
 def _line_map(node: yaml.Node) -> dict[tuple[Any, ...], int]:
@@ -385,6 +370,15 @@ def _check_robot_and_params(scenario: Scenario, source: str, lines: dict[tuple[A
             build_params(cls, spec.get(stage) or {}, scenario.overrides(stage), where=stage)
         except (InputError, TypeError) as exc:
             raise ScenarioError(source, stage, str(exc), lines.get((stage,))) from None
+    backend = scenario.overrides("mpc").get("backend")
+    if backend is not None:
+        from wpgen.mpc.backends import backend_chain
+
+        try:
+            backend_chain(backend)
+        except InputError as exc:
+            raise ScenarioError(source, "mpc.backend", str(exc).removeprefix("mpc.backend: "),
+                                _nearest_line(lines, ("mpc", "backend"))) from None
 
 
 def parse_scenario(text: str, source: str = "<string>") -> Scenario:
@@ -392,7 +386,7 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
     if not text.strip():
         raise ScenarioError(source, "", "the file is empty; expected a scenario mapping (see `wpgen validate --schema`)")
     try:
-        node = yaml.compose(text, Loader=_Loader)
+        node = yaml.compose(text, Loader=SafeLoader12)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
@@ -404,7 +398,7 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
     except _YamlProblem as exc:
         raise ScenarioError(source, _dotted(exc.path), exc.message, exc.line) from None
     try:
-        data = yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader
+        data = yaml.load(text, Loader=SafeLoader12)  # noqa: S506 - a SafeLoader
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]

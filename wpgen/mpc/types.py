@@ -20,6 +20,8 @@ class ComTrajectory:
         zmp: (N, 2) ZMP of the planned motion, C chi of eq. 8 [m].
         slack: (N,) support-polygon slack the solver needed at each applied sample [m] (0 when feasible).
         stats: Solver statuses, iterations, slack summary for meta.json ``solver``.
+        jerk: (N, 2) CoM jerk applied from each sample to the next, the input of eq. 9 [m/s^3]
+            (the last row is zero); with the state it gives the exact motion between samples.
     """
 
     t: np.ndarray
@@ -29,3 +31,4 @@ class ComTrajectory:
     zmp: np.ndarray
     slack: np.ndarray
     stats: dict[str, Any] = field(default_factory=dict)
+    jerk: np.ndarray | None = None

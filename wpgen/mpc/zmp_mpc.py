@@ -1,0 +1,327 @@
+"""Receding-horizon ZMP MPC over the planner's output (paper III-B, eq. 19): ``track_zmp``.
+
+At every 10 ms tick k the QP of eq. 19 is set up for the plan active at t_k
+(its ZMP reference and support polygons over the next N samples, see
+:mod:`wpgen.mpc.horizon`), solved with chi_0 fixed to the current state, and
+only its first jerk is applied: chi_{k+1} = A chi_k + B u_0 (eq. 8-10). The
+state is integrated, never reset, so a replan changes what the MPC previews
+but never makes the CoM jump.
+
+Solvers (chosen by measurement, ``wpgen bench mpc``; see :mod:`wpgen.mpc.backends`):
+the default ``auto`` is the condensed QP with precomputed factorisation and a
+warm-started dual active set (:mod:`~wpgen.mpc.backends.condensed`). On a
+walk most ticks need no active edge, so the precomputed unconstrained optimum
+is the answer. On the benchmark walk (N = 100, this 2-core machine) it takes
+0.016 ms per tick at the median and 0.14 ms on ticks with active edges,
+against 3.7 ms for HPIPM, 4.1 ms for PIQP, 11 ms for Clarabel and 17 ms for
+IPOPT (the paper's solver) on the multiple-shooting form of the same QPs. If
+it fails, the multiple-shooting QP goes to HPIPM, then Clarabel; each
+fallback is counted in the stats. ``mpc.backend`` selects any registered
+backend first.
+
+The ZMP stays in the polygon between samples too: edges are sampled at the
+output rate, a foot counts only where it is in contact over both intervals
+around a sample, and the ZMP, a cubic in time between samples, departs from
+its chord by far less than the margin in 10 ms. An unreachable reference
+uses slack (exact penalty): how much, where and for how long is reported. A
+walk whose CoM ends up far outside the feet (footsteps the table-cart model
+cannot balance) stops with an error naming the time.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+from typing import Any, Callable, Protocol
+
+import numpy as np
+
+from wpgen.errors import InfeasibleError, InputError, SolverError
+from wpgen.mpc.backends import Backend, MpcProblem, TickData, backend_chain, make_backend
+from wpgen.mpc.horizon import PreviewWindows
+from wpgen.mpc.polygon import support_polygons
+from wpgen.mpc.preview import PreviewController
+from wpgen.mpc.types import ComTrajectory
+from wpgen.params import DT, MpcParams
+from wpgen.planner.types import WalkPlan
+from wpgen.robot import SoleRectangle
+from wpgen.timing import Timings
+
+KINDS = ("mpc", "preview")
+"""Values of ``mpc.kind``."""
+
+SLACK_REPORTED = 1e-5
+"""Slack [m] above which a sample counts as outside the constrained polygon (below: solver tolerance)."""
+
+MIN_HORIZON = 1.0
+"""Shortest preview N dt [s] accepted (issue 4). Eq. 19 has no terminal cost, so a short window lets
+the unstable table-cart diverge: with iCub's weights the CoM runs away for N dt <= 0.6 s."""
+
+LOST_BALANCE_DISTANCE = 0.25
+"""Distance [m] of the CoM outside the support polygon at which a walk is lost: no ZMP in the feet
+can bring it back and no leg reaches it. An unreachable but recoverable reference stays within
+centimetres; footsteps too fast for the table-cart model make the CoM diverge exponentially."""
+
+
+class ZmpController(Protocol):
+    """One tick of a receding-horizon ZMP tracker."""
+
+    def control(self, tick: TickData, t: float) -> tuple[np.ndarray, float]:
+        """(jerk (2,) to apply [m/s^3], polygon slack at the next sample [m])."""
+
+    def stats(self) -> dict[str, Any]:
+        """Figures for meta.json ``solver``."""
+
+
+class RecedingMpc:
+    """Eq. 19 at each tick, solved by the first backend of a chain that succeeds.
+
+    Fallback backends are built on first use (building a casadi solver takes
+    a fraction of a second).
+    """
+
+    def __init__(self, problem: MpcProblem, backend: str) -> None:
+        self.problem = problem
+        self.names = backend_chain(backend)
+        self._backends: dict[str, Backend] = {}
+        self._statuses: Counter[str] = Counter()
+        self._iterations: list[int] = []
+        self._fallbacks: list[tuple[float, str]] = []  # (time [s], backend that solved)
+        self._preview_slack_max = 0.0
+
+    def _backend(self, name: str) -> Backend:
+        if name not in self._backends:
+            self._backends[name] = make_backend(name, self.problem)
+        return self._backends[name]
+
+    def control(self, tick: TickData, t: float) -> tuple[np.ndarray, float]:
+        """Solve eq. 19 at time t [s]; falls back along the chain.
+
+        Raises:
+            SolverError: Every backend of the chain failed at this tick.
+        """
+        failures = []
+        for name in self.names:
+            try:
+                solution = self._backend(name).solve(tick)
+            except Exception as exc:  # a third-party solver error is one more failed backend, reported below
+                failures.append(f"{name}: {type(exc).__name__}: {exc}")
+                self._statuses[f"{name}: error"] += 1
+                continue
+            self._statuses[f"{name}: {solution.status}"] += 1
+            if solution.solved and np.all(np.isfinite(solution.jerk)):
+                if name == self.names[0]:
+                    self._iterations.append(solution.iterations)
+                else:
+                    self._fallbacks.append((t, name))
+                self._preview_slack_max = max(self._preview_slack_max, float(np.max(solution.slack)))
+                return solution.jerk, max(0.0, float(solution.slack[0]))
+            failures.append(f"{name}: {solution.status}")
+        raise SolverError("mpc", t, "every QP backend failed (" + "; ".join(failures) + ")")
+
+    def stats(self) -> dict[str, Any]:
+        """Statuses, iterations of the primary backend, fallbacks and the largest previewed slack."""
+        iterations = np.asarray(self._iterations or [0])
+        return {
+            "kind": "mpc",
+            "backend": self.names[0],
+            "fallback_chain": self.names[1:],
+            "statuses": dict(self._statuses),
+            "iterations": {"p50": float(np.percentile(iterations, 50)), "max": int(iterations.max())},
+            "fallbacks": {
+                "count": len(self._fallbacks),
+                "first_t": self._fallbacks[0][0] if self._fallbacks else None,
+                "last_t": self._fallbacks[-1][0] if self._fallbacks else None,
+                "used": dict(Counter(used for _, used in self._fallbacks)),
+            },
+            "preview_slack_max": self._preview_slack_max,
+        }
+
+
+def check_mpc_params(params: MpcParams, dt: float = DT) -> None:
+    """Refuse MPC parameters that cannot work, naming the field.
+
+    Args:
+        params: The parameters.
+        dt: Control period [s].
+
+    Raises:
+        InputError: Unknown kind, a preview shorter than MIN_HORIZON, a non-number, non-positive
+            height or weights, negative margin or linear slack weight.
+    """
+    if params.kind not in KINDS:
+        raise InputError(f"mpc.kind: '{params.kind}' is not one of {', '.join(KINDS)}")
+    n = params.horizon_samples
+    if isinstance(n, bool) or not isinstance(n, int) or n * dt < MIN_HORIZON - 1e-9:
+        raise InputError(f"mpc.horizon_samples: expected an integer of at least {MIN_HORIZON / dt:.0f} "
+                         f"({MIN_HORIZON} s at {dt} s), got {n!r}")
+    for name, low in (("com_height", 0.0), ("zmp_weight", 0.0), ("jerk_weight", 0.0), ("slack_weight", 0.0),
+                      ("zmp_margin", None), ("slack_linear_weight", None)):
+        value = getattr(params, name)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise InputError(f"mpc.{name}: expected a number, got {value!r}")
+        if (low is not None and not value > low) or value < 0:
+            raise InputError(f"mpc.{name}: {value} must be {'> 0' if low is not None else '>= 0'}")
+
+
+def slack_summary(t: np.ndarray, slack: np.ndarray) -> dict[str, Any]:
+    """How much polygon slack the applied samples used, where and for how long.
+
+    Returns:
+        max [m], samples over SLACK_REPORTED, first_t / last_t [s] (None when unused),
+        intervals: up to 20 [t_start, t_end] runs [s].
+    """
+    used = slack > SLACK_REPORTED
+    runs: list[list[float]] = []
+    for k in np.flatnonzero(used):
+        if runs and used[k - 1]:
+            runs[-1][1] = round(float(t[k]), 6)
+        else:
+            runs.append([round(float(t[k]), 6)] * 2)
+    return {
+        "max": float(slack.max(initial=0.0)),
+        "samples": int(used.sum()),
+        "first_t": runs[0][0] if runs else None,
+        "last_t": runs[-1][1] if runs else None,
+        "intervals": runs[:20],
+    }
+
+
+def support_margin_summary(plan: WalkPlan, zmp: np.ndarray, soles: dict[str, SoleRectangle]) -> dict[str, Any]:
+    """Distance of the output ZMP to the physical sole hull of the contacts of each sample (no margin).
+
+    Returns:
+        min [m] (negative: outside), samples_outside, first_outside_t [s].
+    """
+    s = plan.schedule
+    physical = support_polygons(s.t, s.lfoot, s.rfoot, s.lfoot_contact, s.rfoot_contact, soles, 0.0)
+    margin = physical.margin(zmp)
+    outside = np.flatnonzero(margin < 0.0)
+    return {
+        "min": float(margin.min()),
+        "samples_outside": int(outside.size),
+        "first_outside_t": float(s.t[outside[0]]) if outside.size else None,
+    }
+
+
+def _warnings(stats: dict[str, Any]) -> list[str]:
+    out = []
+    slack = stats.get("slack", {})
+    if slack.get("samples"):
+        out.append(
+            f"ZMP reference unreachable: the ZMP left the constrained support polygon by up to "
+            f"{slack['max'] * 1e3:.1f} mm on {slack['samples']} samples between t={slack['first_t']:.2f} s "
+            f"and t={slack['last_t']:.2f} s"
+        )
+    fallbacks = stats.get("fallbacks", {})
+    if fallbacks.get("count"):
+        out.append(f"QP backend {stats['backend']} handed {fallbacks['count']} ticks to its fallbacks (first at "
+                   f"t={fallbacks['first_t']:.2f} s), which solved them: {fallbacks['used']}")
+    margin = stats["support_margin"]
+    if margin["samples_outside"]:
+        out.append(f"ZMP outside the physical support polygon on {margin['samples_outside']} samples "
+                   f"(first at t={margin['first_outside_t']:.2f} s, worst {-margin['min'] * 1e3:.1f} mm)")
+    return out
+
+
+def _check_balance(t: float, com: np.ndarray, tick: TickData, times: np.ndarray, slack: np.ndarray) -> None:
+    """Raise when the CoM (2,) [m] at time t [s] is LOST_BALANCE_DISTANCE outside the next support polygon.
+
+    Raises:
+        InfeasibleError: Names the time, the distance and since when the ZMP used slack.
+    """
+    outside = -np.min(tick.polygons.offsets[0] - tick.polygons.normals[0] @ com)
+    if outside <= LOST_BALANCE_DISTANCE:
+        return
+    used = np.flatnonzero(slack > SLACK_REPORTED)
+    since = (f"; the ZMP left the constrained polygon from t={times[used[0]]:.2f} s, by up to {slack.max() * 1e3:.0f} mm"
+             if used.size else "")
+    raise InfeasibleError("mpc", t, f"the CoM is {outside:.2f} m outside the support polygon: the walk cannot be "
+                          f"balanced (steps too fast or too long for the table-cart model){since}")
+
+
+def track_zmp(
+    plan: WalkPlan,
+    params: MpcParams,
+    soles: dict[str, SoleRectangle],
+    *,
+    dt: float = DT,
+    timings: Timings | None = None,
+    on_progress: Callable[[int, int], None] | None = None,
+) -> ComTrajectory:
+    """CoM trajectory whose ZMP tracks the plan's reference inside its support polygons (eq. 19).
+
+    Args:
+        plan: The planner's output; each tick previews ``plan.segment_at(t).schedule``.
+        params: MPC parameters (``kind`` "mpc" for eq. 19, "preview" for Kajita's LQ preview).
+        soles: Physical sole rectangle per foot, in the sole frame [m].
+        dt: Control period [s]; the plan must be sampled at it.
+        timings: Receives one "mpc" duration per tick (window set-up and solve).
+        on_progress: Called with (ticks done, ticks total).
+
+    Returns:
+        One row per sample of ``plan.schedule``; CoM height constant at ``params.com_height``.
+
+    Raises:
+        InputError: Bad parameters, or a plan not sampled every dt.
+        InfeasibleError: A plan sample with no foot in contact (no support polygon), or a CoM
+            LOST_BALANCE_DISTANCE outside the feet (names the time).
+        SolverError: Every QP backend failed at some tick (the message names the time).
+    """
+    schedule = plan.schedule
+    if len(schedule) > 1 and abs(schedule.dt - dt) > 1e-9:
+        raise InputError(f"mpc: the plan is sampled every {schedule.dt:g} s, the MPC runs every {dt:g} s")
+    check_mpc_params(params, dt)
+    problem = MpcProblem.from_params(params, dt)
+    controller: ZmpController = (
+        RecedingMpc(problem, params.backend) if params.kind == "mpc" else PreviewController(problem)
+    )
+    windows = PreviewWindows(plan, soles, params.zmp_margin, problem.horizon, dt)
+    model = problem.model
+    n = len(schedule)
+    states = np.empty((n, 3, 2))
+    jerk = np.zeros((n, 2))
+    slack = np.zeros(n)
+    states[0] = 0.0
+    states[0, 0] = schedule.zmp_ref[0]  # standing on the reference: zero velocity and acceleration
+    for k in range(n - 1):
+        t = float(schedule.t[k])
+        start = time.perf_counter()
+        tick = windows.tick(states[k], t)
+        jerk[k], slack[k + 1] = controller.control(tick, t)
+        states[k + 1] = model.step(states[k], jerk[k])
+        _check_balance(float(schedule.t[k + 1]), states[k + 1, 0], tick, schedule.t, slack[: k + 2])
+        if timings is not None:
+            timings.add("mpc", time.perf_counter() - start)
+        if on_progress is not None:
+            on_progress(k + 1, n - 1)
+    zmp = model.zmp(states)
+    stats = controller.stats()
+    stats["slack"] = slack_summary(schedule.t, slack)
+    stats["support_margin"] = support_margin_summary(plan, zmp, soles)
+    stats["warnings"] = _warnings(stats)
+    height = np.full((n, 1), params.com_height)
+    return ComTrajectory(
+        t=np.asarray(schedule.t, float).copy(),
+        com=np.hstack([states[:, 0], height]),
+        com_vel=np.hstack([states[:, 1], np.zeros((n, 1))]),
+        com_acc=np.hstack([states[:, 2], np.zeros((n, 1))]),
+        zmp=zmp,
+        slack=slack,
+        stats=stats,
+        jerk=jerk,
+    )
+
+
+__all__ = [
+    "KINDS",
+    "LOST_BALANCE_DISTANCE",
+    "MIN_HORIZON",
+    "SLACK_REPORTED",
+    "RecedingMpc",
+    "ZmpController",
+    "check_mpc_params",
+    "slack_summary",
+    "support_margin_summary",
+    "track_zmp",
+]
