@@ -69,3 +69,13 @@ def test_unbuilt_stages_exit_1_without_output(command: list[str], tmp_path: Path
 def test_simulate_rejects_unknown_mode() -> None:
     result = runner.invoke(app, ["simulate", "scenarios/straight.yaml", "--mode", "velocity"])
     assert result.exit_code == 2
+
+
+def test_plan_refuses_to_overwrite_a_non_run_folder(tmp_path: Path) -> None:
+    keep = tmp_path / "src"
+    keep.mkdir()
+    (keep / "main.py").write_text("print('hi')")
+    result = runner.invoke(app, ["plan", "scenarios/straight.yaml", "--out", str(keep), "--quiet"])
+    assert result.exit_code == 2, result.output
+    assert "not a wpgen run folder" in result.output
+    assert (keep / "main.py").read_text() == "print('hi')"

@@ -57,3 +57,20 @@ def test_read_incomplete_folder(tmp_path: Path) -> None:
     (tmp_path / "meta.json").write_text("{}")
     with pytest.raises(RunFolderError, match="missing footsteps.csv, trajectory.parquet"):
         read_run(tmp_path)
+
+
+def test_never_replaces_what_is_not_a_run(tmp_path: Path) -> None:
+    precious = tmp_path / "notes"
+    precious.mkdir()
+    (precious / "thesis.tex").write_text("years of work")
+    with pytest.raises(RunFolderError, match="not a wpgen run folder"):
+        write_run(precious, _files(1.0))
+    assert (precious / "thesis.tex").read_text() == "years of work"
+    a_file = tmp_path / "file.txt"
+    a_file.write_text("keep")
+    with pytest.raises(RunFolderError, match="not a folder"):
+        write_run(a_file, _files(1.0))
+    assert a_file.read_text() == "keep"
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    assert read_run(write_run(empty, _files(4.0))).meta["value"] == 4.0

@@ -96,11 +96,13 @@ def plan(
 ) -> None:
     """Plan footsteps, CoM (ZMP MPC) and joints (IK); write the run folder atomically."""
     with _errors():
+        from wpgen.io import check_replaceable
         from wpgen.pipeline import plan_to_folder
         from wpgen.scenario import load_scenario
 
         spec = load_scenario(scenario)
         target = out_dir if out_dir is not None else Path("runs") / spec.name
+        check_replaceable(target)  # before any work: a bad --out is bad input
         progress = StageProgress(quiet)
         started = time.perf_counter()
         try:

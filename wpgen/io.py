@@ -112,9 +112,33 @@ class RunFiles:
     meta: dict[str, Any]
 
 
-def write_run(out_dir: Path, files: RunFiles) -> Path:
-    """Write a complete run folder atomically; returns its path."""
+def check_replaceable(out_dir: Path) -> None:
+    """Refuse to replace anything but a previous run folder (or an empty folder).
+
+    `--out` may point anywhere: an existing file, a home folder or a source tree
+    must never be moved aside and deleted by a run.
+    """
     out_dir = Path(out_dir)
+    if out_dir.is_symlink() or (out_dir.exists() and not out_dir.is_dir()):
+        raise RunFolderError(f"{out_dir}: exists and is not a folder; choose another --out")
+    if out_dir.is_dir() and any(out_dir.iterdir()) and not is_run_folder(out_dir):
+        raise RunFolderError(
+            f"{out_dir}: exists and is not a wpgen run folder (no footsteps.csv, trajectory.parquet and meta.json); "
+            "refusing to replace it; choose another --out"
+        )
+    parent = out_dir.resolve().parent
+    if parent.exists() and not os.access(parent, os.W_OK):
+        raise RunFolderError(f"{out_dir}: cannot write into {parent} (permission denied)")
+
+
+def write_run(out_dir: Path, files: RunFiles) -> Path:
+    """Write a complete run folder atomically; returns its path.
+
+    Raises:
+        RunFolderError: `out_dir` exists and is not a previous run folder, or cannot be written.
+    """
+    out_dir = Path(out_dir)
+    check_replaceable(out_dir)
     with atomic_folder(out_dir) as tmp:
         files.footsteps.to_csv(tmp / "footsteps.csv", index=False, float_format="%.6f")
         write_table(tmp / "trajectory.parquet", files.trajectory)
@@ -145,4 +169,4 @@ def read_run(path: Path) -> RunFiles:
         raise RunFolderError(f"{path}: cannot be read: {exc}") from None
 
 
-__all__ = ["FORMAT_VERSION", "RunFiles", "atomic_folder", "atomic_write_bytes", "dumps_json", "is_run_folder", "read_run", "write_run"]
+__all__ = ["FORMAT_VERSION", "RunFiles", "atomic_folder", "check_replaceable", "atomic_write_bytes", "dumps_json", "is_run_folder", "read_run", "write_run"]

@@ -138,7 +138,7 @@ _BOUNDS: dict[type, dict[str, tuple[float, float, bool]]] = {
         "rest_time": (0.0, 30.0, True), "standing_replan_period": (0.01, 10.0, True),
     },
     MpcParams: {
-        "horizon_samples": (10, 1000, True), "com_height": (0.1, 2.0, True), "zmp_weight": (0.0, 1e9, False),
+        "horizon_samples": (100, 1000, True), "com_height": (0.1, 2.0, True), "zmp_weight": (0.0, 1e9, False),
         "jerk_weight": (0.0, 1e9, False), "zmp_margin": (0.0, 0.05, True), "slack_weight": (0.0, 1e12, False),
         "slack_linear_weight": (0.0, 1e12, True),
     },
@@ -323,6 +323,8 @@ def _describe(error: dict[str, Any]) -> str:
         return f"{msg.replace('Input should be', 'must be')} (got {shown})"
     if kind == "string_pattern_mismatch":
         return f"must match {ctx.get('pattern', '')} (lower-case letters, digits, '_' or '-') (got {shown})"
+    if kind in {"string_too_short", "string_too_long"}:
+        return f"{msg.replace('String should', 'must')} (got {len(got) if isinstance(got, str) else shown} characters)"
     if kind in {"too_short", "too_long"}:
         return msg.replace("Input should", "must").replace("List should", "must").replace("Tuple should", "must")
     if kind == "value_error":
@@ -406,7 +408,8 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
     except RecursionError:
         raise ScenarioError(source, "", "the YAML document nests too deeply") from None
     if not isinstance(data, dict):
-        raise ScenarioError(source, "", f"expected a mapping of scenario fields at the top level, got {type(data).__name__}", 1)
+        got = "nothing (null)" if data is None else f"a {type(data).__name__}"
+        raise ScenarioError(source, "", f"expected a mapping of scenario fields at the top level, got {got}", 1)
     try:
         scenario = Scenario.model_validate(data)
     except ValidationError as exc:
