@@ -82,7 +82,7 @@ class Robot:
         nominal_posture: Joint angles [rad] of the nominal standing posture, in ``joints`` order.
         defaults: Stage defaults from robot.yaml ("planner", "mpc", "ik", "controller").
         model: Pinocchio model with a free-flyer root and only ``joints`` (others locked at 0 rad).
-        collision_model: Pinocchio collision model of ``model``.
+        collision_model: Pinocchio collision model of ``model``: primitive shapes only (the foot boxes), no meshes.
     """
 
     name: str
@@ -159,6 +159,26 @@ def urdf_location(spec: dict[str, Any]) -> tuple[Path, Path]:
     return urdf, share
 
 
+def urdf_without_meshes(urdf_path: Path, *, keep_primitive_collisions: bool = True) -> str:
+    """The URDF text without visuals and without mesh collision geometry.
+
+    Planning needs joints, frames, inertias and the foot collision boxes only;
+    dropping the meshes spares parsing some hundred STL files (1.7 s for iCub).
+    Primitive collision shapes (the foot boxes) keep their place, hence their
+    Pinocchio names ``<link>_<index>``, as long as no mesh precedes them in their link.
+    """
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(urdf_path).getroot()
+    for link in root.iter("link"):
+        for element in link.findall("visual"):
+            link.remove(element)
+        for element in link.findall("collision"):
+            if not keep_primitive_collisions or element.find("geometry/mesh") is not None:
+                link.remove(element)
+    return ET.tostring(root, encoding="unicode")
+
+
 def sole_rectangles_from_urdf(model: Any, collision_model: Any, frames: RobotFrames) -> dict[str, SoleRectangle]:
     """Sole rectangles from the URDF foot collision boxes, in each sole frame [m]."""
     import pinocchio as pin
@@ -196,9 +216,9 @@ def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
     urdf, share = urdf_location(spec)
     frames = RobotFrames(**spec["frames"])
     joints = tuple(spec["joints"])
-    full, full_collision, _ = pin.buildModelsFromUrdf(
-        str(urdf), package_dirs=[str(share)], root_joint=pin.JointModelFreeFlyer()
-    )
+    text = urdf_without_meshes(urdf)
+    full = pin.buildModelFromXML(text, pin.JointModelFreeFlyer())
+    full_collision = pin.buildGeomFromUrdfString(full, text, pin.GeometryType.COLLISION)
     full_joint_names = list(full.names)
     unknown = [j for j in joints if j not in full_joint_names]
     if unknown:
@@ -234,4 +254,13 @@ def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
     )
 
 
-__all__ = ["MODELS_DIR", "Robot", "RobotFrames", "SoleRectangle", "available_robots", "load_robot", "read_robot_yaml"]
+__all__ = [
+    "MODELS_DIR",
+    "Robot",
+    "RobotFrames",
+    "SoleRectangle",
+    "available_robots",
+    "load_robot",
+    "read_robot_yaml",
+    "urdf_without_meshes",
+]

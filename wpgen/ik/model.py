@@ -9,33 +9,18 @@ joints locked at 0) the same kinematic chain. Joints are always mapped by name.
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
-from pathlib import Path
-
 import numpy as np
 import placo
 
 from wpgen.errors import ModelError
-from wpgen.robot import Robot
-
-
-def geometry_free_urdf(urdf_path: Path) -> str:
-    """The URDF text without ``<visual>`` and ``<collision>`` elements.
-
-    The IK needs only joints, frames and inertias; dropping the meshes spares
-    resolving ``package://`` URIs and parsing the STL files.
-    """
-    root = ET.parse(urdf_path).getroot()
-    for link in root.iter("link"):
-        for tag in ("visual", "collision"):
-            for element in link.findall(tag):
-                link.remove(element)
-    return ET.tostring(root, encoding="unicode")
+from wpgen.robot import Robot, urdf_without_meshes
 
 
 def placo_robot(robot: Robot) -> placo.RobotWrapper:
     """A fresh placo model of `robot` (neutral configuration: every joint at 0 rad)."""
-    wrapper = placo.RobotWrapper("", placo.Flags.ignore_collisions, geometry_free_urdf(robot.urdf_path))
+    wrapper = placo.RobotWrapper(
+        "", placo.Flags.ignore_collisions, urdf_without_meshes(robot.urdf_path, keep_primitive_collisions=False)
+    )
     missing = [name for name in robot.joints if name not in set(wrapper.joint_names())]
     if missing:
         raise ModelError(f"ik: joints {missing} of robot '{robot.name}' are not in placo's model of {robot.urdf_path}")
@@ -53,4 +38,4 @@ def locked_joints(wrapper: placo.RobotWrapper, joints: tuple[str, ...]) -> list[
     return [name for name in wrapper.joint_names() if name not in controlled]
 
 
-__all__ = ["geometry_free_urdf", "joint_q_indices", "locked_joints", "placo_robot"]
+__all__ = ["joint_q_indices", "locked_joints", "placo_robot"]
