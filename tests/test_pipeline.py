@@ -148,3 +148,24 @@ def test_meta_records_the_parameters_used(run_dir: Path) -> None:
     assert meta["mpc"]["horizon_samples"] >= 100
     assert meta["reference_kind"] == "joystick"
     assert pd.notna(meta["solver"]["ik"]["max"]["com"])
+
+
+def test_brisk_fixed_steps_are_balanced(tmp_path: Path) -> None:
+    """0.8 s steps with 0.2 s of double support: the lead-in standing lets the CoM start in time."""
+    from wpgen.pipeline import plan_scenario
+    from wpgen.scenario import parse_scenario
+
+    scenario = parse_scenario(
+        "name: brisk\nrobot: icub\nduration: 14.0\n"
+        "reference: {kind: steps, count: 8, length: 0.1, duration: 0.8, double_support: 0.2}\n"
+    )
+    result = plan_scenario(scenario)
+    robot, s, zmp = result.robot, result.plan.schedule, result.com.zmp
+    assert result.com.stats["slack"]["max"] < 1e-5
+    for k in range(0, len(s), 3):
+        corners = []
+        if s.lfoot_contact[k]:
+            corners.append(robot.soles["left"].corners_world(*s.lfoot[k, [0, 1, 3]]))
+        if s.rfoot_contact[k]:
+            corners.append(robot.soles["right"].corners_world(*s.rfoot[k, [0, 1, 3]]))
+        assert _inside_hull(np.vstack(corners), zmp[k]), f"ZMP outside at t={s.t[k]:.2f}"

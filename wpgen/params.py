@@ -51,6 +51,7 @@ class PlannerParams:
     zmp_offset_y: float = 0.0  # [m] ZMP reference in the sole frame, y (towards the inside foot edge > 0 for the left)
     rest_time: float = 1.5  # [s] standing still after a stop (and before the scenario ends) so the CoM comes to rest
     standing_replan_period: float = 0.5  # [s] while standing, the planner re-reads the reference this often
+    steps_lead_in: float = 0.5  # [s] standing before the first switch of a fixed `steps` walk
 
 
 @dataclass(frozen=True)

@@ -136,6 +136,7 @@ _BOUNDS: dict[type, dict[str, tuple[float, float, bool]]] = {
         "swing_apex_ratio": (0.05, 0.95, True), "merge_point_ratio": (0.05, 0.95, True),
         "zmp_offset_x": (-0.2, 0.2, True), "zmp_offset_y": (-0.1, 0.1, True),
         "rest_time": (0.0, 30.0, True), "standing_replan_period": (0.01, 10.0, True),
+        "steps_lead_in": (0.0, 30.0, True),
     },
     MpcParams: {
         "horizon_samples": (100, 1000, True), "com_height": (0.1, 2.0, True), "zmp_weight": (0.0, 1e9, False),
@@ -353,12 +354,13 @@ def _check_robot_and_params(scenario: Scenario, source: str, lines: dict[tuple[A
         problems.append(("horizon", f"horizon ({planner.horizon} s) must be at least t_max ({planner.t_max} s)"))
     ref = scenario.reference
     if isinstance(ref, StepsReference):
-        # count steps, one closing step that squares the feet, the last switch and the rest before the end
-        needed = (ref.count + 1) * ref.duration - ref.double_support / 2 + planner.last_switch_time + planner.rest_time
+        # lead-in, count steps, one closing step that squares the feet, the last switch and the rest before the end
+        needed = (planner.steps_lead_in + (ref.count + 1) * ref.duration - ref.double_support / 2
+                  + planner.last_switch_time + planner.rest_time)
         if needed > scenario.duration:
             raise ScenarioError(
                 source, "reference.count",
-                f"{ref.count} steps of {ref.duration} s (plus the closing step, the last switch of "
+                f"{ref.count} steps of {ref.duration} s (plus {planner.steps_lead_in} s standing first, the closing step, the last switch of "
                 f"{planner.last_switch_time} s and {planner.rest_time} s standing) need {needed:.2f} s, "
                 f"but the scenario lasts {scenario.duration} s",
                 _nearest_line(lines, ("reference", "count")),

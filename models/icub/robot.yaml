@@ -93,6 +93,7 @@ planner:
   zmp_offset_y: 0.0
   rest_time: 1.5          # wpgen: standing still after a stop / before the end: ZMP settled, CoM at rest >= 0.5 s despite the 1 s MPC preview
   standing_replan_period: 0.5  # wpgen: while standing the reference is re-read every 0.5 s (the shortest step takes 1.3 s)
+  steps_lead_in: 0.5      # wpgen, measured: a steps walk stands 0.5 s first; starting its first switch at t = 0 cannot be balanced with double supports <= 0.25 s
 
 mpc:
   kind: mpc

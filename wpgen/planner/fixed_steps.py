@@ -6,7 +6,9 @@ eq. 14 at the new unicycle pose, the feet alternating (the left first, the right
 when turning right). After the ``count`` steps one more step brings the trailing foot
 parallel to the other at nominal width, and the robot stands. Every step lasts
 ``duration`` from impact to impact with ``double_support`` of it spent in double support;
-the first switch, from standing, lasts half of that.
+the robot first stands ``steps_lead_in`` seconds (so that the CoM can start moving before
+the first switch: with short double supports a start at t = 0 cannot be balanced), then
+the first switch, from standing, lasts half of a double support.
 """
 
 from __future__ import annotations
@@ -54,7 +56,8 @@ def fixed_steps_timeline(
     double = round(reference.double_support / dt)
     left = state.feet["left"]
     targets = step_targets(reference, state_from_sole(left.x, left.y, left.yaw, "left", params), params)
-    first_lift = max(1, double // 2)
+    lead_in = round(params.steps_lead_in / dt)
+    first_lift = lead_in + max(1, double // 2)
     last_impact = first_lift + step - double + (len(targets) - 1) * step
     if last_impact > k_stop:
         raise InputError(
@@ -64,7 +67,7 @@ def fixed_steps_timeline(
         )
     feet = dict(state.feet)
     steps, transfers, merges = [], [], []
-    load, switch_start, lift = MIDDLE_LOAD, 0, first_lift
+    load, switch_start, lift = MIDDLE_LOAD, lead_in, first_lift
     for i, (foot, target) in enumerate(targets):
         impact = lift + step - double
         transfers.append(Transfer(switch_start, lift, load, full_load(other(foot))))
