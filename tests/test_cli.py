@@ -79,3 +79,25 @@ def test_plan_refuses_to_overwrite_a_non_run_folder(tmp_path: Path) -> None:
     assert result.exit_code == 2, result.output
     assert "not a wpgen run folder" in result.output
     assert (keep / "main.py").read_text() == "print('hi')"
+
+
+@pytest.mark.parametrize("out", ["file_parent", "cwd"])
+def test_plan_refuses_bad_out_paths_before_working(tmp_path: Path, out: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    if out == "file_parent":
+        (tmp_path / "afile").write_text("x")
+        target = str(tmp_path / "afile" / "run")
+    else:
+        monkeypatch.chdir(tmp_path)
+        target = "."
+    scenario = Path(__file__).parent.parent / "scenarios" / "straight.yaml"
+    result = runner.invoke(app, ["plan", str(scenario), "--out", target, "--quiet"])
+    assert result.exit_code == 2, result.output
+    assert "Traceback" not in result.output
+
+
+def test_error_messages_keep_brackets(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: Bad\nrobot: icub\nduration: 5\nreference: {kind: joystick, keyframes: [{t: 0, x: 0, y: 0}]}\n")
+    result = runner.invoke(app, ["validate", str(bad)])
+    assert result.exit_code == 2
+    assert "^[a-z0-9_-]+$" in result.output

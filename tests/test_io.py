@@ -74,3 +74,15 @@ def test_never_replaces_what_is_not_a_run(tmp_path: Path) -> None:
     empty = tmp_path / "empty"
     empty.mkdir()
     assert read_run(write_run(empty, _files(4.0))).meta["value"] == 4.0
+
+
+def test_run_folder_permissions_follow_the_umask(tmp_path: Path) -> None:
+    import os
+    import stat
+
+    old = os.umask(0o022)
+    try:
+        run = write_run(tmp_path / "run", _files(1.0))
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(run.stat().st_mode) == 0o755

@@ -150,6 +150,10 @@ def _mutated(path: str, value: object, delete: bool = False) -> str:
         ("name", "a" * 65, "name", "at most 64 characters"),
         ("mpc", {"backend": "gurobi"}, "mpc.backend", "unknown QP backend 'gurobi'; available: auto, "),
         ("controller", {"friction": 0.0}, "controller.friction", "greater than 0"),
+        ("planner", {"t_min": None}, "planner.t_min", "must be a number"),
+        ("mpc", {"zmp_margin": 0.04}, "mpc.zmp_margin", "leaves no sole area"),
+        ("mpc", {"horizon_samples": 700}, "planner.horizon", "more than the planner horizon"),
+        ("ik", {"backend": "pinocchio"}, "ik.backend", "must be 'placo'"),
         ("pushes", [{"t": 1.0, "body": "chest", "force": [0, 40], "duration": 0.1}], "pushes.0.force", ""),
         ("pushes", [{"t": 99.0, "body": "chest", "force": [0, 40, 0], "duration": 0.1}], "pushes.0.t", "after"),
     ],
@@ -165,6 +169,26 @@ def test_line_numbers_point_at_the_field() -> None:
     error = _refused(text)
     line = next(i for i, l in enumerate(text.splitlines(), 1) if "x: 3.0" in l)
     assert error.line == line
+
+
+def test_registered_backends_can_be_chosen() -> None:
+    assert parse_scenario(_mutated("mpc", {"backend": "casadi-hpipm"})).overrides("mpc") == {"backend": "casadi-hpipm"}
+
+
+def test_deep_nesting_refused() -> None:
+    assert "nests too deeply" in _refused("a: " + "[" * 5000 + "]" * 5000).message
+
+
+def test_crossing_fixed_steps_refused() -> None:
+    data = dict(VALID, duration=30.0,
+                reference={"kind": "steps", "count": 6, "length": 0.0, "duration": 1.3, "double_support": 0.5, "turn": 0.785})
+    error = _refused(_yaml(data))
+    assert error.field == "reference.turn" and "would cross" in error.message
+
+
+def test_too_short_phases_refused() -> None:
+    data = dict(VALID, reference={"kind": "steps", "count": 2, "length": 0.1, "duration": 1.0, "double_support": 0.004})
+    assert _refused(_yaml(data)).field == "reference.double_support"
 
 
 def test_duplicate_keys_refused() -> None:
@@ -186,7 +210,7 @@ def test_steps_must_fit_in_duration() -> None:
     assert error.field == "reference.count"
     data["reference"]["double_support"] = 1.5
     error = _refused(_yaml(data))
-    assert "shorter than the step duration" in error.message
+    assert "must leave a swing" in error.message
 
 
 def test_load_scenario_file_problems(tmp_path: Path) -> None:

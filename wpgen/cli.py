@@ -18,6 +18,7 @@ from typing import Iterator, Optional
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 from wpgen.errors import NotImplementedStageError, WpgenError
 
@@ -27,6 +28,7 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    rich_markup_mode=None,
 )
 models_app = typer.Typer(help="Robot models: build the MuJoCo files from the URDF.", no_args_is_help=True)
 app.add_typer(models_app, name="models")
@@ -41,7 +43,7 @@ def _errors() -> Iterator[None]:
     try:
         yield
     except WpgenError as exc:
-        err.print(f"[bold red]error:[/] {exc}", markup=True, soft_wrap=True)
+        err.print(f"[bold red]error:[/] {escape(str(exc))}", markup=True, soft_wrap=True)
         raise typer.Exit(exc.exit_code) from None
     except KeyboardInterrupt:
         err.print("interrupted; nothing was written")
@@ -51,7 +53,7 @@ def _errors() -> Iterator[None]:
     except Exception as exc:  # an internal error: say so plainly, keep the traceback behind a switch
         if os.environ.get("WPGEN_DEBUG"):
             raise
-        err.print(f"[bold red]internal error:[/] {type(exc).__name__}: {exc} (set WPGEN_DEBUG=1 for the traceback)",
+        err.print(f"[bold red]internal error:[/] {type(exc).__name__}: {escape(str(exc))} (set WPGEN_DEBUG=1 for the traceback)",
                   markup=True, soft_wrap=True)
         raise typer.Exit(1) from None
 
@@ -207,7 +209,7 @@ def validate(
                 spec = load_scenario(path)
             except ScenarioError as exc:
                 bad += 1
-                err.print(f"[bold red]invalid:[/] {exc}", markup=True, soft_wrap=True)
+                err.print(f"[bold red]invalid:[/] {escape(str(exc))}", markup=True, soft_wrap=True)
             else:
                 out.print(f"ok  {path} ({spec.reference.kind}, {spec.duration:g} s)")
         if bad:
@@ -226,10 +228,6 @@ def models_build(
 
         for path in build_mjcf(load_robot(robot), out_dir):
             out.print(str(path))
-
-
-def main() -> None:  # pragma: no cover - console entry point
-    app()
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -39,6 +39,9 @@ def atomic_folder(target: Path) -> Iterator[Path]:
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=target.parent))
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes 0700; a run folder is an ordinary folder
     try:
         yield tmp
     except BaseException:
@@ -112,23 +115,33 @@ class RunFiles:
     meta: dict[str, Any]
 
 
-def check_replaceable(out_dir: Path) -> None:
-    """Refuse to replace anything but a previous run folder (or an empty folder).
+def check_replaceable(out_dir: Path) -> Path:
+    """Refuse to replace anything but a previous run folder (or an empty folder); returns the resolved path.
 
     `--out` may point anywhere: an existing file, a home folder or a source tree
     must never be moved aside and deleted by a run.
     """
     out_dir = Path(out_dir)
-    if out_dir.is_symlink() or (out_dir.exists() and not out_dir.is_dir()):
+    if out_dir.is_symlink():
+        raise RunFolderError(f"{out_dir}: is a symbolic link; choose another --out")
+    resolved = out_dir.resolve()
+    if resolved.parent == resolved or resolved == Path.cwd().resolve() or resolved in Path.cwd().resolve().parents:
+        raise RunFolderError(f"{out_dir}: refusing to write a run into the current folder or one of its parents")
+    if resolved.exists() and not resolved.is_dir():
         raise RunFolderError(f"{out_dir}: exists and is not a folder; choose another --out")
-    if out_dir.is_dir() and any(out_dir.iterdir()) and not is_run_folder(out_dir):
+    if resolved.is_dir() and any(resolved.iterdir()) and not is_run_folder(resolved):
         raise RunFolderError(
             f"{out_dir}: exists and is not a wpgen run folder (no footsteps.csv, trajectory.parquet and meta.json); "
             "refusing to replace it; choose another --out"
         )
-    parent = out_dir.resolve().parent
-    if parent.exists() and not os.access(parent, os.W_OK):
-        raise RunFolderError(f"{out_dir}: cannot write into {parent} (permission denied)")
+    ancestor = resolved.parent
+    while not ancestor.exists():
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise RunFolderError(f"{out_dir}: {ancestor} is not a folder")
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        raise RunFolderError(f"{out_dir}: cannot write into {ancestor} (permission denied)")
+    return resolved
 
 
 def write_run(out_dir: Path, files: RunFiles) -> Path:
@@ -137,13 +150,15 @@ def write_run(out_dir: Path, files: RunFiles) -> Path:
     Raises:
         RunFolderError: `out_dir` exists and is not a previous run folder, or cannot be written.
     """
-    out_dir = Path(out_dir)
-    check_replaceable(out_dir)
-    with atomic_folder(out_dir) as tmp:
-        files.footsteps.to_csv(tmp / "footsteps.csv", index=False, float_format="%.6f")
-        write_table(tmp / "trajectory.parquet", files.trajectory)
-        (tmp / "meta.json").write_text(dumps_json(files.meta))
-    return out_dir
+    target = check_replaceable(out_dir)
+    try:
+        with atomic_folder(target) as tmp:
+            files.footsteps.to_csv(tmp / "footsteps.csv", index=False, float_format="%.6f")
+            write_table(tmp / "trajectory.parquet", files.trajectory)
+            (tmp / "meta.json").write_text(dumps_json(files.meta))
+    except OSError as exc:
+        raise RunFolderError(f"{out_dir}: cannot be written: {exc.strerror or exc}") from None
+    return Path(out_dir)
 
 
 def is_run_folder(path: Path) -> bool:

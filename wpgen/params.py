@@ -80,7 +80,7 @@ class IkParams:
     posture_weight: float = 0.05  # low-priority posture regularisation
     com_tolerance: float = 1.0e-3  # [m] accuracy demanded of the result (error if exceeded)
     foot_tolerance: float = 1.0e-3  # [m]
-    yaw_tolerance: float = 0.01  # [rad]
+    yaw_tolerance: float = 0.01  # [rad] applied to the whole sole orientation error (roll, pitch and yaw)
 
 
 @dataclass(frozen=True)

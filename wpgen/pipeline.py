@@ -122,8 +122,6 @@ def trajectory_frame(result: PlanResult) -> pd.DataFrame:
 def meta_dict(result: PlanResult) -> dict[str, Any]:
     """meta.json of CONTRACT.md plus wpgen's extensions (reference_kind, lag, ik residuals)."""
     plan, robot = result.plan, result.robot
-    planner_params = to_dict(result.params["planner"])
-    planner_params["reference_kind"] = plan.reference_kind
     return {
         "format_version": FORMAT_VERSION,
         "scenario": result.scenario.name,
@@ -134,7 +132,7 @@ def meta_dict(result: PlanResult) -> dict[str, Any]:
         "reference_kind": plan.reference_kind,
         "joints": list(result.joints.joints),
         "foot_polygon": {"left": robot.soles["left"].to_dict(), "right": robot.soles["right"].to_dict()},
-        "planner": planner_params,
+        "planner": to_dict(result.params["planner"]),
         "mpc": to_dict(result.params["mpc"]),
         "ik": to_dict(result.params["ik"]),
         "planner_lag": plan.lag,

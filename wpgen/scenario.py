@@ -18,12 +18,15 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model, field_validator, model_validator
 
 from wpgen.errors import InputError, ScenarioError, UnknownRobotError
-from wpgen.params import ControllerParams, IkParams, MpcParams, PlannerParams, build_params
+from wpgen.params import DT, ControllerParams, IkParams, MpcParams, PlannerParams, build_params
 from wpgen.robot import read_robot_yaml
 from wpgen.yaml12 import SafeLoader12
 
 MAX_DURATION = 3600.0
 """Longest scenario [s] (one hour of walking; longer is surely a typo)."""
+
+MIN_PHASE = 0.05
+"""Shortest double support or swing of a fixed step [s] (5 control samples)."""
 
 MAX_FILE_BYTES = 1_000_000
 MAX_YAML_NODES = 200_000
@@ -99,14 +102,15 @@ class StepsReference(_Model):
     count: Annotated[int, Field(ge=1, le=1000)]
     length: Annotated[float, Field(ge=-0.5, le=0.5)]  # [m] between consecutive footholds, along the walk
     duration: Annotated[float, Field(gt=0.2, le=30.0)]  # [s] impact to impact
-    double_support: Annotated[float, Field(gt=0.0, le=30.0)]  # [s]
+    double_support: Annotated[float, Field(ge=MIN_PHASE, le=30.0)]  # [s]
     turn: Annotated[float, Field(ge=-math.pi / 4, le=math.pi / 4)] = 0.0  # [rad] yaw change per step
 
     @model_validator(mode="after")
     def _double_support_shorter(self) -> "StepsReference":
-        if not self.double_support < self.duration:
+        if not self.double_support + MIN_PHASE <= self.duration:
             raise ValueError(
-                f"double_support ({self.double_support} s) must be shorter than the step duration ({self.duration} s)"
+                f"double_support ({self.double_support} s) must leave a swing of at least {MIN_PHASE} s "
+                f"in the step duration ({self.duration} s)"
             )
         return self
 
@@ -155,7 +159,7 @@ _BOUNDS: dict[type, dict[str, tuple[float, float, bool]]] = {
         "fz_min": (0.0, 1000.0, True), "torque_max": (0.0, 1000.0, False),
     },
 }
-_CHOICES: dict[str, tuple[str, ...]] = {"kind": ("mpc", "preview")}
+_CHOICES: dict[tuple[type, str], tuple[str, ...]] = {(MpcParams, "kind"): ("mpc", "preview"), (IkParams, "backend"): ("placo",)}
 
 
 def _override_model(cls: type, name: str) -> type[BaseModel]:
@@ -175,14 +179,14 @@ def _override_model(cls: type, name: str) -> type[BaseModel]:
         elif isinstance(default, float):
             annotation = Annotated[float, Field(**constraint)]
         elif isinstance(default, str):
-            choices = _CHOICES.get(f.name)
-            annotation = Literal[choices] if choices else Annotated[str, Field(pattern=r"^[a-z0-9_]+$", max_length=32)]  # type: ignore[valid-type]
+            choices = _CHOICES.get((cls, f.name))
+            annotation = Literal[choices] if choices else Annotated[str, Field(pattern=r"^[a-z0-9_-]+$", max_length=32)]  # type: ignore[valid-type]
         elif isinstance(default, tuple):
             item = Annotated[float, Field(**constraint)]
             annotation = Annotated[list[item], Field(min_length=len(default), max_length=len(default))]  # type: ignore[valid-type]
         else:  # pragma: no cover - a new parameter type must be added here
             raise TypeError(f"unsupported parameter type for {cls.__name__}.{f.name}")
-        fields[f.name] = (annotation | None, None)
+        fields[f.name] = (annotation, Field(default=None))  # omitted: robot default; an explicit null is refused
     return create_model(name, __config__=_STRICT, **fields)  # type: ignore[call-overload]
 
 
@@ -352,18 +356,32 @@ def _check_robot_and_params(scenario: Scenario, source: str, lines: dict[tuple[A
         problems.append(("w_min", f"w_min ({planner.w_min} m) must not exceed nominal_width ({planner.nominal_width} m)"))
     if planner.horizon < planner.t_max:
         problems.append(("horizon", f"horizon ({planner.horizon} s) must be at least t_max ({planner.t_max} s)"))
+    mpc = build_params(MpcParams, spec.get("mpc") or {}, scenario.overrides("mpc"), where="mpc")
+    if mpc.horizon_samples * DT > planner.horizon:
+        problems.append(("horizon", f"the MPC previews {mpc.horizon_samples * DT:.2f} s, more than the planner horizon "
+                                    f"({planner.horizon} s) it previews"))
     ref = scenario.reference
     if isinstance(ref, StepsReference):
-        # lead-in, count steps, one closing step that squares the feet, the last switch and the rest before the end
-        needed = (planner.steps_lead_in + (ref.count + 1) * ref.duration - ref.double_support / 2
-                  + planner.last_switch_time + planner.rest_time)
-        if needed > scenario.duration:
+        from wpgen.planner.fixed_steps import crossing_step, last_impact_sample
+        from wpgen.planner.receding import stop_sample
+
+        last, stop = last_impact_sample(ref, planner, DT), stop_sample(scenario.duration, planner, DT)
+        if last > stop:
             raise ScenarioError(
                 source, "reference.count",
-                f"{ref.count} steps of {ref.duration} s (plus {planner.steps_lead_in} s standing first, the closing step, the last switch of "
-                f"{planner.last_switch_time} s and {planner.rest_time} s standing) need {needed:.2f} s, "
-                f"but the scenario lasts {scenario.duration} s",
+                f"{ref.count} steps of {ref.duration} s (after {planner.steps_lead_in} s standing, plus the closing "
+                f"step) end at t={last * DT:.2f} s, but the walk must be over by t={stop * DT:.2f} s to switch "
+                f"({planner.last_switch_time} s) and stand still ({planner.rest_time} s) before the scenario ends "
+                f"at {scenario.duration} s",
                 _nearest_line(lines, ("reference", "count")),
+            )
+        crossing = crossing_step(ref, planner)
+        if crossing is not None:
+            raise ScenarioError(
+                source, "reference.turn",
+                f"foothold {crossing} of the sequence puts the left sole less than w_min ({planner.w_min} m) to the "
+                "left of the right sole (eq. 17e): the feet would cross; use a smaller turn or a longer step",
+                _nearest_line(lines, ("reference", "turn")),
             )
     if problems:
         key, message = problems[0]
@@ -374,6 +392,11 @@ def _check_robot_and_params(scenario: Scenario, source: str, lines: dict[tuple[A
             build_params(cls, spec.get(stage) or {}, scenario.overrides(stage), where=stage)
         except (InputError, TypeError) as exc:
             raise ScenarioError(source, stage, str(exc), lines.get((stage,))) from None
+    rect = min((r["x_max"] - r["x_min"], r["y_max"] - r["y_min"]) for r in (spec.get("sole_rectangle") or {}).values())
+    if rect and 2 * mpc.zmp_margin >= min(rect):
+        raise ScenarioError(source, "mpc.zmp_margin",
+                            f"{mpc.zmp_margin} m leaves no sole area (the sole is {min(rect):.3f} m wide)",
+                            _nearest_line(lines, ("mpc", "zmp_margin")))
     backend = scenario.overrides("mpc").get("backend")
     if backend is not None:
         from wpgen.mpc.backends import backend_chain
@@ -389,26 +412,25 @@ def parse_scenario(text: str, source: str = "<string>") -> Scenario:
     """Parse and validate a scenario from YAML text; raises :class:`ScenarioError` naming `source`."""
     if not text.strip():
         raise ScenarioError(source, "", "the file is empty; expected a scenario mapping (see `wpgen validate --schema`)")
+    loader = None
     try:
-        node = yaml.compose(text, Loader=SafeLoader12)
+        loader = SafeLoader12(text)
+        node = loader.get_single_node()  # one parse: the node tree gives the lines, then the data
+        if node is None:
+            raise ScenarioError(source, "", "the file is empty (no YAML document); expected a scenario mapping")
+        lines = _line_map(node)
+        data = loader.construct_document(node)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         raise ScenarioError(source, "", f"not valid YAML: {problem}", mark.line + 1 if mark else None) from None
-    if node is None:
-        raise ScenarioError(source, "", "the file is empty (no YAML document); expected a scenario mapping")
-    try:
-        lines = _line_map(node)
     except _YamlProblem as exc:
         raise ScenarioError(source, _dotted(exc.path), exc.message, exc.line) from None
-    try:
-        data = yaml.load(text, Loader=SafeLoader12)  # noqa: S506 - a SafeLoader
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise ScenarioError(source, "", f"not valid YAML: {problem}", mark.line + 1 if mark else None) from None
     except RecursionError:
         raise ScenarioError(source, "", "the YAML document nests too deeply") from None
+    finally:
+        if loader is not None:
+            loader.dispose()
     if not isinstance(data, dict):
         got = "nothing (null)" if data is None else f"a {type(data).__name__}"
         raise ScenarioError(source, "", f"expected a mapping of scenario fields at the top level, got {got}", 1)

@@ -18,6 +18,9 @@ from typing import Any
 
 from wpgen.errors import InputError
 from wpgen.params import PlannerParams
+import numpy as np
+
+from wpgen.planner.footsteps import left_in_right_y
 from wpgen.planner.segment import MIDDLE_LOAD, GaitSamples, MergeState
 from wpgen.planner.timeline import MergePoint, SolePose, Step, Timeline, Transfer, full_load, other
 from wpgen.planner.types import Foot
@@ -42,6 +45,29 @@ def step_targets(reference: Any, start: UnicycleState, params: PlannerParams) ->
     return targets
 
 
+def last_impact_sample(reference: Any, params: PlannerParams, dt: float) -> int:
+    """Sample of the last impact (closing step included) of a ``steps`` walk started at t = 0 [-]."""
+    step = round(reference.duration / dt)
+    double = round(reference.double_support / dt)
+    first_lift = round(params.steps_lead_in / dt) + max(1, double // 2)
+    return first_lift + step - double + int(reference.count) * step
+
+
+def crossing_step(reference: Any, params: PlannerParams) -> int | None:
+    """Index (1-based) of the first foothold of the sequence that puts the left sole less than ``w_min``
+    to the left of the right sole (eq. 17e: the feet would cross or collide), or None."""
+    m = params.nominal_width / 2.0
+    feet = {"left": SolePose(0.0, m, 0.0), "right": SolePose(0.0, -m, 0.0)}
+    start = state_from_sole(0.0, m, 0.0, "left", params)
+    for i, (foot, pose) in enumerate(step_targets(reference, start, params), start=1):
+        feet[foot] = pose
+        left, right = feet["left"], feet["right"]
+        offset = left_in_right_y(np.array([left.x, left.y, left.yaw]), np.array([right.x, right.y, right.yaw]))[0]
+        if offset < params.w_min - 1e-9:
+            return i
+    return None
+
+
 def fixed_steps_timeline(
     reference: Any, state: MergeState, params: PlannerParams, *, k_end: int, k_stop: int, dt: float
 ) -> Timeline:
@@ -58,7 +84,7 @@ def fixed_steps_timeline(
     targets = step_targets(reference, state_from_sole(left.x, left.y, left.yaw, "left", params), params)
     lead_in = round(params.steps_lead_in / dt)
     first_lift = lead_in + max(1, double // 2)
-    last_impact = first_lift + step - double + (len(targets) - 1) * step
+    last_impact = last_impact_sample(reference, params, dt)
     if last_impact > k_stop:
         raise InputError(
             f"planner: {int(reference.count)} steps of {reference.duration} s plus the closing step end at "
@@ -93,4 +119,4 @@ def fixed_steps_timeline(
     )
 
 
-__all__ = ["fixed_steps_timeline", "step_targets"]
+__all__ = ["crossing_step", "fixed_steps_timeline", "last_impact_sample", "step_targets"]

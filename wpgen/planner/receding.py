@@ -33,6 +33,11 @@ from wpgen.planner.types import ContactSchedule, Foot, Foothold, PlanSegment, Wa
 from wpgen.planner.unicycle import UnicycleTrajectory
 
 
+def stop_sample(duration: float, params: PlannerParams, dt: float = DT) -> int:
+    """Last sample at which a foot may land: the walk must then switch and stand still before `duration` [-]."""
+    return math.floor((duration - params.last_switch_time - params.rest_time) / dt + 1e-9)
+
+
 def check_planner_params(params: PlannerParams) -> None:
     """Refuse parameter combinations the planner cannot honour, with :class:`InputError`."""
     problems = []
@@ -151,7 +156,7 @@ def plan_walk(
     kind = reference_kind(reference)
     check_planner_params(params)
     n = round(duration / dt)
-    k_stop = math.floor((duration - params.last_switch_time - params.rest_time) / dt + 1e-9)
+    k_stop = stop_sample(duration, params, dt)
     state = initial_state(params, measured_feet)
     if kind == "steps":
         return _fixed_walk(reference, state, params, n, k_stop, dt)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import bisect
+import functools
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -101,11 +103,10 @@ class WalkPlan:
     stats: dict[str, Any] = field(default_factory=dict)
 
     def segment_at(self, t: float) -> PlanSegment:
-        """The plan active at time t [s]."""
-        active = self.segments[0]
-        for seg in self.segments:
-            if seg.t_merge <= t + 1e-9:
-                active = seg
-            else:
-                break
-        return active
+        """The plan active at time t [s] (binary search over the merge times)."""
+        i = bisect.bisect_right(self._merge_times, t + 1e-9) - 1
+        return self.segments[max(i, 0)]
+
+    @functools.cached_property
+    def _merge_times(self) -> list[float]:
+        return [seg.t_merge for seg in self.segments]
