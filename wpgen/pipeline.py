@@ -55,14 +55,14 @@ def plan_scenario(scenario: Scenario, *, on_progress: ProgressCallback | None = 
     robot = load_robot(scenario.robot)
     params = stage_params(scenario, robot.defaults)
     timings = Timings()
-    with timings.measure("planner"):
-        plan = plan_walk(
-            scenario.reference,
-            scenario.duration,
-            params["planner"],
-            dt=DT,
-            on_progress=lambda t: report("planner", min(1.0, t / scenario.duration)),
-        )
+    plan = plan_walk(
+        scenario.reference,
+        scenario.duration,
+        params["planner"],
+        dt=DT,
+        on_progress=lambda t: report("planner", min(1.0, t / scenario.duration)),
+        timings=timings,
+    )
     report("planner", 1.0)
     com = track_zmp(
         plan, params["mpc"], robot.soles, dt=DT, timings=timings,

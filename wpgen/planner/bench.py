@@ -15,6 +15,7 @@ from wpgen.params import DT, PlannerParams, build_params
 from wpgen.planner.receding import plan_walk
 from wpgen.robot import read_robot_yaml
 from wpgen.scenario import JoystickKeyframe, JoystickReference
+from wpgen.timing import Timings
 
 PROFILE = (
     (0.0, 0.0, 0.0),
@@ -48,13 +49,15 @@ def bench_planner(duration: float = 120.0, repeats: int = 3) -> dict[str, Any]:
     """
     params = build_params(PlannerParams, read_robot_yaml("icub").get("planner", {}), where="planner")
     reference = bench_reference(duration)
-    walls, plans = [], []
+    walls, plans, timings = [], [], []
     for _ in range(max(1, repeats)):
+        timings.append(Timings())
         started = time.perf_counter()
-        plans.append(plan_walk(reference, duration, params, dt=DT))
+        plans.append(plan_walk(reference, duration, params, dt=DT, timings=timings[-1]))
         walls.append(time.perf_counter() - started)
     best = int(np.argmin(walls))
     plan = plans[best]
+    per_replan = timings[best].summary()["planner"]
     return {
         "duration": duration,
         "wall_s": float(walls[best]),
@@ -62,7 +65,7 @@ def bench_planner(duration: float = 120.0, repeats: int = 3) -> dict[str, Any]:
         "target_s": 0.5 * duration / 120.0,
         "steps": int(plan.stats["steps"]),
         "replans": int(plan.stats["replans"]),
-        "per_replan_ms": {"p50": plan.stats["replan_ms_p50"], "max": plan.stats["replan_ms_max"]},
+        "per_replan_ms": {"p50": per_replan["p50"], "max": per_replan["max"]},
     }
 
 

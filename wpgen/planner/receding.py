@@ -23,6 +23,7 @@ import numpy as np
 
 from wpgen.errors import InfeasibleError, InputError
 from wpgen.params import DT, PlannerParams
+from wpgen.timing import Timings
 from wpgen.planner.fixed_steps import fixed_steps_timeline
 from wpgen.planner.interpolation import concatenate, interpolate, load_profile, slice_schedule
 from wpgen.planner.lag import lag_metrics, stitch_unicycles
@@ -134,6 +135,7 @@ def plan_walk(
     dt: float = DT,
     measured_feet: dict[str, Any] | None = None,
     on_progress: Callable[[float], None] | None = None,
+    timings: Timings | None = None,
 ) -> WalkPlan:
     """Plan footholds, phases, feet, load and ZMP reference for a scenario (paper III-A).
 
@@ -145,6 +147,7 @@ def plan_walk(
         dt: Control period [s].
         measured_feet: Optional measured sole poses at t = 0, {"left": (x, y, yaw), "right": (x, y, yaw)}.
         on_progress: Called with the time [s] of every merge point as the plan advances.
+        timings: Receives ``"planner"`` [s] per replan (once for a fixed ``steps`` walk).
 
     Returns:
         The executed footholds, the stitched schedule, every replan and the lag of the unicycle.
@@ -159,7 +162,11 @@ def plan_walk(
     k_stop = stop_sample(duration, params, dt)
     state = initial_state(params, measured_feet)
     if kind == "steps":
-        return _fixed_walk(reference, state, params, n, k_stop, dt)
+        started = time.perf_counter()
+        plan = _fixed_walk(reference, state, params, n, k_stop, dt)
+        if timings is not None:
+            timings.add("planner", time.perf_counter() - started)
+        return plan
     horizon = round(params.horizon / dt)
     # a replan that reaches the last regular steps plans up to the end, so it squares the feet in time
     k_final = k_stop - math.ceil(params.t_min / dt - 1e-9) - horizon
@@ -168,7 +175,6 @@ def plan_walk(
     segments: list[PlanSegment] = []
     executed: list[Step] = []
     pieces: list[tuple[UnicycleTrajectory, int, int]] = []
-    replan_ms: list[float] = []
     while True:
         if on_progress is not None:
             on_progress(state.k * dt)
@@ -176,7 +182,8 @@ def plan_walk(
         k_end = n if state.k >= k_final else min(n, state.k + horizon)
         result: Replan = replan(state, reference, kind, params, k_end=k_end, k_stop=k_stop, dt=dt)
         schedule = interpolate(result.timeline, params, dt)
-        replan_ms.append(1e3 * (time.perf_counter() - started))
+        if timings is not None:
+            timings.add("planner", time.perf_counter() - started)
         segments.append(PlanSegment(state.k * dt, schedule))
         merge = next((m for m in result.timeline.merges if m.k < n), None)
         if merge is None and k_end < n:
@@ -191,12 +198,7 @@ def plan_walk(
     footholds = _footholds(start_feet, executed, dt)
     final_left = next((s.target for s in reversed(executed) if s.foot == "left"), start_feet["left"])
     lag = lag_metrics(stitch_unicycles(pieces), final_left, params, dt)
-    stats = {
-        "replans": len(segments),
-        **_step_stats(footholds),
-        "replan_ms_p50": float(np.percentile(replan_ms, 50)),
-        "replan_ms_max": float(np.max(replan_ms)),
-    }
+    stats = {"replans": len(segments), **_step_stats(footholds)}
     return WalkPlan(footholds, concatenate(parts), tuple(segments), kind, lag=lag, stats=stats)
 
 
