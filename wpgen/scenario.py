@@ -347,15 +347,9 @@ def _check_robot_and_params(scenario: Scenario, source: str, lines: dict[tuple[A
         planner = build_params(PlannerParams, spec.get("planner") or {}, scenario.overrides("planner"), where="planner")
     except (InputError, TypeError) as exc:
         raise ScenarioError(source, "planner", str(exc), lines.get(("planner",))) from None
-    problems: list[tuple[str, str]] = []
-    if planner.t_min > planner.t_max:
-        problems.append(("t_min", f"t_min ({planner.t_min} s) must not exceed t_max ({planner.t_max} s)"))
-    if planner.nominal_width >= planner.d_max:
-        problems.append(("nominal_width", f"nominal_width ({planner.nominal_width} m) must be below d_max ({planner.d_max} m), or no step fits"))
-    if planner.w_min > planner.nominal_width:
-        problems.append(("w_min", f"w_min ({planner.w_min} m) must not exceed nominal_width ({planner.nominal_width} m)"))
-    if planner.horizon < planner.t_max:
-        problems.append(("horizon", f"horizon ({planner.horizon} s) must be at least t_max ({planner.t_max} s)"))
+    from wpgen.planner.receding import planner_param_problems
+
+    problems = planner_param_problems(planner)
     mpc = build_params(MpcParams, spec.get("mpc") or {}, scenario.overrides("mpc"), where="mpc")
     if mpc.horizon_samples * DT > planner.horizon:
         problems.append(("horizon", f"the MPC previews {mpc.horizon_samples * DT:.2f} s, more than the planner horizon "

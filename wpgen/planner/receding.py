@@ -39,25 +39,28 @@ def stop_sample(duration: float, params: PlannerParams, dt: float = DT) -> int:
     return math.floor((duration - params.last_switch_time - params.rest_time) / dt + 1e-9)
 
 
-def check_planner_params(params: PlannerParams) -> None:
-    """Refuse parameter combinations the planner cannot honour, with :class:`InputError`."""
+def planner_param_problems(params: PlannerParams) -> list[tuple[str, str]]:
+    """(field, message) of every parameter combination the planner cannot honour (empty when fine)."""
     problems = []
     if params.t_min > params.t_max:
-        problems.append(f"t_min ({params.t_min} s) is larger than t_max ({params.t_max} s)")
+        problems.append(("t_min", f"t_min ({params.t_min} s) is larger than t_max ({params.t_max} s)"))
     if params.nominal_width >= params.d_max:
-        problems.append(f"nominal_width ({params.nominal_width} m) must be below d_max ({params.d_max} m)")
+        problems.append(("nominal_width", f"nominal_width ({params.nominal_width} m) must be below d_max ({params.d_max} m), "
+                                          "or no step fits (eq. 17c)"))
     if params.w_min > params.nominal_width:
-        problems.append(
-            f"w_min ({params.w_min} m) exceeds nominal_width ({params.nominal_width} m): "
-            "standing square would break eq. 17e"
-        )
+        problems.append(("w_min", f"w_min ({params.w_min} m) exceeds nominal_width ({params.nominal_width} m): "
+                                  "standing square would break eq. 17e"))
     if params.rest_time < 0.0 or params.standing_replan_period <= 0.0:
-        problems.append(
-            f"rest_time ({params.rest_time} s) must be >= 0 and standing_replan_period "
-            f"({params.standing_replan_period} s) > 0"
-        )
+        problems.append(("rest_time", f"rest_time ({params.rest_time} s) must be >= 0 and standing_replan_period "
+                                      f"({params.standing_replan_period} s) > 0"))
+    return problems
+
+
+def check_planner_params(params: PlannerParams) -> None:
+    """Refuse parameter combinations the planner cannot honour, with :class:`InputError`."""
+    problems = planner_param_problems(params)
     if problems:
-        raise InputError("planner: " + "; ".join(problems))
+        raise InputError("planner: " + "; ".join(message for _, message in problems))
 
 
 def merge_state(
@@ -202,4 +205,4 @@ def plan_walk(
     return WalkPlan(footholds, concatenate(parts), tuple(segments), kind, lag=lag, stats=stats)
 
 
-__all__ = ["check_planner_params", "merge_state", "plan_walk"]
+__all__ = ["check_planner_params", "merge_state", "plan_walk", "planner_param_problems", "stop_sample"]
