@@ -1,6 +1,9 @@
 """``wpgen bench mpc``: per-tick solve time of every QP backend on one walking problem.
 
-The problem is the paper's first experiment (fixed 14 cm steps), curved.
+The problem is a brisker, curved version of the paper's first experiment: fixed
+14 cm steps of 0.9 s with 0.25 s of double support (the paper: 1.25 s and 0.65 s),
+and the paper-era ZMP weight (500), so that the support-polygon constraints are
+active on a share of the ticks.
 The fast path runs the receding horizon once; its states give the sequence
 of ticks (state, preview reference, polygons) that every backend then solves
 in order, warm-starting from its own previous solution, so all backends see
@@ -36,31 +39,38 @@ TARGET_P50_MS = 0.3
 TARGET_SPEEDUP = 50.0
 """Target speed-up of the default backend over IPOPT on the same ticks."""
 
+PAPER_ZMP_WEIGHT = 500.0
+"""The paper-era ZMP weight (walkingV2MPC.ini): the ZMP lags its reference and meets the polygon edges,
+so the benchmark exercises the constrained QPs, not only the unconstrained optimum."""
+
+STEP_DURATION = 0.9
+"""Impact-to-impact duration of the benchmark walk's steps [s]."""
+
 REFERENCE = "condensed"
 """The backend whose ticks and solutions the others are compared with."""
 
 
 def benchmark_walk(seconds: float) -> tuple[WalkPlan, Robot, MpcParams]:
-    """The paper's first experiment, curved, planned for iCub; with the robot and its MPC parameters.
+    """The benchmark walk planned for iCub; with the robot and its MPC parameters.
 
-    Fixed 14 cm steps of 1.25 s (0.65 s double support) turning 0.1 rad each, as many as fit in
-    `seconds` [s] before the closing stand.
+    Fixed 14 cm steps of 0.9 s (0.25 s double support) turning 0.1 rad each, as many as fit in
+    `seconds` [s] with the lead-in, the closing step and the final stand.
     """
     from wpgen.planner import plan_walk
     from wpgen.scenario import parse_scenario, stage_params
 
-    count = max(2, int((seconds - 3.5) / 1.25))
+    count = max(2, int((seconds - 4.0) / STEP_DURATION))
     text = f"""
 name: bench_mpc
 robot: icub
 duration: {seconds}
-reference: {{kind: steps, count: {count}, length: 0.14, duration: 1.25, double_support: 0.65, turn: 0.1}}
+reference: {{kind: steps, count: {count}, length: 0.14, duration: {STEP_DURATION}, double_support: 0.25, turn: 0.1}}
 """
     scenario = parse_scenario(text, "<bench mpc>")
     robot = load_robot(scenario.robot)
     params = stage_params(scenario, robot.defaults)
     plan = plan_walk(scenario.reference, scenario.duration, params["planner"], dt=DT)
-    return plan, robot, params["mpc"]
+    return plan, robot, dataclasses.replace(params["mpc"], zmp_weight=PAPER_ZMP_WEIGHT)
 
 
 def _ticks(plan: WalkPlan, robot: Robot, params: MpcParams, problem: MpcProblem) -> list[TickData]:

@@ -11,9 +11,9 @@ Solvers (chosen by measurement, ``wpgen bench mpc``; see :mod:`wpgen.mpc.backend
 the default ``auto`` is the condensed QP with precomputed factorisation and a
 warm-started dual active set (:mod:`~wpgen.mpc.backends.condensed`). On a
 walk most ticks need no active edge, so the precomputed unconstrained optimum
-is the answer. On the benchmark walk (N = 100, this 2-core machine) it takes
-0.016 ms per tick at the median and 0.14 ms on ticks with active edges,
-against 3.7 ms for HPIPM, 4.1 ms for PIQP, 11 ms for Clarabel and 17 ms for
+is the answer (0.017 ms). On the benchmark walk (N = 100, this 2-core machine,
+two thirds of the ticks constrained) it takes 0.14 ms per tick at the median,
+against 4.5 ms for PIQP, 5.1 ms for HPIPM, 12.5 ms for Clarabel and 22.6 ms for
 IPOPT (the paper's solver) on the multiple-shooting form of the same QPs. If
 it fails, the multiple-shooting QP goes to HPIPM, then Clarabel; each
 fallback is counted in the stats. ``mpc.backend`` selects any registered
