@@ -184,7 +184,7 @@ def bench(
         if as_json:
             out.print_json(json.dumps(results))
         else:
-            benchmarks.print_tables(results, out)
+            benchmarks.print_tables(results, Console(highlight=False, width=max(out.width, 150)))
 
 
 @app.command()
