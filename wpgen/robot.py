@@ -226,12 +226,9 @@ def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
     lock = [full.getJointId(n) for n in full_joint_names[2:] if n not in joints]
     q_lock = pin.neutral(full)  # every locked joint at 0 rad
     model, collision = pin.buildReducedModel(full, full_collision, lock, q_lock)
-    order = [model.names[j] for j in range(2, model.njoints)]
-    if tuple(order) != joints:
-        # Keep wpgen's joint order as in robot.yaml; Pinocchio's order follows the kinematic tree.
-        joints_in_model = tuple(order)
-    else:
-        joints_in_model = joints
+    # Every q array of wpgen follows the model's joint order (Pinocchio's, the kinematic tree's); for iCub
+    # it is robot.yaml's order, which lists the joints tree-first.
+    joints_in_model = tuple(model.names[j] for j in range(2, model.njoints))
     posture = np.zeros(len(joints_in_model))
     for jname, value in (spec.get("nominal_posture") or {}).items():
         if jname not in joints_in_model:
