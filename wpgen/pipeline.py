@@ -12,6 +12,7 @@ columns of CONTRACT.md.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -46,34 +47,37 @@ class PlanResult:
 
 
 def plan_scenario(scenario: Scenario, *, on_progress: ProgressCallback | None = None) -> PlanResult:
-    """Run planner, MPC and IK on `scenario` (paper Fig. 4: the unicycle planner feeding the RH controller and IK)."""
-    from wpgen.ik import solve_trajectory
-    from wpgen.mpc import track_zmp
-    from wpgen.planner import plan_walk
+    """Plan footsteps, CoM and joints (paper Fig. 4 with no plant: the measured state is the predicted one).
+
+    The loop of :class:`~wpgen.architecture.PlanningLoop` (planner at merge points, MPC every tick)
+    feeds the whole-body IK sample by sample, exactly as ``wpgen simulate`` does with MuJoCo measuring.
+    """
+    from wpgen.architecture import PlanningLoop
+    from wpgen.ik import WholeBodyIk
+    from wpgen.ik.trajectory import joint_trajectory
 
     report = on_progress or (lambda stage, fraction: None)
     robot = load_robot(scenario.robot)
     params = stage_params(scenario, robot.defaults)
     timings = Timings()
-    plan = plan_walk(
-        scenario.reference,
-        scenario.duration,
-        params["planner"],
-        dt=DT,
-        on_progress=lambda t: report("planner", min(1.0, t / scenario.duration)),
-        timings=timings,
-    )
-    report("planner", 1.0)
-    com = track_zmp(
-        plan, params["mpc"], robot.soles, dt=DT, timings=timings,
-        on_progress=lambda done, total: report("mpc", done / max(total, 1)),
-    )
-    report("mpc", 1.0)
-    joints = solve_trajectory(
-        robot, plan.schedule, com, params["ik"], timings=timings,
-        on_progress=lambda done, total: report("ik", done / max(total, 1)),
-    )
-    report("ik", 1.0)
+    loop = PlanningLoop(scenario, robot, params, timings=timings)
+    ik = WholeBodyIk(robot, params["ik"], dt=DT)
+    n = loop.n
+    states = np.empty((n, ik.wrapper.model.nq))
+    errors = []
+    refs = loop.references(0)
+    ik.reset(refs.lfoot, refs.rfoot)
+    for k in range(n):
+        if k > 0:
+            refs = loop.tick(k - 1)
+        started = time.perf_counter()
+        errors.append(ik.solve(refs.lfoot, refs.rfoot, refs.com, refs.t, settle=k == 0))
+        states[k] = ik.wrapper.state.q
+        timings.add("ik", time.perf_counter() - started)
+        if k % 100 == 0 or k == n - 1:
+            report("plan", (k + 1) / n)
+    plan, com = loop.result()
+    joints = joint_trajectory(ik, plan.schedule.t, states, errors)
     return PlanResult(scenario, robot, params, plan, com, joints, timings)
 
 

@@ -80,18 +80,29 @@ def solve_trajectory(
             timings.add("ik", time.perf_counter() - start)
         if on_progress is not None and ((k + 1) % PROGRESS_EVERY == 0 or k + 1 == n):
             on_progress(k + 1, n)
+    return joint_trajectory(ik, schedule.t, states, errors)
+
+
+def joint_trajectory(ik: WholeBodyIk, t: np.ndarray, states: np.ndarray, errors: list[TaskErrors]) -> JointTrajectory:
+    """Assemble the IK's placo configurations `states` (N, nq) at times `t` (N,) [s] into a :class:`JointTrajectory`.
+
+    Raises:
+        InfeasibleError: A joint outside its limits.
+    """
+    n = len(t)
+    dt = float(t[1] - t[0]) if n > 1 else ik.dt
     q = states[:, ik.joint_indices]
-    margin = joint_limit_margin(ik, q, schedule.t)
+    margin = joint_limit_margin(ik, q, t)
     residuals = {key: np.array([getattr(e, key) for e in errors]) for key in RESIDUALS}
     iterations = np.array([e.iterations for e in errors])
-    speed = np.abs(np.diff(q, axis=0)) / schedule.dt if n > 1 else np.zeros_like(q)
-    speed_limit = np.array([ik.speed_limits.get(name, np.inf) for name in robot.joints])
+    speed = np.abs(np.diff(q, axis=0)) / dt if n > 1 else np.zeros_like(q)
+    speed_limit = np.array([ik.speed_limits.get(name, np.inf) for name in ik.robot.joints])
     return JointTrajectory(
-        t=schedule.t.copy(),
+        t=np.asarray(t, float).copy(),
         base_position=states[:, :3].copy(),
         base_quat_wxyz=states[:, [6, 3, 4, 5]].copy(),
         q=q,
-        joints=robot.joints,
+        joints=ik.robot.joints,
         residuals=residuals,
         stats=trajectory_stats(residuals, iterations, margin, speed, speed_limit),
     )
@@ -141,4 +152,4 @@ def trajectory_stats(
     }
 
 
-__all__ = ["RESIDUALS", "solve_trajectory"]
+__all__ = ["RESIDUALS", "joint_trajectory", "solve_trajectory"]

@@ -291,7 +291,8 @@ class WholeBodyIk:
         return TaskErrors(*(hard or self._hard_errors()), chest=chest, iterations=iterations)
 
     def solve(
-        self, lfoot: np.ndarray, rfoot: np.ndarray, com_world: np.ndarray, t: float, *, settle: bool = False
+        self, lfoot: np.ndarray, rfoot: np.ndarray, com_world: np.ndarray, t: float, *, settle: bool = False,
+        diagnose: bool = True,
     ) -> TaskErrors:
         """Move the configuration onto the targets of one sample.
 
@@ -301,6 +302,9 @@ class WholeBodyIk:
             t: Sample time [s], for error messages.
             settle: Standing start: no velocity limits, iterate until the soft
                 tasks have converged too (up to SETTLE_MAX_ITERATIONS).
+            diagnose: On failure, find out which task is out of reach (costly); with False the
+                configuration is restored to where it was and the error names the worst task as it stood
+                (a closed loop that retries another target).
 
         Returns:
             The task errors after the iterations.
@@ -323,6 +327,11 @@ class WholeBodyIk:
             if value <= tolerance:
                 return errors
             failure = f"still above {tolerance:g} after {errors.iterations} iterations"
+        if not diagnose:
+            self.wrapper.state.q = q_start
+            self.wrapper.update_kinematics()
+            task, _, _ = errors.worst(self.params)
+            raise UnreachableTargetError(t, task, errors, failure)
         raise self._diagnose(t, q_start, failure)
 
     def _iterate(self, budget: int, until_still: bool) -> tuple[TaskErrors, str | None]:

@@ -49,7 +49,7 @@ def segment_preview(schedule: ContactSchedule, soles: dict[str, SoleRectangle], 
 class PreviewWindows:
     """Builds the :class:`TickData` of each tick of a receding-horizon run over a :class:`WalkPlan`."""
 
-    def __init__(self, plan: WalkPlan, soles: dict[str, SoleRectangle], margin: float, horizon: int, dt: float):
+    def __init__(self, plan: WalkPlan | None, soles: dict[str, SoleRectangle], margin: float, horizon: int, dt: float):
         self.plan = plan
         self.soles = soles
         self.margin = margin
@@ -65,9 +65,10 @@ class PreviewWindows:
             self._cache[key] = segment_preview(segment.schedule, self.soles, self.margin)
         return self._cache[key]
 
-    def tick(self, chi: np.ndarray, t: float) -> TickData:
-        """The QP data at time t [s] for the current state chi (3, 2)."""
-        data = self.segment(self.plan.segment_at(t))
+    def tick(self, chi: np.ndarray, t: float, segment: PlanSegment | None = None) -> TickData:
+        """The QP data at time t [s] for the current state chi (3, 2), previewing `segment`
+        (default: the plan's segment active at t)."""
+        data = self.segment(segment if segment is not None else self.plan.segment_at(t))
         first = int(round((t - data.t0) / self.dt))
         index = np.clip(first + self._steps, 0, len(data.zmp_ref) - 1)
         return TickData(chi, data.zmp_ref[index], data.polygons.take(index))

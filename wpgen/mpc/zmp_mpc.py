@@ -43,7 +43,7 @@ from wpgen.mpc.polygon import support_polygons
 from wpgen.mpc.preview import PreviewController
 from wpgen.mpc.types import ComTrajectory
 from wpgen.params import DT, MpcParams
-from wpgen.planner.types import WalkPlan
+from wpgen.planner.types import PlanSegment, WalkPlan
 from wpgen.robot import SoleRectangle
 from wpgen.timing import Timings
 
@@ -224,7 +224,7 @@ def _warnings(stats: dict[str, Any]) -> list[str]:
     return out
 
 
-def _check_balance(t: float, com: np.ndarray, tick: TickData, times: np.ndarray, slack: np.ndarray) -> None:
+def _check_balance(t: float, com: np.ndarray, tick: TickData, times: list[float], slack: list[float]) -> None:
     """Raise when the CoM (2,) [m] at time t [s] is LOST_BALANCE_DISTANCE outside the next support polygon.
 
     Raises:
@@ -233,11 +233,108 @@ def _check_balance(t: float, com: np.ndarray, tick: TickData, times: np.ndarray,
     outside = -np.min(tick.polygons.offsets[0] - tick.polygons.normals[0] @ com)
     if outside <= LOST_BALANCE_DISTANCE:
         return
-    used = np.flatnonzero(slack > SLACK_REPORTED)
-    since = (f"; the ZMP left the constrained polygon from t={times[used[0]]:.2f} s, by up to {slack.max() * 1e3:.0f} mm"
+    slack_arr = np.asarray(slack)
+    used = np.flatnonzero(slack_arr > SLACK_REPORTED)
+    since = (f"; the ZMP left the constrained polygon from t={times[used[0]]:.2f} s, by up to {slack_arr.max() * 1e3:.0f} mm"
              if used.size else "")
     raise InfeasibleError("mpc", t, f"the CoM is {outside:.2f} m outside the support polygon: the walk cannot be "
                           f"balanced (steps too fast or too long for the table-cart model){since}")
+
+
+class ZmpMpc:
+    """The receding-horizon ZMP MPC one 10 ms tick at a time (eq. 19; paper Fig. 4, middle loop).
+
+    At each tick the QP previews the plan segment it is given (the plan active at that
+    instant), is solved from the MPC state chi = [c, c', c''] (3, 2) and its first jerk is
+    applied: chi_{k+1} = A chi_k + B u_0 (eq. 8-10). By default the state is the MPC's own
+    prediction; a closed loop may pass another state (e.g. blended with the measured CoM).
+
+    Args:
+        params: MPC parameters (``kind`` "mpc" for eq. 19, "preview" for Kajita's LQ preview).
+        soles: Physical sole rectangle per foot, in the sole frame [m].
+        dt: Control period [s].
+        timings: Receives one "mpc" duration per tick (window set-up, solve, integration).
+
+    Raises:
+        InputError: Bad parameters.
+    """
+
+    def __init__(self, params: MpcParams, soles: dict[str, SoleRectangle], *, dt: float = DT,
+                 timings: Timings | None = None) -> None:
+        check_mpc_params(params, dt)
+        self.params = params
+        self.dt = dt
+        self.timings = timings
+        self.problem = MpcProblem.from_params(params, dt)
+        self.controller: ZmpController = (
+            RecedingMpc(self.problem, params.backend) if params.kind == "mpc" else PreviewController(self.problem)
+        )
+        self.windows = PreviewWindows(None, soles, params.zmp_margin, self.problem.horizon, dt)
+        self.model = self.problem.model
+        self.state = np.zeros((3, 2))
+        self._times: list[float] = []
+        self._states: list[np.ndarray] = []
+        self._jerk: list[np.ndarray] = []
+        self._slack: list[float] = []
+
+    def start(self, t: float, zmp_ref: np.ndarray) -> np.ndarray:
+        """Stand at time t [s] on the ZMP reference (2,) [m]: zero velocity and acceleration; returns the state."""
+        self.state = np.zeros((3, 2))
+        self.state[0] = zmp_ref
+        self._times, self._states, self._jerk, self._slack = [float(t)], [self.state.copy()], [], [0.0]
+        return self.state
+
+    def tick(self, t: float, segment: PlanSegment, state: np.ndarray | None = None) -> np.ndarray:
+        """Solve eq. 19 at time t [s] over `segment` and advance one sample; returns chi_{k+1} (3, 2).
+
+        Args:
+            t: Current time [s].
+            segment: The plan active at t.
+            state: The state to solve from (default: the MPC's own prediction).
+
+        Raises:
+            InfeasibleError: The CoM ends LOST_BALANCE_DISTANCE outside the feet.
+            SolverError: Every QP backend failed.
+        """
+        start = time.perf_counter()
+        chi = self.state if state is None else np.asarray(state, float)
+        tick = self.windows.tick(chi, t, segment)
+        jerk, slack = self.controller.control(tick, t)
+        self.state = self.model.step(chi, jerk)
+        self._jerk.append(jerk)
+        self._slack.append(slack)
+        self._times.append(float(t) + self.dt)
+        self._states.append(self.state)
+        _check_balance(float(t) + self.dt, self.state[0], tick, self._times, self._slack)
+        if self.timings is not None:
+            self.timings.add("mpc", time.perf_counter() - start)
+        return self.state
+
+    def result(self, plan: WalkPlan, soles: dict[str, SoleRectangle]) -> ComTrajectory:
+        """The CoM trajectory of every tick so far (one row per sample from ``start``), with solver stats."""
+        states = np.asarray(self._states)
+        n = states.shape[0]
+        jerk = np.zeros((n, 2))
+        if self._jerk:
+            jerk[: len(self._jerk)] = self._jerk
+        slack = np.asarray(self._slack)
+        times = np.asarray(plan.schedule.t[:n], float).copy()
+        zmp = self.model.zmp(states)
+        stats = self.controller.stats()
+        stats["slack"] = slack_summary(times, slack)
+        stats["support_margin"] = support_margin_summary(plan, zmp, soles)
+        stats["warnings"] = _warnings(stats)
+        height = np.full((n, 1), self.params.com_height)
+        return ComTrajectory(
+            t=times,
+            com=np.hstack([states[:, 0], height]),
+            com_vel=np.hstack([states[:, 1], np.zeros((n, 1))]),
+            com_acc=np.hstack([states[:, 2], np.zeros((n, 1))]),
+            zmp=zmp,
+            slack=slack,
+            stats=stats,
+            jerk=jerk,
+        )
 
 
 def track_zmp(
@@ -271,46 +368,15 @@ def track_zmp(
     schedule = plan.schedule
     if len(schedule) > 1 and abs(schedule.dt - dt) > 1e-9:
         raise InputError(f"mpc: the plan is sampled every {schedule.dt:g} s, the MPC runs every {dt:g} s")
-    check_mpc_params(params, dt)
-    problem = MpcProblem.from_params(params, dt)
-    controller: ZmpController = (
-        RecedingMpc(problem, params.backend) if params.kind == "mpc" else PreviewController(problem)
-    )
-    windows = PreviewWindows(plan, soles, params.zmp_margin, problem.horizon, dt)
-    model = problem.model
+    mpc = ZmpMpc(params, soles, dt=dt, timings=timings)
+    mpc.start(float(schedule.t[0]), schedule.zmp_ref[0])
     n = len(schedule)
-    states = np.empty((n, 3, 2))
-    jerk = np.zeros((n, 2))
-    slack = np.zeros(n)
-    states[0] = 0.0
-    states[0, 0] = schedule.zmp_ref[0]  # standing on the reference: zero velocity and acceleration
     for k in range(n - 1):
         t = float(schedule.t[k])
-        start = time.perf_counter()
-        tick = windows.tick(states[k], t)
-        jerk[k], slack[k + 1] = controller.control(tick, t)
-        states[k + 1] = model.step(states[k], jerk[k])
-        _check_balance(float(schedule.t[k + 1]), states[k + 1, 0], tick, schedule.t, slack[: k + 2])
-        if timings is not None:
-            timings.add("mpc", time.perf_counter() - start)
+        mpc.tick(t, plan.segment_at(t))
         if on_progress is not None:
             on_progress(k + 1, n - 1)
-    zmp = model.zmp(states)
-    stats = controller.stats()
-    stats["slack"] = slack_summary(schedule.t, slack)
-    stats["support_margin"] = support_margin_summary(plan, zmp, soles)
-    stats["warnings"] = _warnings(stats)
-    height = np.full((n, 1), params.com_height)
-    return ComTrajectory(
-        t=np.asarray(schedule.t, float).copy(),
-        com=np.hstack([states[:, 0], height]),
-        com_vel=np.hstack([states[:, 1], np.zeros((n, 1))]),
-        com_acc=np.hstack([states[:, 2], np.zeros((n, 1))]),
-        zmp=zmp,
-        slack=slack,
-        stats=stats,
-        jerk=jerk,
-    )
+    return mpc.result(plan, soles)
 
 
 __all__ = [
@@ -320,6 +386,7 @@ __all__ = [
     "SLACK_REPORTED",
     "RecedingMpc",
     "ZmpController",
+    "ZmpMpc",
     "check_mpc_params",
     "slack_summary",
     "support_margin_summary",

@@ -159,50 +159,16 @@ def plan_walk(
         InputError: Unknown reference kind, impossible parameters, or a steps sequence too long for the scenario.
         InfeasibleError: A replan has no merge point within its horizon.
     """
-    kind = reference_kind(reference)
-    check_planner_params(params)
-    n = round(duration / dt)
-    k_stop = stop_sample(duration, params, dt)
-    state = initial_state(params, measured_feet)
-    if kind == "steps":
-        started = time.perf_counter()
-        plan = _fixed_walk(reference, state, params, n, k_stop, dt)
-        if timings is not None:
-            timings.add("planner", time.perf_counter() - started)
-        return plan
-    horizon = round(params.horizon / dt)
-    # a replan that reaches the last regular steps plans up to the end, so it squares the feet in time
-    k_final = k_stop - math.ceil(params.t_min / dt - 1e-9) - horizon
-    start_feet = state.feet
-    parts: list[ContactSchedule] = []
-    segments: list[PlanSegment] = []
-    executed: list[Step] = []
-    pieces: list[tuple[UnicycleTrajectory, int, int]] = []
-    while True:
-        if on_progress is not None:
-            on_progress(state.k * dt)
-        started = time.perf_counter()
-        k_end = n if state.k >= k_final else min(n, state.k + horizon)
-        result: Replan = replan(state, reference, kind, params, k_end=k_end, k_stop=k_stop, dt=dt)
-        schedule = interpolate(result.timeline, params, dt)
-        if timings is not None:
-            timings.add("planner", time.perf_counter() - started)
-        segments.append(PlanSegment(state.k * dt, schedule))
-        merge = next((m for m in result.timeline.merges if m.k < n), None)
-        if merge is None and k_end < n:
-            raise InfeasibleError("planner", state.k * dt, f"no merge point within the {params.horizon} s horizon")
-        stop = merge.k if merge is not None else n + 1
-        parts.append(slice_schedule(schedule, 0, stop - state.k))
-        executed += [s for s in result.timeline.steps if s.impact <= stop]  # merge points are never in a swing
-        pieces.append((result.unicycle, state.k, stop))
-        if merge is None:
-            break
-        state = merge_state(result.timeline, merge, dt)
-    footholds = _footholds(start_feet, executed, dt)
-    final_left = next((s.target for s in reversed(executed) if s.foot == "left"), start_feet["left"])
-    lag = lag_metrics(stitch_unicycles(pieces), final_left, params, dt)
-    stats = {"replans": len(segments), **_step_stats(footholds)}
-    return WalkPlan(footholds, concatenate(parts), tuple(segments), kind, lag=lag, stats=stats)
+    from wpgen.planner.stepper import RecedingPlanner
+
+    planner = RecedingPlanner(reference, duration, params, dt=dt, measured_feet=measured_feet, timings=timings)
+    if on_progress is not None:
+        on_progress(0.0)
+    while (k := planner.next_merge_k) is not None:
+        if on_progress is not None and planner.kind != "steps":
+            on_progress(k * dt)
+        planner.advance(k)
+    return planner.result()
 
 
 __all__ = ["check_planner_params", "merge_state", "plan_walk", "planner_param_problems", "stop_sample"]

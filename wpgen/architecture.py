@@ -1,0 +1,124 @@
+"""The architecture of paper Fig. 4 as one steppable loop: planner, MPC, references for the body.
+
+Every 10 ms tick k:
+
+1. the ZMP MPC (eq. 19) solves from its state at t_k, previewing the plan active at t_k,
+   and advances to chi_{k+1};
+2. the receding-horizon planner replans if t_{k+1} is a merge point (III-A), from the plan
+   or from measured feet;
+3. the references of sample k+1 (CoM from the MPC, soles, contacts and load from the
+   active plan) go to a whole-body controller: the IK (``wpgen plan``, position control)
+   or the torque QP.
+
+``wpgen plan`` is this loop with no plant: the measured state is the predicted one, so the
+IK's output *is* the plan. ``wpgen simulate`` runs the same loop with MuJoCo measuring.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from wpgen.mpc.zmp_mpc import ZmpMpc
+from wpgen.params import DT
+from wpgen.planner.stepper import RecedingPlanner
+from wpgen.planner.types import ContactSchedule, WalkPlan
+from wpgen.robot import Robot
+from wpgen.timing import Timings
+
+
+@dataclass(frozen=True)
+class BodyReferences:
+    """What the planner and the MPC ask of the whole body at one sample (world frame).
+
+    Attributes:
+        k: Sample index; t: its time [s].
+        com, com_vel, com_acc: (3,) CoM from the MPC [m, m/s, m/s^2] (z at the table-cart height).
+        lfoot, rfoot: (4,) planned sole poses (x, y, z, yaw) [m, m, m, rad].
+        lfoot_contact, rfoot_contact: The plan puts the foot on the ground.
+        left_load: Share of the weight on the left foot [0, 1].
+    """
+
+    k: int
+    t: float
+    com: np.ndarray
+    com_vel: np.ndarray
+    com_acc: np.ndarray
+    lfoot: np.ndarray
+    rfoot: np.ndarray
+    lfoot_contact: bool
+    rfoot_contact: bool
+    left_load: float
+
+
+def schedule_row(schedule: ContactSchedule, i: int) -> dict[str, Any]:
+    """Row i of a schedule: feet poses (copies), contacts and load."""
+    return {
+        "lfoot": schedule.lfoot[i].copy(),
+        "rfoot": schedule.rfoot[i].copy(),
+        "lfoot_contact": bool(schedule.lfoot_contact[i]),
+        "rfoot_contact": bool(schedule.rfoot_contact[i]),
+        "left_load": float(schedule.left_load[i]),
+    }
+
+
+class PlanningLoop:
+    """The planner and the MPC, advanced one tick at a time (paper Fig. 4, outer and middle loops).
+
+    Args:
+        scenario: The scenario (reference, duration).
+        robot: The robot (sole rectangles).
+        params: Stage parameters {"planner": PlannerParams, "mpc": MpcParams, ...}.
+        timings: Receives "planner" and "mpc" durations.
+        dt: Control period [s].
+    """
+
+    def __init__(self, scenario: Any, robot: Robot, params: dict[str, Any], *, timings: Timings | None = None,
+                 dt: float = DT) -> None:
+        self.robot = robot
+        self.dt = dt
+        self.n = round(scenario.duration / dt) + 1
+        self.planner = RecedingPlanner(scenario.reference, scenario.duration, params["planner"], dt=dt, timings=timings)
+        self.mpc = ZmpMpc(params["mpc"], robot.soles, dt=dt, timings=timings)
+        self.com_height = params["mpc"].com_height
+        first = self.planner.segment.schedule
+        self.mpc.start(0.0, first.zmp_ref[0])
+
+    def references(self, k: int) -> BodyReferences:
+        """References of sample k from the MPC's current state and the plan active at t_k."""
+        segment = self.planner.segment
+        i = k - round(segment.t_merge / self.dt)
+        chi = self.mpc.state
+        z = self.com_height
+        return BodyReferences(
+            k=k,
+            t=round(k * self.dt, 9),
+            com=np.array([chi[0, 0], chi[0, 1], z]),
+            com_vel=np.array([chi[1, 0], chi[1, 1], 0.0]),
+            com_acc=np.array([chi[2, 0], chi[2, 1], 0.0]),
+            **schedule_row(segment.schedule, i),
+        )
+
+    def tick(self, k: int, *, mpc_state: np.ndarray | None = None,
+             measured_feet: dict[str, Any] | None = None) -> BodyReferences:
+        """Advance from sample k to k+1 and return the references of sample k+1.
+
+        Args:
+            k: Current sample (0 <= k < n - 1).
+            mpc_state: State (3, 2) the MPC solves from (default: its own prediction).
+            measured_feet: Sole poses {"left": (x, y, yaw), ...} [m, rad] the planner replans from when
+                t_{k+1} is a merge point (default: the plan's).
+        """
+        self.mpc.tick(k * self.dt, self.planner.segment, mpc_state)
+        self.planner.advance(k + 1, measured_feet)
+        return self.references(k + 1)
+
+    def result(self) -> tuple[WalkPlan, Any]:
+        """(WalkPlan, ComTrajectory) of the ticks run so far."""
+        plan = self.planner.result()
+        return plan, self.mpc.result(plan, self.robot.soles)
+
+
+__all__ = ["BodyReferences", "PlanningLoop", "schedule_row"]

@@ -1,0 +1,182 @@
+"""What the simulated robot's sensors report: one physical state read from MuJoCo.
+
+Every quantity of a :class:`Measurement` comes from the same ``qpos`` (kinematics are
+recomputed before reading), so forward kinematics of the measured base pose and joints
+gives the measured CoM and soles. Contact forces are those of the last physics step
+(MuJoCo's constraint forces, ``mj_contactForce``), 1 ms older than the pose at most.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from wpgen.sim.mujoco_index import MujocoIndex
+
+CONTACT_FORCE_MIN = 2.0
+"""Normal force [N] above which a foot counts as on the ground (research: planned contact AND > 2 N)."""
+
+
+@dataclass(frozen=True)
+class FootContact:
+    """The floor's action on one foot, summed over its contact points (world frame).
+
+    Attributes:
+        force: (3,) total force [N].
+        torque: (3,) total moment about the sole frame origin [N m].
+        cop: (2,) centre of pressure on the floor [m] (NaN when the foot carries nothing).
+        points: Number of contact points.
+    """
+
+    force: np.ndarray
+    torque: np.ndarray
+    cop: np.ndarray
+    points: int
+
+    @property
+    def fz(self) -> float:
+        """Normal force [N]."""
+        return float(self.force[2])
+
+    @property
+    def loaded(self) -> bool:
+        return self.fz > CONTACT_FORCE_MIN
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """The robot's state at one instant (world frame, CONTRACT.md conventions).
+
+    Attributes:
+        t: Simulation time [s].
+        base_position: (3,) root link origin [m]; base_quat_wxyz: (4,) its orientation.
+        base_velocity: (6,) MuJoCo free-joint velocity: linear (world) [m/s], angular (base frame) [rad/s].
+        q: (23,) joint angles in ``robot.joints`` order [rad]; v: (23,) joint speeds [rad/s].
+        com: (3,) centre of mass [m]; com_vel: (3,) its velocity [m/s].
+        lfoot, rfoot: (4,) sole poses (x, y, z, yaw) [m, m, m, rad], yaw in (-pi, pi].
+        contacts: {"left": FootContact, "right": FootContact}.
+        tau: (23,) joint torques the actuators applied in the last physics step [N m].
+    """
+
+    t: float
+    base_position: np.ndarray
+    base_quat_wxyz: np.ndarray
+    base_velocity: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    com: np.ndarray
+    com_vel: np.ndarray
+    lfoot: np.ndarray
+    rfoot: np.ndarray
+    contacts: dict[str, FootContact]
+    tau: np.ndarray
+
+    def cop(self) -> np.ndarray:
+        """(2,) centre of pressure of both feet [m] (NaN when neither carries weight)."""
+        weights = [c.fz for c in self.contacts.values() if c.fz > 0.0]
+        if not weights or sum(weights) <= 0.0:
+            return np.full(2, np.nan)
+        total = sum(c.fz * c.cop for c in self.contacts.values() if c.fz > 0.0)
+        return np.asarray(total) / sum(weights)
+
+    def feet_xy_yaw(self) -> dict[str, tuple[float, float, float]]:
+        """Measured sole poses as the planner takes them: {"left": (x, y, yaw), ...} [m, rad]."""
+        return {"left": (float(self.lfoot[0]), float(self.lfoot[1]), float(self.lfoot[3])),
+                "right": (float(self.rfoot[0]), float(self.rfoot[1]), float(self.rfoot[3]))}
+
+
+def sole_pose(data: mujoco.MjData, site: int) -> np.ndarray:
+    """(x, y, z, yaw) of a site [m, rad]: yaw of its x axis about world z."""
+    R = data.site_xmat[site].reshape(3, 3)
+    return np.array([*data.site_xpos[site], math.atan2(R[1, 0], R[0, 0])])
+
+
+class Sensors:
+    """Reads :class:`Measurement` from a MuJoCo model and data (one object per simulation).
+
+    Args:
+        model, data: The compiled scene and its data.
+        index: Name maps of the robot in ``model``.
+    """
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, index: MujocoIndex) -> None:
+        self.model = model
+        self.data = data
+        self.index = index
+        self._jac_com = np.zeros((3, model.nv))
+        self._wrench = np.zeros(6)
+        self._geom_foot = {int(index.foot_geoms["left"]): "left", int(index.foot_geoms["right"]): "right"}
+        self._dof_all = index.qvel
+
+    def foot_contacts(self) -> dict[str, FootContact]:
+        """Per-foot contact force, moment about the sole origin and CoP from the floor contacts."""
+        m, d = self.model, self.data
+        sums = {foot: [np.zeros(3), np.zeros(3), np.zeros(3), 0] for foot in ("left", "right")}
+        floor = self.index.floor_geom
+        for i in range(d.ncon):
+            contact = d.contact[i]
+            g1, g2 = int(contact.geom1), int(contact.geom2)
+            if floor not in (g1, g2):
+                continue
+            foot = self._geom_foot.get(g2 if g1 == floor else g1)
+            if foot is None:
+                continue
+            mujoco.mj_contactForce(m, d, i, self._wrench)
+            frame = contact.frame.reshape(3, 3)  # rows: normal, tangent 1, tangent 2 (world)
+            force = frame.T @ self._wrench[:3]
+            if g1 != floor:  # the force acts on geom2; the floor's action on the foot has the other sign
+                force = -force
+            p = np.asarray(contact.pos)
+            entry = sums[foot]
+            entry[0] += force
+            entry[1] += p * max(force[2], 0.0)
+            entry[2] += np.cross(p - d.site_xpos[self.index.sole_sites[foot]], force)
+            entry[3] += 1
+        out = {}
+        for foot, (force, weighted, torque, count) in sums.items():
+            cop = weighted[:2] / force[2] if force[2] > 1e-9 else np.full(2, np.nan)
+            out[foot] = FootContact(force=force, torque=torque, cop=cop, points=count)
+        return out
+
+    def read(self) -> Measurement:
+        """The current state; recomputes kinematics and the CoM of the current ``qpos`` first."""
+        m, d, ix = self.model, self.data, self.index
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_jacSubtreeCom(m, d, self._jac_com, ix.base_body)
+        b = ix.base_qpos
+        return Measurement(
+            t=float(d.time),
+            base_position=d.qpos[b : b + 3].copy(),
+            base_quat_wxyz=d.qpos[b + 3 : b + 7].copy(),
+            base_velocity=d.qvel[ix.base_qvel : ix.base_qvel + 6].copy(),
+            q=d.qpos[ix.qpos].copy(),
+            v=d.qvel[ix.qvel].copy(),
+            com=d.subtree_com[ix.base_body].copy(),
+            com_vel=self._jac_com @ d.qvel,
+            lfoot=sole_pose(d, ix.sole_sites["left"]),
+            rfoot=sole_pose(d, ix.sole_sites["right"]),
+            contacts=self.foot_contacts(),
+            tau=d.qfrc_actuator[ix.qvel].copy(),
+        )
+
+    def touching_floor(self) -> list[str]:
+        """Names of the bodies other than the feet that touch the floor (a fall), from the last step's contacts."""
+        m, d = self.model, self.data
+        floor = self.index.floor_geom
+        bodies = []
+        for i in range(d.ncon):
+            g1, g2 = int(d.contact[i].geom1), int(d.contact[i].geom2)
+            if floor not in (g1, g2):
+                continue
+            other = g2 if g1 == floor else g1
+            if other in self._geom_foot:
+                continue
+            bodies.append(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, int(m.geom_bodyid[other])) or str(other))
+        return sorted(set(bodies))
+
+
+__all__ = ["CONTACT_FORCE_MIN", "FootContact", "Measurement", "Sensors", "sole_pose"]
