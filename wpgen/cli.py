@@ -132,15 +132,116 @@ def _not_built(command: str, what: str) -> None:
         raise NotImplementedStageError(f"`wpgen {command}`: {what} is not built yet in this version; nothing was written")
 
 
+class Feedback(str, Enum):
+    none = "none"
+    ik = "ik"
+    mpc_blend = "mpc-blend"
+
+
+def _parse_times(text: str | None) -> list[float]:
+    if not text:
+        return []
+    try:
+        times = [float(item) for item in text.split(",") if item.strip()]
+    except ValueError:
+        raise typer.BadParameter(f"--snapshots: expected times in seconds separated by commas, got {text!r}") from None
+    if any(t < 0 for t in times):
+        raise typer.BadParameter("--snapshots: times must be >= 0 s")
+    return times
+
+
 @app.command()
 def simulate(
-    target: Path = typer.Argument(..., help="Scenario YAML or run folder."),
-    mode: SimMode = typer.Option(..., "--mode", help="position | torque"),
-    out_dir: Optional[Path] = typer.Option(None, "--out", help="Run folder to write into."),
-    quiet: bool = typer.Option(False, "--quiet", "-q"),
+    target: Path = typer.Argument(..., help="Scenario YAML (planned first, or its up-to-date run folder reused) or run folder."),
+    mode: SimMode = typer.Option(SimMode.position, "--mode", help="position (IK + servos) | torque (torque QP)."),
+    out_dir: Optional[Path] = typer.Option(None, "--out", help="Run folder (default runs/<name>/ for a scenario)."),
+    feedback: Optional[Feedback] = typer.Option(None, "--feedback",
+                                                help="Position-mode CoM loop: none | ik | mpc-blend (default controller.feedback)."),
+    video: Optional[Path] = typer.Option(None, "--video", help="Also render an MP4 of the walk (30 fps, tracking camera)."),
+    snapshots: Optional[str] = typer.Option(None, "--snapshots", help="Also write PNG stills at these times [s], e.g. 0,1,2,3."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
 ) -> None:
-    """Play a plan back in MuJoCo under joint-position control or the torque QP."""
-    _not_built("simulate", f"MuJoCo playback in {mode.value} mode")
+    """Walk the scenario in MuJoCo, planner, MPC and controller in the loop; write sim_<mode>.*."""
+    with _errors():
+        import signal
+
+        from wpgen.sim.session import prepare_run, simulate_into
+
+        if video is not None and video.suffix.lower() != ".mp4":
+            raise typer.BadParameter("--video: the file must end in .mp4")
+        times = _parse_times(snapshots)
+        scenario, folder, reused = prepare_run(target, out_dir, quiet=quiet, progress=StageProgress(quiet))
+        received: list[int] = []
+        previous = {sig: signal.signal(sig, lambda signum, _frame: received.append(signum))
+                    for sig in (signal.SIGINT, signal.SIGTERM)}
+        progress = SimProgress(quiet, scenario.duration)
+        try:
+            info = simulate_into(scenario, folder, mode.value, feedback=feedback.value if feedback else None,
+                                 on_progress=progress, should_stop=lambda: bool(received),
+                                 video=video, snapshots=times)
+        finally:
+            progress.close()
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
+        metrics = info["metrics"]
+        state = "fell at t={:.2f} s ({})".format(info["t_fall"], info["fall_reason"]) if info["fell"] else (
+            "completed" if info["completed"] else "stopped early")
+        com = metrics.get("com_rms")
+        landing = metrics.get("foot_landing_error_max")
+        err.print(f"{folder}: {mode.value} ({info['feedback']}), {state}; {info['simulated_time']:.2f} s at "
+                  f"{info['real_time_factor']:.1f}x real time; CoM RMS {1e3 * com:.2f} mm"
+                  + (f", landing max {1e3 * landing:.1f} mm" if landing is not None else ""), soft_wrap=True)
+        out.print(str(folder / f"sim_{mode.value}.json"))
+        if received:
+            signum = received[0]
+            err.print(f"{'interrupted' if signum == signal.SIGINT else 'terminated'}: wrote the "
+                      f"{info['simulated_time']:.2f} s simulated so far (completed: false)")
+            raise typer.Exit(130 if signum == signal.SIGINT else 143)
+        if info["fell"]:
+            raise typer.Exit(1)
+
+
+class SimProgress:
+    """Simulated time and real-time factor on stderr (rich), after one second of work."""
+
+    def __init__(self, quiet: bool, duration: float, delay: float = 1.0) -> None:
+        self.quiet = quiet
+        self.duration = duration
+        self.delay = delay
+        self.start = time.perf_counter()
+        self._progress = None
+        self._task = None
+
+    def __call__(self, t: float, rtf: float) -> None:
+        if self.quiet:
+            return
+        if self._progress is None:
+            if time.perf_counter() - self.start < self.delay:
+                return
+            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+            self._progress = Progress(TextColumn("simulate"), BarColumn(), TextColumn("{task.fields[t]:>7.2f} s"),
+                                      TextColumn("{task.fields[rtf]:>5.1f}x real time"), TimeElapsedColumn(),
+                                      console=err, transient=False)
+            self._progress.start()
+            self._task = self._progress.add_task("simulate", total=self.duration, t=0.0, rtf=0.0)
+        self._progress.update(self._task, completed=t, t=t, rtf=rtf)
+
+    def close(self) -> None:
+        if self._progress is not None:
+            self._progress.stop()
+
+
+@app.command()
+def view(
+    run: Path = typer.Argument(..., help="Run folder with a simulation (sim_position.parquet or sim_torque.parquet)."),
+    mode: SimMode = typer.Option(SimMode.position, "--mode", help="Which simulation to show."),
+) -> None:
+    """Replay a simulated walk in MuJoCo's interactive viewer (needs a display)."""
+    with _errors():
+        from wpgen.sim.session import view_run
+
+        view_run(run, mode.value)
 
 
 @app.command()

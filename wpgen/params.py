@@ -87,8 +87,16 @@ class IkParams:
 class ControllerParams:
     """Joint-position and torque-QP controllers (paper III-C; WBC initStateMachineWalking.m)."""
 
-    position_kp: float = 1000.0  # [N m/rad] MuJoCo position actuator stiffness
-    position_kv: float = 30.0  # [N m s/rad] damping
+    position_kp: float = 10000.0  # [N m/rad] MuJoCo position actuator stiffness
+    position_kv: float = 200.0  # [N m s/rad] damping
+    feedback: str = "ik"  # position mode CoM loop: none | ik | mpc-blend (wpgen.control.feedback)
+    feedback_kc: float = 3.0  # [-] IK-level CoM correction, proportional on c_mpc - c_meas
+    feedback_kd: float = 0.1  # [s] derivative on v_mpc - v_meas
+    feedback_ki: float = 2.0  # [1/s] integral
+    feedback_max_correction: float = 0.02  # [m] clamp of the correction
+    feedback_blend: float = 0.05  # [-] share of the measured CoM state in the MPC state (mpc-blend)
+    physics_timestep: float = 0.001  # [s] MuJoCo step (the control period stays DT)
+    settle_time: float = 0.5  # [s] the robot stands on its initial configuration this long before t = 0
     com_kp: tuple[float, float, float] = (60.0, 70.0, 70.0)  # [1/s^2] CoM task PD (WBC Kp_CoM)
     feet_kp: tuple[float, float, float, float, float, float] = (75.0, 75.0, 100.0, 500.0, 500.0, 500.0)
     torso_weight: float = 0.1  # w_rot

@@ -117,8 +117,16 @@ ik:
   yaw_tolerance: 0.01     # [rad] issue 5 (applied to the whole sole rotation error)
 
 controller:
-  position_kp: 1000.0     # [N m/rad] wpgen choice: standing error 9 mrad (300 leaves 33 mrad, still oscillating), models/icub/README.md
-  position_kv: 30.0       # [N m s/rad] well damped at kp 1000
+  position_kp: 10000.0    # [N m/rad] measured (research/mujoco_walking.md, wpgen simulate): at kp 1000 the stance joints sag ~20 mrad under load and straight.yaml falls at 4.1 s; 10000 walks every public scenario
+  position_kv: 200.0      # [N m s/rad] with kp 10000: servo lag kv/kp = 20 ms, well damped
+  feedback: ik            # position-mode CoM loop (wpgen/control/feedback.py): the IK-level correction; the MPC reset runs away with servos
+  feedback_kc: 3.0        # [-] measured: kc alone (1-2) drives the IK target out of reach at 6-8 s; with kd it tracks to ~0.5 mm
+  feedback_kd: 0.1        # [s]
+  feedback_ki: 2.0        # [1/s]
+  feedback_max_correction: 0.02  # [m] unclamped, a push makes the target jump more than the joint speed limits follow
+  feedback_blend: 0.05    # [-] mpc-blend: 0.2 and 0.5 run away within 2 s; 0.05 is the largest share that walks
+  physics_timestep: 0.001 # [s] 1 kHz, iCub's joint loop; 2 ms is ~1.6x faster and costs ~1 mm of CoM accuracy
+  settle_time: 0.5        # [s] standing on the initial configuration before the clock starts
   com_kp: [60.0, 70.0, 70.0]                          # WBC Kp_CoM
   feet_kp: [75.0, 75.0, 100.0, 500.0, 500.0, 500.0]   # WBC Kp_feet
   torso_weight: 0.1       # WBC w_rot

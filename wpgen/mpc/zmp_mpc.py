@@ -193,8 +193,8 @@ def support_margin_summary(plan: WalkPlan, zmp: np.ndarray, soles: dict[str, Sol
     Returns:
         min [m] (negative: outside), samples_outside, first_outside_t [s].
     """
-    s = plan.schedule
-    physical = support_polygons(s.t, s.lfoot, s.rfoot, s.lfoot_contact, s.rfoot_contact, soles, 0.0)
+    s, n = plan.schedule, len(zmp)  # a closed loop that stopped early has fewer samples than its plan
+    physical = support_polygons(s.t[:n], s.lfoot[:n], s.rfoot[:n], s.lfoot_contact[:n], s.rfoot_contact[:n], soles, 0.0)
     margin = physical.margin(zmp)
     outside = np.flatnonzero(margin < 0.0)
     return {

@@ -1,0 +1,11 @@
+"""Whole-body controllers (paper III-B, III-C): joint-position control through the IK, and the torque QP.
+
+Both take the :class:`~wpgen.architecture.BodyReferences` of the next sample and the measured
+state, and say what the actuators should do (:mod:`wpgen.control.base`).
+"""
+
+from wpgen.control.base import Controller, PositionCommand
+from wpgen.control.feedback import FEEDBACK_KINDS, ComFeedback
+from wpgen.control.position import PositionController
+
+__all__ = ["FEEDBACK_KINDS", "ComFeedback", "Controller", "PositionCommand", "PositionController"]

@@ -1,0 +1,158 @@
+"""The iCub in MuJoCo as the loop's plant: start, actuate for one control period, measure.
+
+Physics runs at ``controller.physics_timestep`` (1 ms) inside each 10 ms control period.
+Position mode drives the position actuators (``<joint>_position``, kp/kv from
+``controller.position_kp``/``position_kv``) with set-points interpolated linearly from the
+last command to the new one at the physics rate; torque mode drives the motors
+(``<joint>_motor``) with a torque held over the period. Pushes are external forces on a
+body (``xfrc_applied``, at the body's centre of mass, world frame) while they last.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import mujoco
+import numpy as np
+
+from wpgen.errors import InputError
+from wpgen.params import DT, ControllerParams
+from wpgen.robot import Robot
+from wpgen.sim.measure import Measurement, Sensors
+from wpgen.sim.mujoco_model import load_scene, use_actuators
+from wpgen.sim.mujoco_index import mujoco_index
+
+FALL_HEIGHT_RATIO = 0.7
+"""The robot has fallen when its base is below this share of its height at t = 0 (CONTRACT.md)."""
+
+
+@dataclass(frozen=True)
+class Push:
+    """An external force [N] (world frame) on body ``body_id`` during [t_start, t_end) [s]."""
+
+    t_start: float
+    t_end: float
+    body_id: int
+    force: np.ndarray
+
+
+class MujocoPlant:
+    """The scene ``models/<robot>/scene.xml`` with one actuator set enabled.
+
+    Args:
+        robot: The robot.
+        mode: "position" or "torque".
+        params: Controller parameters (servo gains, physics timestep).
+        dt: Control period [s] (a multiple of the physics timestep).
+
+    Raises:
+        InputError: A control period that is not a whole number of physics steps.
+    """
+
+    def __init__(self, robot: Robot, mode: Literal["position", "torque"], params: ControllerParams, dt: float = DT) -> None:
+        self.robot = robot
+        self.mode = mode
+        self.model = load_scene(robot)
+        self.model.opt.timestep = params.physics_timestep
+        substeps = dt / params.physics_timestep
+        if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
+            raise InputError(f"controller.physics_timestep: {params.physics_timestep} s does not divide the "
+                             f"control period {dt} s")
+        self.substeps = int(round(substeps))
+        self.dt = dt
+        use_actuators(self.model, mode)
+        self.index = mujoco_index(robot, self.model)
+        if mode == "position":
+            for actuator in self.index.position_actuators:
+                self.model.actuator_gainprm[actuator, 0] = params.position_kp
+                self.model.actuator_biasprm[actuator, 1] = -params.position_kp
+                self.model.actuator_biasprm[actuator, 2] = -params.position_kv
+        self.data = mujoco.MjData(self.model)
+        self.sensors = Sensors(self.model, self.data, self.index)
+        self.pushes: list[Push] = []
+        self.base_height0 = float("nan")
+        self._fractions = np.arange(1, self.substeps + 1) / self.substeps
+
+    def body_id(self, name: str) -> int:
+        """MuJoCo body id of a URDF link name.
+
+        Raises:
+            InputError: Unknown body, listing a few valid names.
+        """
+        body = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)
+        if body < 0:
+            names = [self.model.body(i).name for i in range(1, self.model.nbody)]
+            raise InputError(f"pushes: no body '{name}' in the robot; valid: {', '.join(names)}")
+        return body
+
+    def add_push(self, t: float, body: str, force: list[float], duration: float) -> None:
+        """Schedule an external force [N] on `body` from t [s] for `duration` [s]."""
+        self.pushes.append(Push(float(t), float(t) + float(duration), self.body_id(body), np.asarray(force, float)))
+
+    def start(self, base_position: np.ndarray, base_quat_wxyz: np.ndarray, q: np.ndarray, settle_time: float) -> None:
+        """Put the robot at rest in a configuration, hold it there `settle_time` [s], then start the clock at 0."""
+        m, d, ix = self.model, self.data, self.index
+        mujoco.mj_resetData(m, d)
+        d.qpos[ix.base_qpos : ix.base_qpos + 3] = base_position
+        d.qpos[ix.base_qpos + 3 : ix.base_qpos + 7] = base_quat_wxyz
+        d.qpos[ix.qpos] = q
+        self._hold = np.asarray(q, float).copy()
+        if self.mode == "position":
+            d.ctrl[ix.position_actuators] = q
+        mujoco.mj_forward(m, d)
+        for _ in range(int(round(settle_time / m.opt.timestep))):
+            if self.mode == "torque":
+                d.ctrl[ix.motor_actuators] = self._gravity_hold()
+            mujoco.mj_step(m, d)
+        d.time = 0.0
+        self.base_height0 = float(d.qpos[ix.base_qpos + 2])
+
+    def _gravity_hold(self) -> np.ndarray:
+        """A stiff joint PD around the start configuration (settling in torque mode only)."""
+        ix, d = self.index, self.data
+        return 2000.0 * (self._hold - d.qpos[ix.qpos]) - 50.0 * d.qvel[ix.qvel]
+
+    def _apply_pushes(self) -> None:
+        d = self.data
+        t = d.time + 1e-9
+        d.xfrc_applied[:] = 0.0
+        for push in self.pushes:
+            if push.t_start <= t < push.t_end:
+                d.xfrc_applied[push.body_id, :3] += push.force
+
+    def step_position(self, q_from: np.ndarray, q_to: np.ndarray) -> None:
+        """One control period of position control: set-points from q_from to q_to (23,) [rad], linear in time."""
+        m, d = self.model, self.data
+        actuators = self.index.position_actuators
+        delta = np.asarray(q_to) - q_from
+        for fraction in self._fractions:
+            d.ctrl[actuators] = q_from + fraction * delta
+            if self.pushes:
+                self._apply_pushes()
+            mujoco.mj_step(m, d)
+
+    def step_torque(self, tau: np.ndarray) -> None:
+        """One control period of torque control: joint torques tau (23,) [N m] held (zero-order hold)."""
+        m, d = self.model, self.data
+        d.ctrl[self.index.motor_actuators] = tau
+        for _ in range(self.substeps):
+            if self.pushes:
+                self._apply_pushes()
+            mujoco.mj_step(m, d)
+
+    def measure(self) -> Measurement:
+        return self.sensors.read()
+
+    def fall(self, measured: Measurement) -> str | None:
+        """Why the robot has fallen (a body touching the floor, or the base too low), or None."""
+        touching = self.sensors.touching_floor()
+        if touching:
+            return f"{', '.join(touching)} touched the floor"
+        if measured.base_position[2] < FALL_HEIGHT_RATIO * self.base_height0:
+            return (f"base at {measured.base_position[2]:.3f} m, below {FALL_HEIGHT_RATIO:.0%} of its "
+                    f"{self.base_height0:.3f} m start")
+        return None
+
+
+__all__ = ["FALL_HEIGHT_RATIO", "MujocoPlant", "Push"]

@@ -1,0 +1,207 @@
+"""``wpgen simulate``: the architecture of paper Fig. 4 in a closed loop with MuJoCo.
+
+Every 10 ms tick: measure the robot, advance the planner and the MPC
+(:class:`~wpgen.architecture.PlanningLoop`, with the chosen feedback), ask the whole-body
+controller for the next command, and run the physics for one control period. The log has
+one row per plan sample (CONTRACT.md, simulation output): the measured state at t_k and the
+references of sample k.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+import pandas as pd
+
+from wpgen.architecture import BodyReferences, PlanningLoop
+from wpgen.control.feedback import ComFeedback
+from wpgen.control.position import PositionController
+from wpgen.errors import InputError
+from wpgen.params import DT
+from wpgen.robot import Robot, load_robot
+from wpgen.scenario import Scenario, stage_params
+from wpgen.sim.measure import Measurement
+from wpgen.sim.metrics import sim_metrics
+from wpgen.sim.plant import MujocoPlant
+from wpgen.timing import Timings
+
+MODES = ("position", "torque")
+"""Values of ``--mode``."""
+
+ProgressCallback = Callable[[float, float], None]
+"""Called with (simulated time [s], real-time factor so far)."""
+
+
+@dataclass
+class SimResult:
+    """What one simulation produced (``sim_<mode>.parquet`` and ``sim_<mode>.json``)."""
+
+    frame: pd.DataFrame
+    info: dict[str, Any]
+    plan: Any = None
+    footholds: list[dict[str, Any]] = field(default_factory=list)
+
+
+class SimLog:
+    """Rows of the simulation table, one per control sample (CONTRACT.md columns and wpgen's extras)."""
+
+    def __init__(self, joints: tuple[str, ...]) -> None:
+        self.joints = joints
+        self.rows: list[np.ndarray] = []
+        self.columns = (
+            ["t", "com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "com_ref_z",
+             "com_target_x", "com_target_y", "com_target_z", "com_vx", "com_vy", "com_vz"]
+            + [f"{foot}_{axis}" for foot in ("lfoot", "rfoot", "lfoot_ref", "rfoot_ref") for axis in ("x", "y", "z", "yaw")]
+            + ["lfoot_contact_ref", "rfoot_contact_ref", "left_load_ref"]
+            + ["lfoot_fz", "rfoot_fz", "lfoot_cop_x", "lfoot_cop_y", "rfoot_cop_x", "rfoot_cop_y", "cop_x", "cop_y"]
+            + [f"{foot}_{c}" for foot in ("lfoot", "rfoot") for c in ("fx", "fy", "tx", "ty", "tz")]
+            + ["base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz"]
+            + [f"q_{j}" for j in joints] + [f"q_ref_{j}" for j in joints] + [f"tau_{j}" for j in joints]
+            + ["command_status"]
+        )
+
+    def append(self, m: Measurement, refs: BodyReferences, com_target: np.ndarray, q_ref: np.ndarray,
+               status: int) -> None:
+        left, right = m.contacts["left"], m.contacts["right"]
+        self.rows.append(np.concatenate([
+            [refs.t], m.com, refs.com, com_target, m.com_vel,
+            m.lfoot, m.rfoot, refs.lfoot, refs.rfoot,
+            [float(refs.lfoot_contact), float(refs.rfoot_contact), refs.left_load],
+            [left.fz, right.fz], left.cop, right.cop, m.cop(),
+            left.force[:2], left.torque, right.force[:2], right.torque,
+            m.base_position, m.base_quat_wxyz, m.q, q_ref, m.tau, [status],
+        ]))
+
+    def frame(self) -> pd.DataFrame:
+        data = np.vstack(self.rows) if self.rows else np.zeros((0, len(self.columns)))
+        frame = pd.DataFrame(data, columns=self.columns)
+        for c in ("lfoot_contact_ref", "rfoot_contact_ref", "command_status"):
+            frame[c] = frame[c].astype(np.int8)
+        return frame
+
+
+STATUS_CODES = {"ok": 0, "uncorrected": 1, "held": 2, "fallback": 3}
+"""``command_status`` column: how the command of each sample was obtained."""
+
+
+def simulate(
+    scenario: Scenario,
+    mode: str = "position",
+    *,
+    feedback: str | None = None,
+    on_progress: ProgressCallback | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> SimResult:
+    """Walk `scenario` in MuJoCo with planner, MPC and whole-body controller in the loop.
+
+    Args:
+        scenario: The scenario (its ``controller`` overrides and ``pushes`` apply).
+        mode: "position" (IK + position servos) or "torque" (torque QP + motors).
+        feedback: Position mode CoM loop, one of FEEDBACK_KINDS (default ``controller.feedback``).
+        on_progress: Called every 0.5 s of simulated time.
+        should_stop: Polled every tick; True ends the run early (``completed: false``).
+
+    Returns:
+        The table and the JSON of the run. A fall ends the run with ``fell: true`` and ``t_fall``.
+
+    Raises:
+        InputError: Unknown mode or feedback, an unknown push body.
+        InfeasibleError: The planner or the MPC failed (names the time).
+    """
+    if mode not in MODES:
+        raise InputError(f"--mode: '{mode}' is not one of {', '.join(MODES)}")
+    if mode == "torque":
+        from wpgen.errors import NotImplementedStageError
+
+        raise NotImplementedStageError("simulate --mode torque: the torque QP is not built yet (issue 9)")
+    robot = load_robot(scenario.robot)
+    params = stage_params(scenario, robot.defaults)
+    cparams = params["controller"]
+    feedback_kind = feedback or cparams.feedback
+    com_feedback = ComFeedback(feedback_kind, cparams.feedback_kc, cparams.feedback_kd, cparams.feedback_ki,
+                               cparams.feedback_max_correction, cparams.feedback_blend, DT)
+    timings = Timings()
+    plant = MujocoPlant(robot, mode, cparams)
+    for push in scenario.pushes:
+        plant.add_push(push.t, push.body, push.force, push.duration)
+    loop = PlanningLoop(scenario, robot, params, timings=timings)
+    controller = PositionController(robot, params["ik"], com_feedback)
+    return _run(scenario, robot, params, loop, plant, controller, com_feedback, timings, on_progress, should_stop)
+
+
+def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: PlanningLoop, plant: MujocoPlant,
+         controller: PositionController, com_feedback: ComFeedback, timings: Timings,
+         on_progress: ProgressCallback | None, should_stop: Callable[[], bool] | None) -> SimResult:
+    log = SimLog(robot.joints)
+    refs = loop.references(0)
+    command = controller.start(refs)
+    plant.start(command.base_position, command.base_quat_wxyz, command.q, params["controller"].settle_time)
+    fell_reason: str | None = None
+    t_fall: float | None = None
+    interrupted = False
+    wall_start = time.perf_counter()
+    next_report = 0.0
+    for k in range(loop.n):
+        tick_start = time.perf_counter()
+        measured = plant.measure()
+        log.append(measured, refs, command.com_target, command.q, STATUS_CODES.get(command.status, 3))
+        fell_reason = plant.fall(measured)
+        if fell_reason is not None:
+            t_fall = refs.t
+            break
+        if k == loop.n - 1:
+            break
+        if should_stop is not None and should_stop():
+            interrupted = True
+            break
+        mpc_state = com_feedback.mpc_state(loop.mpc.state, measured.com, measured.com_vel)
+        refs_next = loop.tick(k, mpc_state=mpc_state)
+        started = time.perf_counter()
+        command_next = controller.command(refs_next, refs, measured)
+        timings.add("ik", time.perf_counter() - started)
+        started = time.perf_counter()
+        plant.step_position(command.q, command_next.q)
+        timings.add("physics", time.perf_counter() - started)
+        refs, command = refs_next, command_next
+        timings.add("tick", time.perf_counter() - tick_start)
+        if on_progress is not None and refs.t >= next_report:
+            wall = time.perf_counter() - wall_start
+            on_progress(refs.t, refs.t / wall if wall > 0 else math.inf)
+            next_report += 0.5
+    wall = time.perf_counter() - wall_start
+    frame = log.frame()
+    plan, _ = loop.result()
+    simulated = float(frame["t"].iloc[-1]) if len(frame) else 0.0
+    completed = fell_reason is None and not interrupted and len(frame) == loop.n
+    info = {
+        "format_version": 1,
+        "mode": plant.mode,
+        "scenario": scenario.name,
+        "feedback": com_feedback.kind,
+        "completed": completed,
+        "interrupted": interrupted,
+        "fell": fell_reason is not None,
+        "t_fall": t_fall,
+        "fall_reason": fell_reason,
+        "simulated_time": simulated,
+        "wall_time": wall,
+        "real_time_factor": simulated / wall if wall > 0 else None,
+        "physics_timestep": plant.model.opt.timestep,
+        "control_period": DT,
+        "settle_time": params["controller"].settle_time,
+        "gains": {"position_kp": params["controller"].position_kp, "position_kv": params["controller"].position_kv},
+        "feedback_gains": {"kc": com_feedback.kc, "kd": com_feedback.kd, "ki": com_feedback.ki,
+                           "max_correction": com_feedback.max_correction, "blend": com_feedback.blend},
+        "pushes": [{"t": p.t, "body": p.body, "force": list(p.force), "duration": p.duration} for p in scenario.pushes],
+        "metrics": sim_metrics(frame, plan, robot),
+        "controller": controller.stats(),
+        "timings": timings.summary(),
+    }
+    return SimResult(frame, info, plan)
+
+
+__all__ = ["MODES", "STATUS_CODES", "SimLog", "SimResult", "simulate"]
