@@ -1,15 +1,20 @@
 """The `wpgen` command line: thin Typer commands that parse, call and print.
 
 Exit codes: 0 success, 1 a computation failed (or a stage is not built yet),
-2 bad input (scenario, arguments, run folder). Errors are one line on stderr,
-never a traceback (set WPGEN_DEBUG=1 to see one for an internal error).
+2 bad input (scenario, arguments, run folder), 130 interrupted (SIGINT,
+Ctrl-C), 143 terminated (SIGTERM). Errors are one line on stderr, never a
+traceback (set WPGEN_DEBUG=1 to see one for an internal error). A signal
+unwinds like an error: files are written atomically, so nothing half-written
+is left behind.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import signal
 import sys
+import threading
 import time
 from contextlib import contextmanager
 from enum import Enum
@@ -19,22 +24,63 @@ from typing import Iterator, Optional
 import typer
 from rich.console import Console
 from rich.markup import escape
+from typer.core import TyperGroup
 
-from wpgen.errors import NotImplementedStageError, WpgenError
+from wpgen.errors import InputError, NotImplementedStageError, Terminated, WpgenError
+
+
+class _Group(TyperGroup):
+    """Lists commands with their whole first sentence, wrapped to the width, never cut with "..."."""
+
+    def format_commands(self, ctx, formatter) -> None:  # type: ignore[no-untyped-def]
+        rows = []
+        for name in self.list_commands(ctx):
+            command = self.get_command(ctx, name)
+            if command is not None and not command.hidden:
+                rows.append((name, command.get_short_help_str(limit=10_000)))
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
 
 app = typer.Typer(
     name="wpgen",
+    cls=_Group,
     help="Walking-pattern generation for humanoid robots (Dafarra et al. 2018): plan, simulate, report.",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
 )
-models_app = typer.Typer(help="Robot models: build the MuJoCo files from the URDF.", no_args_is_help=True)
+models_app = typer.Typer(cls=_Group, help="Robot models: build the MuJoCo files from the URDF.", no_args_is_help=True)
 app.add_typer(models_app, name="models")
 
 err = Console(stderr=True, highlight=False)
 out = Console(highlight=False)
+
+
+def _raise_terminated(signum: int, frame: object) -> None:
+    raise Terminated()
+
+
+def _show_version(value: bool) -> None:
+    if value:
+        from wpgen.provenance import version_text
+
+        typer.echo(version_text())
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _main(
+    ctx: typer.Context,
+    version: bool = typer.Option(False, "--version", is_eager=True, callback=_show_version, help="Print the version and exit."),
+) -> None:
+    """Install the SIGTERM handler: SIGTERM unwinds like Ctrl-C and exits 143 (restored when the command ends)."""
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _raise_terminated)
+        if previous is not None:
+            ctx.call_on_close(lambda: signal.signal(signal.SIGTERM, previous))
 
 
 @contextmanager
@@ -46,8 +92,11 @@ def _errors() -> Iterator[None]:
         err.print(f"[bold red]error:[/] {escape(str(exc))}", markup=True, soft_wrap=True)
         raise typer.Exit(exc.exit_code) from None
     except KeyboardInterrupt:
-        err.print("interrupted; nothing was written")
+        err.print("interrupted (SIGINT); nothing half-written was left", soft_wrap=True)
         raise typer.Exit(130) from None
+    except Terminated:
+        err.print("terminated (SIGTERM); nothing half-written was left", soft_wrap=True)
+        raise typer.Exit(Terminated.exit_code) from None
     except (typer.Exit, typer.Abort, typer.BadParameter):
         raise
     except Exception as exc:  # an internal error: say so plainly, keep the traceback behind a switch
@@ -59,10 +108,10 @@ def _errors() -> Iterator[None]:
 
 
 class StageProgress:
-    """A rich progress bar on stderr, shown only once work has lasted more than `delay` seconds."""
+    """A rich progress bar on stderr, shown only when stderr is a terminal, once work has lasted `delay` seconds."""
 
     def __init__(self, quiet: bool, delay: float = 1.0) -> None:
-        self.quiet = quiet
+        self.quiet = quiet or not err.is_terminal
         self.delay = delay
         self.start = time.perf_counter()
         self._progress = None
@@ -92,34 +141,44 @@ class StageProgress:
 
 @app.command()
 def plan(
-    scenario: Path = typer.Argument(..., help="Scenario YAML file (see `wpgen validate --schema`)."),
+    scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario YAML file (see `wpgen validate --schema`)."),
     out_dir: Optional[Path] = typer.Option(None, "--out", help="Run folder to write (default runs/<name>/)."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    force: bool = typer.Option(False, "--force", help="Replace a run folder holding another scenario's plan."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no summary."),
 ) -> None:
-    """Plan footsteps, CoM (ZMP MPC) and joints (IK); write the run folder atomically."""
+    """Plan footsteps, CoM and joints into a run folder.
+
+    The planner, the ZMP MPC and the IK; the run folder (default runs/<name>/)
+    is written atomically. It replaces a previous run folder of the same
+    scenario (wpgen's own files in it, simulation outputs included, belong to
+    the old plan and go), another scenario's only with --force, and never a
+    folder holding files wpgen did not write.
+    """
     with _errors():
-        from wpgen.io import check_replaceable
-        from wpgen.pipeline import plan_to_folder
+        from wpgen.io import check_replaceable, write_run
+        from wpgen.pipeline import plan_scenario, run_files
         from wpgen.scenario import load_scenario
 
         spec = load_scenario(scenario)
         target = out_dir if out_dir is not None else Path("runs") / spec.name
-        check_replaceable(target)  # before any work: a bad --out is bad input
+        check_replaceable(target, spec.name, force=force)  # before any work: a bad --out is bad input
         progress = StageProgress(quiet)
         started = time.perf_counter()
         try:
-            folder, result = plan_to_folder(spec, target, on_progress=progress)
+            result = plan_scenario(spec, on_progress=progress)
         finally:
             progress.close()
+        folder = write_run(target, run_files(result), force=force)
         wall = time.perf_counter() - started
         if not quiet:
             steps = sum(1 for f in result.plan.footholds if f.impact_time > 0)
             stats = result.com.stats.get("slack", {}) if isinstance(result.com.stats, dict) else {}
             err.print(
-                f"{folder}: {steps} steps, {len(result.plan.schedule)} samples, planned in {wall:.2f} s "
-                f"(max ZMP slack {1000 * float(stats.get('max', 0.0)):.1f} mm)"
+                f"{escape(str(folder))}: {steps} steps, {len(result.plan.schedule)} samples, planned in {wall:.2f} s "
+                f"(max ZMP slack {1000 * float(stats.get('max', 0.0)):.1f} mm)",
+                soft_wrap=True,
             )
-        out.print(str(folder))
+        typer.echo(str(folder))
 
 
 class SimMode(str, Enum):
@@ -187,31 +246,73 @@ def bench(
             benchmarks.print_tables(results, Console(highlight=False, width=max(out.width, 150)))
 
 
+def _scenario_files(paths: list[Path]) -> list[Path]:
+    """The files to validate: each file given, and the *.yaml / *.yml files of each folder given."""
+    files: list[Path] = []
+    for path in paths:
+        if path.is_dir():
+            found = sorted(p for p in path.iterdir() if p.suffix in {".yaml", ".yml"} and not p.name.startswith("."))
+            if not found:
+                raise InputError(f"{path}: no scenario files (*.yaml, *.yml) in this folder")
+            files.extend(found)
+        else:
+            files.append(path)
+    return files
+
+
+def _write_schema(path: Path, force: bool) -> None:
+    """Write the scenario JSON Schema to `path` atomically; refuse to replace a file without `force`."""
+    from wpgen.io import describe_os_error, write_file_atomically
+    from wpgen.scenario import scenario_json_schema
+
+    if path.is_dir():
+        raise InputError(f"{path}: is a folder; give the schema file to write")
+    if path.exists() and not force:
+        raise InputError(f"{path}: exists; use --force to replace it")
+    if not path.parent.is_dir():
+        raise InputError(f"{path}: no such folder {path.parent}")
+    try:
+        write_file_atomically(path, (json.dumps(scenario_json_schema(), indent=2) + "\n").encode())
+    except OSError as exc:
+        raise InputError(f"{path}: cannot be written ({describe_os_error(exc)})") from None
+
+
 @app.command()
 def validate(
-    files: list[Path] = typer.Argument(None, help="Scenario files to check."),
-    schema: bool = typer.Option(False, "--schema", help="Print the JSON Schema of scenario files and exit."),
+    paths: list[Path] = typer.Argument(None, metavar="PATH", help="Scenario files, or folders whose *.yaml files to check; with --schema, the file to write."),
+    schema: bool = typer.Option(False, "--schema", help="Print the JSON Schema of scenario files (or write it to the file given) and exit."),
+    force: bool = typer.Option(False, "--force", help="With --schema FILE: replace FILE if it exists."),
 ) -> None:
-    """Check scenario files against the format; exit 2 naming the first problem of each bad file."""
+    """Check scenario files (or folders of them) against the format.
+
+    Exit 2 naming the file, field and line of the first problem of each bad
+    file. `--schema` prints the scenario JSON Schema; `--schema FILE` writes
+    it to FILE atomically (an existing FILE only with --force).
+    """
     with _errors():
         from wpgen.errors import ScenarioError
         from wpgen.scenario import load_scenario, scenario_json_schema
 
         if schema:
-            out.print_json(json.dumps(scenario_json_schema()))
+            if not paths:
+                out.print_json(json.dumps(scenario_json_schema()))
+            elif len(paths) == 1:
+                _write_schema(paths[0], force)
+                typer.echo(str(paths[0]))
+            else:
+                raise InputError("--schema writes one file; give at most one path")
             return
-        if not files:
-            err.print("error: give scenario files to check, or --schema")
-            raise typer.Exit(2)
+        if not paths:
+            raise InputError("give scenario files or folders to check, or --schema")
         bad = 0
-        for path in files:
+        for path in _scenario_files(paths):
             try:
                 spec = load_scenario(path)
             except ScenarioError as exc:
                 bad += 1
                 err.print(f"[bold red]invalid:[/] {escape(str(exc))}", markup=True, soft_wrap=True)
             else:
-                out.print(f"ok  {path} ({spec.reference.kind}, {spec.duration:g} s)")
+                typer.echo(f"ok  {path} ({spec.reference.kind}, {spec.duration:g} s)")
         if bad:
             raise typer.Exit(2)
 

@@ -80,3 +80,15 @@ class InfeasibleError(WpgenError):
 
 class SolverError(InfeasibleError):
     """A numerical solver failed (status not solved) and no fallback succeeded."""
+
+
+class Terminated(BaseException):
+    """The process received SIGTERM (exit code 143).
+
+    The CLI's handler raises it in the main thread, so that, like Ctrl-C's
+    KeyboardInterrupt, it unwinds through the cleanups (a temporary run folder
+    is removed, a previous run stays in place). A BaseException, so that no
+    ``except Exception`` swallows it.
+    """
+
+    exit_code = 143

@@ -1,23 +1,41 @@
 """Run folders (CONTRACT.md "Run folder"): atomic writing and reading back.
 
-A run folder is written into a temporary sibling folder and renamed into
-place only when every file is complete, so an interrupted or failed run
-never leaves a half-written folder and never destroys a previous complete
-run (the old folder is moved aside first and removed only after the new one
-is in place).
+A run folder is written into a temporary sibling folder, every file and the
+folder are flushed to disk (fsync), and the folder is renamed into place only
+then, so an interrupted, failed or killed run never leaves a half-written
+folder and never destroys a previous complete run (the old folder is moved
+aside first and removed only after the new one is in place).
+
+Temporary siblings are named ``.NAME.tmp-<pid>-<random>`` (the new folder being
+written) and ``.NAME.old-<pid>-<random>`` (the previous run, for the instant
+between the two renames). A run killed outright (SIGKILL, power loss) can leave
+them behind; the next write of NAME removes those whose process ``<pid>`` is no
+longer alive (siblings of a live process, e.g. a concurrent run, are left
+alone), after putting a previous run that was caught between the two renames
+back in place.
+
+Replacing a run folder drops wpgen's own files in it (the plan's three files
+and the simulation outputs ``sim_*``, which belong to the old plan) but never a
+file wpgen did not write: a run folder holding such a file is refused.
 """
 
 from __future__ import annotations
 
+import errno
+import fnmatch
 import json
 import math
 import os
+import re
 import shutil
+import signal
 import tempfile
+import threading
+import time
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Iterator, Union
 
 import numpy as np
 import pandas as pd
@@ -28,6 +46,160 @@ from wpgen.errors import RunFolderError
 
 FORMAT_VERSION = 1
 RUN_FILES = ("footsteps.csv", "trajectory.parquet", "meta.json")
+EXTRA_FILE_PATTERNS = ("sim_*",)
+"""Files other wpgen commands add into a run folder (`wpgen simulate`: sim_<mode>.parquet|json, videos, figures).
+
+They belong to the plan of the folder: a re-plan that replaces the folder drops them.
+:func:`write_into_run` writes only names matching these patterns.
+"""
+
+FLOAT_DIGITS = 12
+"""Significant digits of the floats in meta.json (drops binary noise: -0.0535, not -0.053500000000000006)."""
+
+LEGACY_STALE_AGE = 3600.0
+"""Age [s] after which a temporary sibling without a pid in its name (older wpgen) counts as stale."""
+
+UNITS: tuple[tuple[str, str], ...] = (
+    ("t", "s"),
+    ("*_contact", "1"),
+    ("left_load", "1"),
+    ("base_q[wxyz]", "1"),
+    ("*_yaw", "rad"),
+    ("q_*", "rad"),
+    ("dq_*", "rad/s"),
+    ("tau_*", "N.m"),
+    ("*_fz", "N"),
+    ("com_v[xyz]", "m/s"),
+    ("com_a[xyz]", "m/s2"),
+    ("zmp_slack", "m"),
+    ("*_x", "m"),
+    ("*_y", "m"),
+    ("*_z", "m"),
+)
+"""Unit of each parquet column (UCUM symbols, "1" for dimensionless), by name pattern; the first match wins."""
+
+
+# ---------------------------------------------------------------------------------------------------------------------
+# Durable, signal-safe file operations
+
+
+def describe_os_error(exc: OSError) -> str:
+    """A short lower-case reason for an OS error ("read-only file system", "permission denied", ...)."""
+    reasons = {
+        errno.EROFS: "read-only file system",
+        errno.EACCES: "permission denied",
+        errno.EPERM: "permission denied",
+        errno.ENOSPC: "no space left on device",
+        errno.EDQUOT: "disk quota exceeded",
+    }
+    if exc.errno in reasons:
+        return reasons[exc.errno]
+    return (exc.strerror or str(exc)).lower()
+
+
+def _fsync_path(path: Path) -> None:
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _fsync_tree(folder: Path) -> None:
+    """Flush every file under `folder`, then the folders themselves (deepest first)."""
+    for root, _dirs, names in os.walk(folder, topdown=False):
+        for name in names:
+            _fsync_path(Path(root) / name)
+        _fsync_path(Path(root))
+
+
+@contextmanager
+def _signals_deferred() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM during a block (the renames that swap a run in) and deliver them after it.
+
+    Python runs signal handlers in the main thread only, so elsewhere this is a no-op.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    pending: list[int] = []
+    previous = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        handler = signal.getsignal(sig)
+        if handler is None:  # installed outside Python: cannot be restored, leave it
+            continue
+        previous[sig] = handler
+        signal.signal(sig, lambda signum, frame: pending.append(signum))
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        if pending:
+            signal.raise_signal(pending[0])
+
+
+def _sibling_pattern(name: str, kinds: str = "tmp|old") -> re.Pattern[str]:
+    return re.compile(rf"^\.{re.escape(name)}\.({kinds})-(?:(\d+)-)?[A-Za-z0-9_]+$")
+
+
+def _pid_alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # alive, owned by someone else
+        return True
+    return True
+
+
+def _is_stale(path: Path, pid: str | None) -> bool:
+    """Stale: the pid in its name is not a live process; without a pid (older wpgen), untouched for an hour."""
+    if pid is not None:
+        return not _pid_alive(int(pid))
+    try:
+        return time.time() - path.lstat().st_mtime > LEGACY_STALE_AGE
+    except FileNotFoundError:
+        return False
+
+
+def stale_siblings(target: Path) -> list[Path]:
+    """Temporary siblings ``.NAME.tmp-*`` / ``.NAME.old-*`` of `target` left behind by a killed run."""
+    target = Path(target)
+    if not target.parent.is_dir():
+        return []
+    pattern = _sibling_pattern(target.name)
+    found = []
+    for entry in sorted(target.parent.iterdir()):
+        match = pattern.match(entry.name)
+        if match and _is_stale(entry, match.group(2)):
+            found.append(entry)
+    return found
+
+
+def _remove(path: Path) -> None:
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path, ignore_errors=True)
+    else:
+        path.unlink(missing_ok=True)
+
+
+def clean_stale_siblings(target: Path) -> None:
+    """Remove what a killed run left beside `target`; a previous run caught between two renames is put back first."""
+    target = Path(target)
+    stale = stale_siblings(target)
+    for entry in stale:
+        kept = entry / target.name
+        if ".old-" in entry.name and not os.path.lexists(target) and is_run_folder(kept):
+            os.rename(kept, target)
+    for entry in stale:
+        _remove(entry)
+
+
+def _mkdtemp(target: Path, kind: str) -> Path:
+    return Path(tempfile.mkdtemp(prefix=f".{target.name}.{kind}-{os.getpid()}-", dir=target.parent))
 
 
 @contextmanager
@@ -38,41 +210,66 @@ def atomic_folder(target: Path) -> Iterator[Path]:
     """
     target = Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=target.parent))
+    clean_stale_siblings(target)
+    tmp = _mkdtemp(target, "tmp")
     umask = os.umask(0)
     os.umask(umask)
     os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes 0700; a run folder is an ordinary folder
     try:
         yield tmp
+        _fsync_tree(tmp)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    old = None
-    if target.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
-        os.rename(target, old / target.name)
-    try:
-        os.rename(tmp, target)
-    except BaseException:
+    with _signals_deferred():
+        old = None
+        try:
+            if target.exists():
+                old = _mkdtemp(target, "old")
+                os.rename(target, old / target.name)
+            os.rename(tmp, target)
+        except BaseException:
+            if old is not None and (old / target.name).exists():
+                os.rename(old / target.name, target)
+            shutil.rmtree(tmp, ignore_errors=True)
+            if old is not None:
+                shutil.rmtree(old, ignore_errors=True)
+            raise
+        _fsync_path(target.parent)
         if old is not None:
-            os.rename(old / target.name, target)
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
+            shutil.rmtree(old, ignore_errors=True)
 
 
-def atomic_write_bytes(path: Path, payload: bytes) -> None:
-    """Write `payload` to `path` through a temporary file and an atomic rename."""
+def write_file_atomically(path: Path, payload: bytes) -> None:
+    """Write `payload` to `path` through a flushed temporary sibling and an atomic rename.
+
+    Raises:
+        OSError: the file cannot be written; `path` is then left as it was.
+    """
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.tmp-{os.getpid()}-", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(payload)
-        os.replace(tmp, path)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.chmod(tmp, 0o666 & ~_umask())
+        with _signals_deferred():
+            os.replace(tmp, path)
+            _fsync_path(path.parent)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def _umask() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return umask
+
+
+# ---------------------------------------------------------------------------------------------------------------------
+# File formats
 
 
 def _json_default(value: Any) -> Any:
@@ -85,25 +282,70 @@ def _json_default(value: Any) -> Any:
     raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
-def _finite(value: Any) -> Any:
-    """Replace non-finite floats by None so that meta.json is strict JSON."""
+def _clean(value: Any, digits: int | None = FLOAT_DIGITS) -> Any:
+    """Strict-JSON values: non-finite floats become None, floats keep `digits` significant digits (None: exact)."""
     if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
+        return {k: _clean(v, digits) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_finite(v) for v in value]
-    if isinstance(value, (float, np.floating)) and not math.isfinite(float(value)):
-        return None
+        return [_clean(v, digits) for v in value]
+    if isinstance(value, np.ndarray):
+        return _clean(value.tolist(), digits)
+    if isinstance(value, (float, np.floating)):
+        number = float(value)
+        if not math.isfinite(number):
+            return None
+        return float(f"{number:.{digits}g}") if digits else number
     return value
 
 
+EXACT_META_KEYS = ("scenario_spec",)
+"""meta.json entries written with every digit (the scenario as loaded, so that re-planning it is exact)."""
+
+
 def dumps_json(data: dict[str, Any]) -> str:
-    return json.dumps(_finite(data), indent=2, sort_keys=False, default=_json_default) + "\n"
+    """JSON text of meta files: strict (no NaN), floats to 12 significant digits except :data:`EXACT_META_KEYS`."""
+    cleaned = {k: _clean(v, None if k in EXACT_META_KEYS else FLOAT_DIGITS) for k, v in data.items()}
+    return json.dumps(cleaned, indent=2, sort_keys=False, default=_json_default) + "\n"
+
+
+def column_unit(name: str) -> str | None:
+    """Unit of a parquet column from its name (:data:`UNITS`), None when unknown."""
+    for pattern, unit in UNITS:
+        if fnmatch.fnmatchcase(name, pattern):
+            return unit
+    return None
+
+
+def _table(frame: pd.DataFrame) -> pa.Table:
+    """Arrow table of `frame` whose fields carry their unit in their metadata (b"unit")."""
+    table = pa.Table.from_pandas(frame, preserve_index=False)
+    fields = []
+    for field in table.schema:
+        unit = column_unit(field.name)
+        fields.append(field.with_metadata({b"unit": unit.encode()}) if unit else field)
+    return table.cast(pa.schema(fields, metadata=table.schema.metadata))
+
+
+def parquet_bytes(frame: pd.DataFrame) -> bytes:
+    """Parquet with deterministic bytes for identical data (no pandas index, fixed options) and column units."""
+    sink = pa.BufferOutputStream()
+    pq.write_table(_table(frame), sink, compression="zstd", write_statistics=False)
+    return sink.getvalue().to_pybytes()
 
 
 def write_table(path: Path, frame: pd.DataFrame) -> None:
-    """Parquet with deterministic bytes for identical data (no pandas index, fixed options)."""
-    table = pa.Table.from_pandas(frame, preserve_index=False)
-    pq.write_table(table, path, compression="zstd", write_statistics=False)
+    """Write `frame` as deterministic parquet (see :func:`parquet_bytes`)."""
+    Path(path).write_bytes(parquet_bytes(frame))
+
+
+def column_units(path: Path) -> dict[str, str | None]:
+    """The unit of every column of a parquet file, from its schema metadata."""
+    schema = pq.read_schema(path)
+    return {f.name: (f.metadata or {}).get(b"unit", b"").decode() or None for f in schema}
+
+
+# ---------------------------------------------------------------------------------------------------------------------
+# Run folders
 
 
 @dataclass(frozen=True)
@@ -115,11 +357,41 @@ class RunFiles:
     meta: dict[str, Any]
 
 
-def check_replaceable(out_dir: Path) -> Path:
+def _is_own_file(name: str) -> bool:
+    if name in RUN_FILES or any(fnmatch.fnmatchcase(name, p) for p in EXTRA_FILE_PATTERNS):
+        return True
+    match = re.match(r"^\.(.+)\.tmp-(?:\d+-)?[A-Za-z0-9_]+$", name)  # write_into_run's temporary file
+    return bool(match) and _is_own_file(match.group(1))
+
+
+def foreign_entries(run: Path) -> list[str]:
+    """Names in run folder `run` that wpgen did not write (a replacing run would otherwise delete them)."""
+    return sorted(
+        p.name + ("/" if p.is_dir() else "")
+        for p in Path(run).iterdir()
+        if p.is_symlink() or not p.is_file() or not _is_own_file(p.name)
+    )
+
+
+def _writable_reason(folder: Path) -> str | None:
+    """Why files cannot be created in `folder` (None when they can)."""
+    try:
+        if os.statvfs(folder).f_flag & os.ST_RDONLY:
+            return "read-only file system"
+    except OSError:
+        pass
+    if not os.access(folder, os.W_OK | os.X_OK):
+        return "permission denied"
+    return None
+
+
+def check_replaceable(out_dir: Path, scenario: str | None = None, *, force: bool = False) -> Path:
     """Refuse to replace anything but a previous run folder (or an empty folder); returns the resolved path.
 
     `--out` may point anywhere: an existing file, a home folder or a source tree
-    must never be moved aside and deleted by a run.
+    must never be moved aside and deleted by a run. A previous run folder is
+    replaced only if it holds no file wpgen did not write and, unless `force`,
+    if its plan is of the same `scenario` (when given).
     """
     out_dir = Path(out_dir)
     if out_dir.is_symlink():
@@ -129,36 +401,109 @@ def check_replaceable(out_dir: Path) -> Path:
         raise RunFolderError(f"{out_dir}: refusing to write a run into the current folder or one of its parents")
     if resolved.exists() and not resolved.is_dir():
         raise RunFolderError(f"{out_dir}: exists and is not a folder; choose another --out")
-    if resolved.is_dir() and any(resolved.iterdir()) and not is_run_folder(resolved):
-        raise RunFolderError(
-            f"{out_dir}: exists and is not a wpgen run folder (no footsteps.csv, trajectory.parquet and meta.json); "
-            "refusing to replace it; choose another --out"
-        )
+    if resolved.is_dir() and any(resolved.iterdir()):
+        if not is_run_folder(resolved):
+            raise RunFolderError(
+                f"{out_dir}: exists and is not a wpgen run folder (no footsteps.csv, trajectory.parquet and meta.json); "
+                "refusing to replace it; choose another --out"
+            )
+        foreign = foreign_entries(resolved)
+        if foreign:
+            shown = ", ".join(foreign[:5]) + (f" and {len(foreign) - 5} more" if len(foreign) > 5 else "")
+            raise RunFolderError(
+                f"{out_dir}: the run folder holds files wpgen did not write ({shown}); refusing to delete them: "
+                "move them out of the folder or choose another --out"
+            )
+        if scenario is not None and not force:
+            previous = _meta_scenario(resolved)
+            if previous != scenario:
+                held = f"the plan of scenario '{previous}'" if previous else "a plan whose meta.json cannot be read"
+                raise RunFolderError(
+                    f"{out_dir}: holds {held}, not of '{scenario}'; use --force to replace it, or choose another --out"
+                )
     ancestor = resolved.parent
     while not ancestor.exists():
         ancestor = ancestor.parent
     if not ancestor.is_dir():
         raise RunFolderError(f"{out_dir}: {ancestor} is not a folder")
-    if not os.access(ancestor, os.W_OK | os.X_OK):
-        raise RunFolderError(f"{out_dir}: cannot write into {ancestor} (permission denied)")
+    reason = _writable_reason(ancestor)
+    if reason:
+        raise RunFolderError(f"{out_dir}: cannot write into {ancestor} ({reason})")
     return resolved
 
 
-def write_run(out_dir: Path, files: RunFiles) -> Path:
+def _meta_scenario(run: Path) -> str | None:
+    try:
+        name = json.loads((run / "meta.json").read_text()).get("scenario")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return name if isinstance(name, str) else None
+
+
+def write_run(out_dir: Path, files: RunFiles, *, force: bool = False) -> Path:
     """Write a complete run folder atomically; returns its path.
 
+    Args:
+        out_dir: The run folder.
+        files: Its contents; ``files.meta["scenario"]`` names the scenario.
+        force: Replace a previous run folder even if it holds another scenario's plan.
+
     Raises:
-        RunFolderError: `out_dir` exists and is not a previous run folder, or cannot be written.
+        RunFolderError: `out_dir` exists and may not be replaced (see :func:`check_replaceable`), or cannot be written.
     """
-    target = check_replaceable(out_dir)
+    target = check_replaceable(out_dir, files.meta.get("scenario"), force=force)
     try:
         with atomic_folder(target) as tmp:
             files.footsteps.to_csv(tmp / "footsteps.csv", index=False, float_format="%.6f")
             write_table(tmp / "trajectory.parquet", files.trajectory)
             (tmp / "meta.json").write_text(dumps_json(files.meta))
     except OSError as exc:
-        raise RunFolderError(f"{out_dir}: cannot be written: {exc.strerror or exc}") from None
+        raise RunFolderError(f"{out_dir}: cannot be written ({describe_os_error(exc)})") from None
     return Path(out_dir)
+
+
+Payload = Union[bytes, str, pd.DataFrame, dict]
+
+
+def write_into_run(folder: Path, name: str, data: Payload) -> Path:
+    """Atomically write one extra file (e.g. ``sim_position.parquet``) into the existing run folder `folder`.
+
+    Args:
+        folder: A complete run folder (written by `wpgen plan`).
+        name: A file name matching :data:`EXTRA_FILE_PATTERNS` (``sim_*``); an existing file of that name is replaced.
+        data: bytes or text as they are, a DataFrame as deterministic parquet with units, a dict as meta-style JSON.
+
+    Returns:
+        The path of the file written.
+
+    Raises:
+        RunFolderError: `folder` is not a run folder, or the file cannot be written (the folder is then unchanged).
+        ValueError: `name` is not a plain file name matching :data:`EXTRA_FILE_PATTERNS`.
+    """
+    folder = Path(folder)
+    if "/" in name or os.sep in name or name in {"", ".", ".."} or not any(fnmatch.fnmatchcase(name, p) for p in EXTRA_FILE_PATTERNS):
+        raise ValueError(f"{name!r}: files added to a run folder are named {' or '.join(EXTRA_FILE_PATTERNS)}")
+    if not is_run_folder(folder):
+        raise RunFolderError(f"{folder}: not a complete run folder; run `wpgen plan` first")
+    if isinstance(data, pd.DataFrame):
+        payload = parquet_bytes(data)
+    elif isinstance(data, dict):
+        payload = dumps_json(data).encode()
+    elif isinstance(data, str):
+        payload = data.encode()
+    else:
+        payload = bytes(data)
+    path = folder / name
+    pattern = _sibling_pattern(name, "tmp")
+    try:
+        for entry in folder.iterdir():
+            match = pattern.match(entry.name)
+            if match and _is_stale(entry, match.group(2)):
+                entry.unlink(missing_ok=True)
+        write_file_atomically(path, payload)
+    except OSError as exc:
+        raise RunFolderError(f"{path}: cannot be written ({describe_os_error(exc)})") from None
+    return path
 
 
 def is_run_folder(path: Path) -> bool:
@@ -184,4 +529,26 @@ def read_run(path: Path) -> RunFiles:
         raise RunFolderError(f"{path}: cannot be read: {exc}") from None
 
 
-__all__ = ["FORMAT_VERSION", "RunFiles", "atomic_folder", "check_replaceable", "atomic_write_bytes", "dumps_json", "is_run_folder", "read_run", "write_run"]
+__all__ = [
+    "EXTRA_FILE_PATTERNS",
+    "FORMAT_VERSION",
+    "RUN_FILES",
+    "UNITS",
+    "RunFiles",
+    "atomic_folder",
+    "check_replaceable",
+    "clean_stale_siblings",
+    "column_unit",
+    "column_units",
+    "describe_os_error",
+    "dumps_json",
+    "foreign_entries",
+    "is_run_folder",
+    "parquet_bytes",
+    "read_run",
+    "stale_siblings",
+    "write_file_atomically",
+    "write_into_run",
+    "write_run",
+    "write_table",
+]

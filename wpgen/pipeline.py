@@ -120,7 +120,14 @@ def trajectory_frame(result: PlanResult) -> pd.DataFrame:
 
 
 def meta_dict(result: PlanResult) -> dict[str, Any]:
-    """meta.json of CONTRACT.md plus wpgen's extensions (reference_kind, lag, ik residuals)."""
+    """meta.json of CONTRACT.md plus wpgen's extensions (reference_kind, lag, ik residuals, provenance).
+
+    `scenario_spec` is the scenario as loaded (written back as YAML, it re-plans to the same files);
+    `git_commit` is the commit of wpgen's source tree (None outside a git checkout). Nothing but
+    `timings` depends on the clock, so two runs of one scenario differ only there.
+    """
+    from wpgen.provenance import source_commit
+
     plan, robot = result.plan, result.robot
     return {
         "format_version": FORMAT_VERSION,
@@ -140,6 +147,8 @@ def meta_dict(result: PlanResult) -> dict[str, Any]:
         "timings": result.timings.summary(),
         "solver": {"mpc": result.com.stats, "ik": result.joints.stats},
         "wpgen_version": wpgen.__version__,
+        "git_commit": source_commit(),
+        "scenario_spec": result.scenario.model_dump(mode="json", exclude_none=True),
     }
 
 
