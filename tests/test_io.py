@@ -339,3 +339,12 @@ def test_parquet_fields_carry_units(tmp_path: Path) -> None:
     run = write_run(tmp_path / "run", _files(1.0))
     assert column_units(run / "trajectory.parquet") == {"t": "s", "com_x": "m"}
     assert pq.read_schema(run / "trajectory.parquet").field("t").metadata == {b"unit": b"s"}
+
+
+def test_unnamed_siblings_of_older_versions_are_stale_after_an_hour(tmp_path: Path) -> None:
+    old, fresh = tmp_path / ".run.tmp-k2x9_q0a", tmp_path / ".run.old-z8y7w6v5"
+    old.mkdir()
+    fresh.mkdir()
+    os.utime(old, (time.time() - 7200, time.time() - 7200))
+    write_run(tmp_path / "run", _files(1.0))
+    assert sorted(p.name for p in tmp_path.iterdir()) == [fresh.name, "run"]

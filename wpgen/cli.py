@@ -328,7 +328,7 @@ def models_build(
         from wpgen.sim.mujoco_model import build_mjcf
 
         for path in build_mjcf(load_robot(robot), out_dir):
-            out.print(str(path))
+            typer.echo(str(path))
 
 
 if __name__ == "__main__":  # pragma: no cover
