@@ -63,6 +63,13 @@ def _raise_terminated(signum: int, frame: object) -> None:
     raise Terminated()
 
 
+def _ignore_further_signals() -> None:
+    """Once a signal is being handled, a second one (or one held back and re-raised) must not kill the exit path."""
+    if threading.current_thread() is threading.main_thread():
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, signal.SIG_IGN)
+
+
 def _show_version(value: bool) -> None:
     if value:
         from wpgen.provenance import version_text
@@ -92,9 +99,11 @@ def _errors() -> Iterator[None]:
         err.print(f"[bold red]error:[/] {escape(str(exc))}", markup=True, soft_wrap=True)
         raise typer.Exit(exc.exit_code) from None
     except KeyboardInterrupt:
+        _ignore_further_signals()
         err.print("interrupted (SIGINT); nothing half-written was left", soft_wrap=True)
         raise typer.Exit(130) from None
     except Terminated:
+        _ignore_further_signals()
         err.print("terminated (SIGTERM); nothing half-written was left", soft_wrap=True)
         raise typer.Exit(Terminated.exit_code) from None
     except (typer.Exit, typer.Abort, typer.BadParameter):

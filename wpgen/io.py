@@ -62,7 +62,12 @@ LEGACY_STALE_AGE = 3600.0
 UNITS: tuple[tuple[str, str], ...] = (
     ("t", "s"),
     ("*_contact", "1"),
+    ("*_contact_ref", "1"),
     ("left_load", "1"),
+    ("left_load_ref", "1"),
+    ("command_status", "1"),
+    ("*_f[xy]", "N"),
+    ("*_t[xyz]", "N.m"),
     ("base_q[wxyz]", "1"),
     ("*_yaw", "rad"),
     ("q_*", "rad"),

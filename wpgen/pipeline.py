@@ -130,7 +130,7 @@ def meta_dict(result: PlanResult) -> dict[str, Any]:
     `git_commit` is the commit of wpgen's source tree (None outside a git checkout). Nothing but
     `timings` depends on the clock, so two runs of one scenario differ only there.
     """
-    from wpgen.provenance import source_commit
+    from wpgen.provenance import scenario_spec, source_commit
 
     plan, robot = result.plan, result.robot
     return {
@@ -152,7 +152,7 @@ def meta_dict(result: PlanResult) -> dict[str, Any]:
         "solver": {"mpc": result.com.stats, "ik": result.joints.stats},
         "wpgen_version": wpgen.__version__,
         "git_commit": source_commit(),
-        "scenario_spec": result.scenario.model_dump(mode="json", exclude_none=True),
+        "scenario_spec": scenario_spec(result.scenario),
     }
 
 

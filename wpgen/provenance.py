@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import subprocess
 from pathlib import Path
+from typing import Any
 
 import wpgen
 
@@ -33,10 +34,15 @@ def source_commit() -> str | None:
     return out[1]
 
 
+def scenario_spec(scenario: Any) -> dict[str, Any]:
+    """The scenario as loaded, JSON-ready (meta.json ``scenario_spec``): written back as YAML it re-plans the same run."""
+    return scenario.model_dump(mode="json", exclude_none=True)
+
+
 def version_text() -> str:
     """``wpgen 0.1.0 (commit 1a2b3c4d5e6f)``, for ``wpgen --version``."""
     commit = source_commit()
     return f"wpgen {wpgen.__version__}" + (f" (commit {commit[:12]})" if commit else "")
 
 
-__all__ = ["SOURCE_ROOT", "source_commit", "version_text"]
+__all__ = ["SOURCE_ROOT", "scenario_spec", "source_commit", "version_text"]

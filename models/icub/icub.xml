@@ -239,29 +239,29 @@
     </body>
   </worldbody>
   <actuator>
-    <general name="l_hip_pitch_position" joint="l_hip_pitch" ctrlrange="-0.785398 2.33874" forcerange="-55.5 55.5" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="l_hip_roll_position" joint="l_hip_roll" ctrlrange="-0.349066 2.0944" forcerange="-37 37" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="l_hip_yaw_position" joint="l_hip_yaw" ctrlrange="-1.39626 1.39626" forcerange="-37 37" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="l_knee_position" joint="l_knee" ctrlrange="-2.16421 0.0698132" forcerange="-37 37" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="l_ankle_pitch_position" joint="l_ankle_pitch" ctrlrange="-0.610865 0.610865" forcerange="-37 37" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="l_ankle_roll_position" joint="l_ankle_roll" ctrlrange="-0.436332 0.436332" forcerange="-37 37" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="r_hip_pitch_position" joint="r_hip_pitch" ctrlrange="-0.785398 2.33874" forcerange="-55.5 55.5" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="r_hip_roll_position" joint="r_hip_roll" ctrlrange="-0.349066 2.0944" forcerange="-37 37" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="r_hip_yaw_position" joint="r_hip_yaw" ctrlrange="-1.39626 1.39626" forcerange="-37 37" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="r_knee_position" joint="r_knee" ctrlrange="-2.16421 0.0698132" forcerange="-37 37" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="r_ankle_pitch_position" joint="r_ankle_pitch" ctrlrange="-0.610865 0.610865" forcerange="-37 37" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="r_ankle_roll_position" joint="r_ankle_roll" ctrlrange="-0.436332 0.436332" forcerange="-37 37" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="torso_pitch_position" joint="torso_pitch" ctrlrange="-0.349066 1.22173" forcerange="-50 50" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="torso_roll_position" joint="torso_roll" ctrlrange="-0.523599 0.523599" forcerange="-50 50" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="torso_yaw_position" joint="torso_yaw" ctrlrange="-0.872665 0.872665" forcerange="-50 50" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="l_shoulder_pitch_position" joint="l_shoulder_pitch" ctrlrange="-1.66679 0.174533" forcerange="-50 50" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="l_shoulder_roll_position" joint="l_shoulder_roll" ctrlrange="0 2.80649" forcerange="-50 50" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="l_shoulder_yaw_position" joint="l_shoulder_yaw" ctrlrange="-0.645772 1.39626" forcerange="-50 50" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="l_elbow_position" joint="l_elbow" ctrlrange="0.261799 1.85005" forcerange="-50 50" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="r_shoulder_pitch_position" joint="r_shoulder_pitch" ctrlrange="-1.66679 0.174533" forcerange="-50 50" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="r_shoulder_roll_position" joint="r_shoulder_roll" ctrlrange="0 2.80649" forcerange="-50 50" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="r_shoulder_yaw_position" joint="r_shoulder_yaw" ctrlrange="-0.645772 1.39626" forcerange="-50 50" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
-    <general name="r_elbow_position" joint="r_elbow" ctrlrange="0.261799 1.85005" forcerange="-50 50" input="pos" biastype="affine" gainprm="1000" biasprm="0 -1000 -30" />
+    <general name="l_hip_pitch_position" joint="l_hip_pitch" ctrlrange="-0.785398 2.33874" forcerange="-55.5 55.5" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="l_hip_roll_position" joint="l_hip_roll" ctrlrange="-0.349066 2.0944" forcerange="-37 37" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="l_hip_yaw_position" joint="l_hip_yaw" ctrlrange="-1.39626 1.39626" forcerange="-37 37" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="l_knee_position" joint="l_knee" ctrlrange="-2.16421 0.0698132" forcerange="-37 37" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="l_ankle_pitch_position" joint="l_ankle_pitch" ctrlrange="-0.610865 0.610865" forcerange="-37 37" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="l_ankle_roll_position" joint="l_ankle_roll" ctrlrange="-0.436332 0.436332" forcerange="-37 37" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="r_hip_pitch_position" joint="r_hip_pitch" ctrlrange="-0.785398 2.33874" forcerange="-55.5 55.5" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="r_hip_roll_position" joint="r_hip_roll" ctrlrange="-0.349066 2.0944" forcerange="-37 37" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="r_hip_yaw_position" joint="r_hip_yaw" ctrlrange="-1.39626 1.39626" forcerange="-37 37" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="r_knee_position" joint="r_knee" ctrlrange="-2.16421 0.0698132" forcerange="-37 37" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="r_ankle_pitch_position" joint="r_ankle_pitch" ctrlrange="-0.610865 0.610865" forcerange="-37 37" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="r_ankle_roll_position" joint="r_ankle_roll" ctrlrange="-0.436332 0.436332" forcerange="-37 37" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="torso_pitch_position" joint="torso_pitch" ctrlrange="-0.349066 1.22173" forcerange="-50 50" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="torso_roll_position" joint="torso_roll" ctrlrange="-0.523599 0.523599" forcerange="-50 50" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="torso_yaw_position" joint="torso_yaw" ctrlrange="-0.872665 0.872665" forcerange="-50 50" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="l_shoulder_pitch_position" joint="l_shoulder_pitch" ctrlrange="-1.66679 0.174533" forcerange="-50 50" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="l_shoulder_roll_position" joint="l_shoulder_roll" ctrlrange="0 2.80649" forcerange="-50 50" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="l_shoulder_yaw_position" joint="l_shoulder_yaw" ctrlrange="-0.645772 1.39626" forcerange="-50 50" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="l_elbow_position" joint="l_elbow" ctrlrange="0.261799 1.85005" forcerange="-50 50" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="r_shoulder_pitch_position" joint="r_shoulder_pitch" ctrlrange="-1.66679 0.174533" forcerange="-50 50" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="r_shoulder_roll_position" joint="r_shoulder_roll" ctrlrange="0 2.80649" forcerange="-50 50" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="r_shoulder_yaw_position" joint="r_shoulder_yaw" ctrlrange="-0.645772 1.39626" forcerange="-50 50" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
+    <general name="r_elbow_position" joint="r_elbow" ctrlrange="0.261799 1.85005" forcerange="-50 50" input="pos" biastype="affine" gainprm="10000" biasprm="0 -10000 -200" />
     <general name="l_hip_pitch_motor" joint="l_hip_pitch" group="1" ctrlrange="-55.5 55.5" />
     <general name="l_hip_roll_motor" joint="l_hip_roll" group="1" ctrlrange="-37 37" />
     <general name="l_hip_yaw_motor" joint="l_hip_yaw" group="1" ctrlrange="-37 37" />

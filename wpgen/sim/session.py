@@ -12,14 +12,10 @@ from typing import Any, Callable
 import wpgen
 from wpgen.errors import InputError, RunFolderError, WpgenError
 from wpgen.io import check_replaceable, is_run_folder
+from wpgen.provenance import scenario_spec
 
 SPEC_KEY = "scenario_spec"
 """meta.json key holding the scenario as loaded (what produced the run)."""
-
-
-def scenario_spec(scenario: Any) -> dict[str, Any]:
-    """The scenario as a JSON-ready dict (as meta.json stores it)."""
-    return json.loads(scenario.model_dump_json())
 
 
 def scenario_of_run(folder: Path) -> Any:
@@ -95,7 +91,7 @@ def simulate_into(scenario: Any, folder: Path, mode: str, *, feedback: str | Non
         from wpgen.sim.render import render_stills
 
         started = time.perf_counter()
-        paths = render_stills(robot, result.frame, snapshots, folder, f"snapshot_{mode}")
+        paths = render_stills(robot, result.frame, snapshots, folder, f"sim_{mode}_snapshot")
         info["snapshots"] = [p.name for p in paths]
         info["timings"]["render_stills"] = {"total": (time.perf_counter() - started) * 1e3}
     write_sim(folder, mode, result.frame, info)
@@ -148,4 +144,4 @@ def view_run(folder: Path, mode: str) -> None:
                 time.sleep(0.01)
 
 
-__all__ = ["SPEC_KEY", "prepare_run", "run_is_current", "scenario_of_run", "scenario_spec", "simulate_into", "view_run"]
+__all__ = ["SPEC_KEY", "prepare_run", "run_is_current", "scenario_of_run", "simulate_into", "view_run"]
