@@ -133,6 +133,8 @@ def build_params(cls: type[P], defaults: dict[str, Any], overrides: dict[str, An
 
 def _typed(value: Any, kind: type, name: str) -> Any:
     """`value` as a parameter of type `kind` (int accepted for float, list for tuple); InputError otherwise."""
+    if kind is bool and isinstance(value, bool):
+        return value
     if kind is float and isinstance(value, (int, float)) and not isinstance(value, bool):
         return float(value)
     if kind is int and isinstance(value, int) and not isinstance(value, bool):

@@ -107,38 +107,62 @@ class Sensors:
         self.data = data
         self.index = index
         self._jac_com = np.zeros((3, model.nv))
-        self._wrench = np.zeros(6)
-        self._geom_foot = {int(index.foot_geoms["left"]): "left", int(index.foot_geoms["right"]): "right"}
-        self._dof_all = index.qvel
+
+    def _floor_contacts(self) -> tuple[np.ndarray, np.ndarray]:
+        """(indices of the floor contacts in ``data.contact``, the other geom of each)."""
+        d = self.data
+        if d.ncon == 0:
+            return np.zeros(0, int), np.zeros(0, int)
+        geoms = d.contact.geom[: d.ncon]
+        floor = self.index.floor_geom
+        on_floor = (geoms[:, 0] == floor) | (geoms[:, 1] == floor)
+        rows = np.flatnonzero(on_floor)
+        others = np.where(geoms[rows, 0] == floor, geoms[rows, 1], geoms[rows, 0])
+        return rows, others
 
     def foot_contacts(self) -> dict[str, FootContact]:
-        """Per-foot contact force, moment about the sole origin and CoP from the floor contacts."""
+        """Per-foot contact force, moment about the sole origin and CoP from the floor contacts.
+
+        Contact forces in the contact frame are ``mj_contactForce``'s; with the model's elliptic cone
+        they are the normal and friction rows of ``efc_force`` at each contact's address, read
+        for all contacts at once.
+        """
         m, d = self.model, self.data
-        sums = {foot: [np.zeros(3), np.zeros(3), np.zeros(3), 0] for foot in ("left", "right")}
-        floor = self.index.floor_geom
-        for i in range(d.ncon):
-            contact = d.contact[i]
-            g1, g2 = int(contact.geom1), int(contact.geom2)
-            if floor not in (g1, g2):
-                continue
-            foot = self._geom_foot.get(g2 if g1 == floor else g1)
-            if foot is None:
-                continue
-            mujoco.mj_contactForce(m, d, i, self._wrench)
-            frame = contact.frame.reshape(3, 3)  # rows: normal, tangent 1, tangent 2 (world)
-            force = frame.T @ self._wrench[:3]
-            if g1 != floor:  # the force acts on geom2; the floor's action on the foot has the other sign
-                force = -force
-            p = np.asarray(contact.pos)
-            entry = sums[foot]
-            entry[0] += force
-            entry[1] += p * max(force[2], 0.0)
-            entry[2] += np.cross(p - d.site_xpos[self.index.sole_sites[foot]], force)
-            entry[3] += 1
+        rows, others = self._floor_contacts()
+        contact = d.contact
         out = {}
-        for foot, (force, weighted, torque, count) in sums.items():
-            cop = weighted[:2] / force[2] if force[2] > 1e-9 else np.full(2, np.nan)
-            out[foot] = FootContact(force=force, torque=torque, cop=cop, points=count)
+        for foot in ("left", "right"):
+            mine = rows[others == self.index.foot_geoms[foot]]
+            if mine.size == 0:
+                out[foot] = FootContact(np.zeros(3), np.zeros(3), np.full(2, np.nan), 0)
+                continue
+            local = np.zeros((mine.size, 3))
+            if m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:
+                address = contact.efc_address[mine]
+                dims = contact.dim[mine]
+                local[:, 0] = d.efc_force[address]
+                sliding = dims >= 3
+                local[sliding, 1] = d.efc_force[address[sliding] + 1]
+                local[sliding, 2] = d.efc_force[address[sliding] + 2]
+            else:
+                wrench = np.zeros(6)
+                for j, i in enumerate(mine):
+                    mujoco.mj_contactForce(m, d, int(i), wrench)
+                    local[j] = wrench[:3]
+            frames = contact.frame[mine].reshape(-1, 3, 3)  # rows: normal, tangent 1, tangent 2 (world)
+            forces = np.einsum("kji,kj->ki", frames, local)  # the force of geom1 on geom2, world
+            forces[contact.geom[mine, 0] != self.index.floor_geom] *= -1.0  # the floor's action on the foot
+            points = contact.pos[mine]
+            force = forces.sum(axis=0)
+            lever = points - d.site_xpos[self.index.sole_sites[foot]]
+            torque = np.array([  # sum of lever x force, written out (np.cross costs 60 us here)
+                lever[:, 1] @ forces[:, 2] - lever[:, 2] @ forces[:, 1],
+                lever[:, 2] @ forces[:, 0] - lever[:, 0] @ forces[:, 2],
+                lever[:, 0] @ forces[:, 1] - lever[:, 1] @ forces[:, 0],
+            ])
+            weights = np.maximum(forces[:, 2], 0.0)
+            cop = (weights @ points[:, :2]) / weights.sum() if weights.sum() > 1e-9 else np.full(2, np.nan)
+            out[foot] = FootContact(force=force, torque=torque, cop=cop, points=int(mine.size))
         return out
 
     def read(self) -> Measurement:
@@ -165,18 +189,13 @@ class Sensors:
 
     def touching_floor(self) -> list[str]:
         """Names of the bodies other than the feet that touch the floor (a fall), from the last step's contacts."""
-        m, d = self.model, self.data
-        floor = self.index.floor_geom
-        bodies = []
-        for i in range(d.ncon):
-            g1, g2 = int(d.contact[i].geom1), int(d.contact[i].geom2)
-            if floor not in (g1, g2):
-                continue
-            other = g2 if g1 == floor else g1
-            if other in self._geom_foot:
-                continue
-            bodies.append(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, int(m.geom_bodyid[other])) or str(other))
-        return sorted(set(bodies))
+        _, others = self._floor_contacts()
+        feet = (self.index.foot_geoms["left"], self.index.foot_geoms["right"])
+        others = others[(others != feet[0]) & (others != feet[1])]
+        if others.size == 0:
+            return []
+        bodies = self.model.geom_bodyid[others]
+        return sorted({mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, int(b)) or str(b) for b in bodies})
 
 
 __all__ = ["CONTACT_FORCE_MIN", "FootContact", "Measurement", "Sensors", "sole_pose"]
