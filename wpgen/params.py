@@ -98,6 +98,20 @@ class ControllerParams:
     torsional_friction: float = 1.0 / 75.0
     fz_min: float = 10.0  # [N] minimum normal force of a foot in contact
     torque_max: float = 50.0  # [N m] joint torque saturation
+    # Torque QP (wpgen/control/torque_qp.py); sources and measurements in models/icub/robot.yaml.
+    torque_com_kp: float = 150.0  # [1/s^2] CoM task stiffness
+    torque_com_kd: float = 24.5  # [1/s] CoM task damping (2 sqrt(kp): critically damped)
+    torque_feet_kd: tuple[float, float, float, float, float, float] = (17.3, 17.3, 20.0, 44.7, 44.7, 44.7)  # [1/s] swing
+    torque_contact_kp: float = 10.0  # [1/s^2] small PD of a foot in contact towards its planned pose
+    torque_contact_kd: float = 6.3  # [1/s]
+    torque_torso_kp: float = 100.0  # [1/s^2] chest orientation (SO(3) PD)
+    torque_torso_kd: float = 20.0  # [1/s]
+    torque_posture_kp: float = 100.0  # [1/s^2] postural task
+    torque_posture_kd: float = 20.0  # [1/s]
+    torque_posture_weight: float = 1.0  # weight of the postural task in the cost
+    torque_relaxed_weight: float = 1.0e3  # weight of a high-priority task moved to the cost
+    torque_touchdown_depth: float = 0.002  # [m] a foot planned down but not loaded is aimed this far below its plan
+    torque_cop_margin: float = 0.01  # [m] the CoP is kept this far inside the sole rectangle
 
 
 P = TypeVar("P")

@@ -1,0 +1,172 @@
+"""Model terms of eq. 12 and 20-22 on the measured state: M, h, task Jacobians and J'nu.
+
+The Pinocchio model is a copy of ``robot.model`` with
+
+- the MJCF's joint armature on the mass-matrix diagonal (``model.armature``, which
+  Pinocchio's CRBA adds) and its viscous damping in the bias, ``h = C nu + G + D nu``
+  (MuJoCo applies ``-D qvel`` as a passive force), so that the QP and the simulator
+  agree on M and h;
+- one contact frame per foot at the bottom of the foot box, ``CONTACT_FRAMES``, with the
+  sole frame's orientation: the URDF sole frames sit 10.5 mm above the surface that
+  touches the floor (research/mujoco_walking.md), and a CoP constraint written about the
+  sole frame would be 10.5 mm off in moment arm.
+
+Velocities and accelerations are "world" quantities at a frame's origin, linear then
+angular (Pinocchio's ``LOCAL_WORLD_ALIGNED``); drifts are the classical accelerations
+``J'nu`` of the frame origin (or of the CoM) at zero ``nu_dot``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+import pinocchio as pin
+
+from wpgen.control.mujoco_state import StateMap
+from wpgen.robot import Robot
+
+FEET = ("left", "right")
+CONTACT_FRAMES = {"left": "l_contact", "right": "r_contact"}
+"""Names of the added contact frames (bottom of the foot boxes, sole orientation)."""
+
+LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+LOCAL = pin.ReferenceFrame.LOCAL
+
+
+@dataclass(frozen=True)
+class FrameTerms:
+    """Kinematics of one frame on the measured state (world axes at the frame origin).
+
+    Attributes:
+        position: (3,) origin [m]; rotation: (3, 3) R_world_frame.
+        velocity: (6,) linear [m/s] then angular [rad/s].
+        jacobian: (6, nv) world-aligned Jacobian; jacobian_local: (6, nv) in the frame's own axes.
+        drift: (6,) J'nu, classical acceleration at zero nu_dot [m/s^2, rad/s^2].
+    """
+
+    position: np.ndarray
+    rotation: np.ndarray
+    velocity: np.ndarray
+    jacobian: np.ndarray
+    jacobian_local: np.ndarray
+    drift: np.ndarray
+
+
+@dataclass(frozen=True)
+class DynamicsTerms:
+    """Eq. 12 and the task kinematics of eq. 20-22 at one state.
+
+    Attributes:
+        mass_matrix: (nv, nv) M(q), armature included.
+        bias: (nv,) h = C(q, nu) nu + G(q) + D nu [N, N m].
+        com, com_vel: (3,) CoM [m] and its velocity [m/s]; com_jacobian: (3, nv); com_drift: (3,) J'_G nu.
+        feet: {"left", "right"}: the contact frames.
+        chest: the torso frame.
+    """
+
+    mass_matrix: np.ndarray
+    bias: np.ndarray
+    com: np.ndarray
+    com_vel: np.ndarray
+    com_jacobian: np.ndarray
+    com_drift: np.ndarray
+    feet: dict[str, FrameTerms]
+    chest: FrameTerms
+
+
+def contact_depth(robot: Robot, mj_model: mujoco.MjModel) -> float:
+    """Height of the bottom of the foot box in the sole frame [m] (-0.0105 for iCub), from the MuJoCo model."""
+    index = StateMap(robot, mj_model).index
+    data = mujoco.MjData(mj_model)
+    mujoco.mj_kinematics(mj_model, data)
+    depths = []
+    for foot in FEET:
+        site, geom = index.sole_sites[foot], index.foot_geoms[foot]
+        R_world_site = data.site_xmat[site].reshape(3, 3)
+        R_world_geom = data.geom_xmat[geom].reshape(3, 3)
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        corners_world = data.geom_xpos[geom] + (signs * mj_model.geom_size[geom]) @ R_world_geom.T
+        depths.append(float(((corners_world - data.site_xpos[site]) @ R_world_site)[:, 2].min()))
+    return min(depths)
+
+
+def with_contact_frames(robot: Robot, depth: float) -> pin.Model:
+    """A copy of ``robot.model`` with ``CONTACT_FRAMES`` at ``depth`` [m] along each sole frame's z axis."""
+    model = pin.Model(robot.model)
+    for foot, sole in (("left", robot.frames.left_sole), ("right", robot.frames.right_sole)):
+        parent = model.frames[model.getFrameId(sole)]
+        placement = parent.placement * pin.SE3(np.eye(3), np.array([0.0, 0.0, depth]))
+        model.addFrame(pin.Frame(CONTACT_FRAMES[foot], parent.parentJoint, placement, pin.FrameType.OP_FRAME))
+    return model
+
+
+class WholeBodyDynamics:
+    """Computes :class:`DynamicsTerms` of the robot on a Pinocchio state, MJCF armature and damping included.
+
+    Args:
+        robot: The robot.
+        mj_model: The compiled MuJoCo model the robot runs in (armature, damping, foot boxes).
+    """
+
+    def __init__(self, robot: Robot, mj_model: mujoco.MjModel) -> None:
+        state_map = StateMap(robot, mj_model)
+        self.depth = contact_depth(robot, mj_model)
+        """Height of the contact frames in the sole frames [m] (negative: below)."""
+        self.model = with_contact_frames(robot, self.depth)
+        self.model.armature[:] = state_map.armature()
+        self.data = self.model.createData()
+        self.damping = state_map.damping()
+        self.frame_ids = {foot: self.model.getFrameId(CONTACT_FRAMES[foot]) for foot in FEET}
+        self.chest_id = self.model.getFrameId(robot.frames.chest)
+        self._zero = np.zeros(self.model.nv)
+
+    def compute(self, q: np.ndarray, v: np.ndarray) -> DynamicsTerms:
+        """The model terms at configuration ``q`` (nq,) and velocity ``v`` (nv,) (Pinocchio conventions)."""
+        model, data = self.model, self.data
+        # Kinematics with nu_dot = 0 first: data.a is then J'nu (RNEA below overwrites it).
+        pin.centerOfMass(model, data, q, v, self._zero)
+        com, com_vel, com_drift = data.com[0].copy(), data.vcom[0].copy(), data.acom[0].copy()
+        pin.updateFramePlacements(model, data)
+        motion = {fid: self._motion(fid) for fid in (*self.frame_ids.values(), self.chest_id)}
+        pin.computeJointJacobians(model, data, q)
+        frames = {fid: self._frame(fid, *motion[fid]) for fid in motion}
+        J_com = pin.jacobianCenterOfMass(model, data, q, False).copy()
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        h = pin.nonLinearEffects(model, data, q, v) + self.damping * v
+        return DynamicsTerms(
+            mass_matrix=M,
+            bias=h,
+            com=com,
+            com_vel=com_vel,
+            com_jacobian=J_com,
+            com_drift=com_drift,
+            feet={foot: frames[fid] for foot, fid in self.frame_ids.items()},
+            chest=frames[self.chest_id],
+        )
+
+    def _motion(self, frame_id: int) -> tuple[np.ndarray, np.ndarray]:
+        """(velocity, drift) of a frame from the current kinematics (world axes, linear then angular)."""
+        model, data = self.model, self.data
+        velocity = pin.getFrameVelocity(model, data, frame_id, LWA).vector.copy()
+        drift = pin.getFrameClassicalAcceleration(model, data, frame_id, LWA).vector.copy()
+        return velocity, drift
+
+    def _frame(self, frame_id: int, velocity: np.ndarray, drift: np.ndarray) -> FrameTerms:
+        placement = self.data.oMf[frame_id]
+        J_local = pin.getFrameJacobian(self.model, self.data, frame_id, LOCAL).copy()
+        R = placement.rotation.copy()
+        return FrameTerms(
+            position=placement.translation.copy(),
+            rotation=R,
+            velocity=velocity,
+            jacobian=np.vstack([R @ J_local[:3], R @ J_local[3:]]),
+            jacobian_local=J_local,
+            drift=drift,
+        )
+
+
+__all__ = ["CONTACT_FRAMES", "FEET", "DynamicsTerms", "FrameTerms", "WholeBodyDynamics", "contact_depth",
+           "with_contact_frames"]

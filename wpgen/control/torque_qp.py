@@ -1,0 +1,302 @@
+"""The stack-of-tasks torque QP of paper III-C (eq. 20-28), solved by clarabel.
+
+Formulation: the paper's eq. 23. The decision variables are the control input
+u = (tau (23), f_l (6), f_r (6)), the wrenches only of the feet in contact; the
+accelerations are the affine function of u given by the floating-base dynamics (eq. 12),
+
+    nu_dot(u) = M^-1 (S^T tau + J_c^T f - h),
+
+with M and h from Pinocchio on the measured state, the MJCF's armature and damping
+included (:mod:`wpgen.control.dynamics`). Why this form rather than nu_dot as extra
+variables bound by the dynamics equality: it is the paper's, and it is the smallest QP
+(35 variables in double support, 29 in single support, against 64 + 29 dynamics rows);
+the price is dense blocks (M^-1 couples everything), which clarabel's factorisation
+handles at this size. The dynamics therefore hold exactly at every solution.
+
+- High priority, equalities (eq. 24): the CoM linear acceleration and each foot's 6D
+  acceleration (eq. 20-22) equal feedforward + PD (SO(3) PD for orientations). A foot in
+  contact has the rigid-contact reference 0 plus a small PD; a swinging foot the plan's
+  acceleration + PD, aimed ``torque_touchdown_depth`` below its planned pose while the plan
+  has it down and the floor does not yet push.
+- Relaxation: a foot whose planned contact and measured force disagree (touching down early
+  or late, lifting late) is moved to the cost with weight ``torque_relaxed_weight``, reported
+  in ``TorqueCommand.strict``; it is never dropped.
+- Low priority, cost (eq. 25, 26, 28): chest orientation (SO(3) PD, ``torso_weight``),
+  posture (PD; the gravity compensation of "PD + gravity compensation" comes from the
+  dynamics: the torque realising s_ddot* includes g), ``torque_weight`` ||tau||^2 and the
+  load-switching term w_f (F_r ||f_l||^2 + F_l ||f_r||^2), all halved.
+- Constraints: eq. 27 per foot in contact (:mod:`wpgen.control.contacts`) and the motors'
+  torque limits (the tighter of the MJCF motor ranges and ``torque_max``).
+- Contact state: a foot is a contact of the QP when planned in contact AND its measured
+  normal force exceeds ``CONTACT_FORCE_MIN`` (2 N; 20 N left the robot hovering). A foot that
+  is not a contact has no wrench variable: its wrench is zero by construction.
+
+Fallbacks, counted in ``counts``: if clarabel does not solve the stack, every high-priority
+task is moved to the cost (with the contact and torque constraints only, the QP is always
+feasible: tau = 0, f_z = f_min); if that fails too the last torque is held.
+
+One clarabel solver is kept per structure (which feet are contacts, which tasks are strict):
+the few structures of a walk are built once and then only updated (:mod:`wpgen.control.qp`).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from wpgen.control.contacts import ROWS_PER_FOOT, ContactRows, contact_rows
+from wpgen.control.dynamics import FEET, DynamicsTerms, WholeBodyDynamics
+from wpgen.control.mujoco_state import BASE_NV, StateMap
+from wpgen.control.qp import FixedQp, QpResult
+from wpgen.control.tasks import linear_pd, pose_pd, rotation_pd, yaw_rotation
+from wpgen.control.torque_types import TorqueCommand, TorqueReference
+from wpgen.params import DT, ControllerParams
+from wpgen.robot import Robot
+from wpgen.sim.measure import CONTACT_FORCE_MIN
+from wpgen.sim.mujoco_index import standing_state
+from wpgen.timing import Timings
+
+WRENCH = 6
+TASKS = ("com", "left", "right")
+"""High-priority tasks, in the order of the equality rows."""
+
+
+def critical_damping(kp: np.ndarray | float) -> np.ndarray:
+    """kd = 2 sqrt(kp) [1/s] for stiffness kp [1/s^2]."""
+    return 2.0 * np.sqrt(np.asarray(kp, dtype=float))
+
+
+@dataclass(frozen=True)
+class TaskRow:
+    """One task as ``J nu_dot = r``: J (rows, nv), r (rows,) = reference acceleration - J'nu."""
+
+    J: np.ndarray
+    r: np.ndarray
+
+
+@dataclass(frozen=True)
+class QpProblem:
+    """The QP of one tick, inspectable: min 1/2 x'Px + g'x, A_eq x = b_eq, A_in x <= b_in.
+
+    Attributes:
+        P, g, A_eq, b_eq, A_in, b_in: Dense data over x = (tau, wrenches of ``active`` feet, contact frame axes).
+        nu_dot_map: (N, n0): nu_dot = N x + n0 (eq. 23).
+        active: Feet that are contacts; strict: tasks held as equalities.
+        key: The structure (feet in contact, strict tasks) that fixes the sparsity.
+    """
+
+    P: np.ndarray
+    g: np.ndarray
+    A_eq: np.ndarray
+    b_eq: np.ndarray
+    A_in: np.ndarray
+    b_in: np.ndarray
+    nu_dot_map: tuple[np.ndarray, np.ndarray]
+    active: dict[str, bool]
+    strict: dict[str, bool]
+
+    @property
+    def key(self) -> tuple[bool, ...]:
+        return (*(self.active[f] for f in FEET), *(self.strict[t] for t in TASKS))
+
+
+class TorqueQp:
+    """Stack-of-tasks torque controller (paper III-C) on the measured state.
+
+    Args:
+        robot: The robot (Pinocchio model, joints, soles, chest frame).
+        params: Gains and weights (``ControllerParams``: the ``torque_*`` fields and the WBC ones).
+        mj_model: The MuJoCo model the robot runs in: armature, damping, foot boxes, motor limits.
+        dt: QP period [s]; informative (the QP is static), e.g. for the caller's torque hold.
+        rebuild: Build clarabel anew every tick instead of updating it (to measure what updating buys).
+    """
+
+    def __init__(self, robot: Robot, params: ControllerParams, mj_model: mujoco.MjModel, dt: float = DT, *,
+                 rebuild: bool = False) -> None:
+        self.robot = robot
+        self.params = params
+        self.dt = dt
+        self.rebuild = rebuild
+        self.dynamics = WholeBodyDynamics(robot, mj_model)
+        self.state_map = StateMap(robot, mj_model)
+        self.nv = self.dynamics.model.nv
+        self.nj = self.nv - BASE_NV
+        self.tau_max = np.minimum(self.state_map.torque_limits(), params.torque_max)
+        self.contact: dict[str, ContactRows] = {
+            foot: contact_rows(robot.soles[foot], params.friction, params.torsional_friction, params.fz_min,
+                               params.torque_cop_margin)
+            for foot in FEET
+        }
+        self.R_upright_chest = self._upright_chest_rotation(mj_model)
+        self._joint_selection = np.eye(self.nv)[BASE_NV:]
+        self._solvers: dict[tuple[bool, ...], FixedQp] = {}
+        self.last_tau = np.zeros(self.nj)
+        self.counts: Counter[str] = Counter()
+        self.timings = Timings()
+
+    def solve(self, q: np.ndarray, v: np.ndarray, ref: TorqueReference, measured_fz: dict[str, float]) -> TorqueCommand:
+        """Joint torques for the measured state (q, v) (Pinocchio conventions, see :class:`StateMap`).
+
+        Args:
+            q: (30,) configuration; v: (29,) velocity (base linear velocity in the base frame).
+            ref: What the plan asks at this tick.
+            measured_fz: Measured normal force per foot [N] ({"left": ..., "right": ...}).
+
+        Returns:
+            The command; never NaN, within the torque limits (see the module docstring for fallbacks).
+        """
+        start = time.perf_counter()
+        terms = self.dynamics.compute(q, v)
+        self.timings.add("model", time.perf_counter() - start)
+        loaded = {foot: float(measured_fz.get(foot, 0.0)) > CONTACT_FORCE_MIN for foot in FEET}
+        planned = {foot: ref.foot(foot).contact for foot in FEET}
+        active = {foot: planned[foot] and loaded[foot] for foot in FEET}
+        strict = {"com": True, **{foot: planned[foot] == loaded[foot] for foot in FEET}}
+        tasks = self.task_rows(terms, ref, active, q[7:], v[BASE_NV:])
+        problem = self.build(terms, tasks, ref.left_load, active, strict)
+        result = self._solve(problem)
+        status, solve_time, iterations = "solved", result.solve_time, result.iterations
+        if not result.ok:
+            self.counts[f"failed:{result.status}"] += 1
+            problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False))
+            result = self._solve(problem)
+            status, solve_time = "relaxed", solve_time + result.solve_time
+        if result.ok:
+            tau = np.clip(result.x[: self.nj], -self.tau_max, self.tau_max)
+            N, n0 = problem.nu_dot_map
+            nu_dot = N @ result.x + n0
+            wrenches = self._world_wrenches(result.x, active, terms)
+            iterations = result.iterations
+            self.last_tau = tau
+        else:
+            status, iterations = "held", 0
+            tau = self.last_tau.copy()
+            nu_dot = np.full(self.nv, np.nan)
+            wrenches = {foot: np.zeros(WRENCH) for foot in FEET}
+        self.counts[status] += 1
+        tick = time.perf_counter() - start
+        self.timings.add("qp", solve_time)
+        self.timings.add("tick", tick)
+        return TorqueCommand(tau=tau, wrenches=wrenches, contacts=active, strict=problem.strict, status=status,
+                             iterations=iterations, fallback=status != "solved", solve_time=solve_time,
+                             tick_time=tick, nu_dot=nu_dot)
+
+    def statistics(self) -> dict[str, object]:
+        """Counts per status (and per failed clarabel status), structures built, timings [ms] of qp / model / tick."""
+        return {"counts": dict(self.counts), "structures": len(self._solvers), "timings": self.timings.summary()}
+
+    # ------------------------------------------------------------------ tasks
+
+    def task_rows(self, terms: DynamicsTerms, ref: TorqueReference, active: dict[str, bool], q_joints: np.ndarray,
+                  v_joints: np.ndarray) -> dict[str, TaskRow]:
+        """Every task as ``J nu_dot = r``: "com", "left", "right" (high priority), "torso", "posture"."""
+        p = self.params
+        com_acc = linear_pd(ref.com_acc, ref.com_vel, ref.com, terms.com_vel, terms.com, p.torque_com_kp,
+                            p.torque_com_kd)
+        rows = {"com": TaskRow(terms.com_jacobian, com_acc - terms.com_drift)}
+        below_sole = np.array([0.0, 0.0, self.dynamics.depth])
+        for foot in FEET:
+            plan, frame = ref.foot(foot), terms.feet[foot]
+            R_ref = yaw_rotation(plan.pose[3])
+            position_ref = plan.pose[:3] + below_sole  # the contact frame of a flat sole
+            if active[foot]:  # rigid contact: zero acceleration plus a small PD towards the plan
+                kp, kd = np.full(6, p.torque_contact_kp), np.full(6, p.torque_contact_kd)
+                acc_ff, vel_ref = np.zeros(6), np.zeros(6)
+            else:
+                kp, kd = np.asarray(p.feet_kp), np.asarray(p.torque_feet_kd)
+                acc_ff, vel_ref = plan.acceleration, plan.velocity
+                if plan.contact:  # planned down but the floor does not push yet: aim below the floor
+                    position_ref = position_ref - np.array([0.0, 0.0, p.torque_touchdown_depth])
+            acc = pose_pd(acc_ff, vel_ref, position_ref, R_ref, frame.velocity, frame.position, frame.rotation, kp, kd)
+            rows[foot] = TaskRow(frame.jacobian, acc - frame.drift)
+        chest = terms.chest
+        R_chest_ref = yaw_rotation(ref.torso_yaw) @ self.R_upright_chest
+        torso_acc = rotation_pd(np.zeros(3), np.zeros(3), R_chest_ref, chest.velocity[3:], chest.rotation,
+                                p.torque_torso_kp, p.torque_torso_kd)
+        rows["torso"] = TaskRow(chest.jacobian[3:], torso_acc - chest.drift[3:])
+        posture_acc = p.torque_posture_kp * (ref.posture - q_joints) - p.torque_posture_kd * v_joints
+        rows["posture"] = TaskRow(self._joint_selection, posture_acc)
+        return rows
+
+    # -------------------------------------------------------------------- QP
+
+    def build(self, terms: DynamicsTerms, tasks: dict[str, TaskRow], left_load: float, active: dict[str, bool],
+              strict: dict[str, bool]) -> QpProblem:
+        """The QP of eq. 28 in u = (tau, wrenches of the ``active`` feet), tasks in ``strict`` as equalities."""
+        p = self.params
+        feet = [foot for foot in FEET if active[foot]]
+        n = self.nj + WRENCH * len(feet)
+        # nu_dot = M^-1 (S^T tau + J_c^T f - h) = N x + n0 (eq. 23)
+        rhs = np.zeros((self.nv, n + 1))
+        rhs[BASE_NV:, : self.nj] = np.eye(self.nj)
+        for i, foot in enumerate(feet):
+            rhs[:, self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = terms.feet[foot].jacobian_local.T
+        rhs[:, n] = -terms.bias
+        # numpy's LU, not scipy's Cholesky: scipy's threaded OpenBLAS took 30 ms here on the shared 2 cores.
+        solved = np.linalg.solve(terms.mass_matrix, rhs)
+        N, n0 = solved[:, :n], solved[:, n]
+
+        def affine(task: TaskRow) -> tuple[np.ndarray, np.ndarray]:  # J nu_dot(x) = r  <=>  (J N) x = r - J n0
+            return task.J @ N, task.r - task.J @ n0
+
+        eq = [affine(tasks[t]) for t in TASKS if strict[t]]
+        weights = {"torso": p.torso_weight, "posture": p.torque_posture_weight}
+        weights.update({t: p.torque_relaxed_weight for t in TASKS if not strict[t]})
+        P = np.zeros((n, n))
+        g = np.zeros(n)
+        for name, weight in weights.items():
+            G, r = affine(tasks[name])
+            P += weight * (G.T @ G)
+            g -= weight * (G.T @ r)
+        diagonal = np.full(n, p.torque_weight)
+        loads = {"left": 1.0 - left_load, "right": left_load}  # F_r weighs ||f_l||^2, F_l weighs ||f_r||^2
+        for i, foot in enumerate(feet):
+            diagonal[self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = p.force_weight * loads[foot] + 1e-9
+        P[np.diag_indices(n)] += diagonal
+        m_contact = ROWS_PER_FOOT * len(feet)
+        A_in = np.zeros((m_contact + 2 * self.nj, n))
+        b_in = np.empty(m_contact + 2 * self.nj)
+        for i, foot in enumerate(feet):
+            rows = slice(ROWS_PER_FOOT * i, ROWS_PER_FOOT * (i + 1))
+            A_in[rows, self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = self.contact[foot].C
+            b_in[rows] = self.contact[foot].b
+        A_in[m_contact : m_contact + self.nj, : self.nj] = np.eye(self.nj)
+        A_in[m_contact + self.nj :, : self.nj] = -np.eye(self.nj)
+        b_in[m_contact:] = np.concatenate([self.tau_max, self.tau_max])
+        A_eq = np.vstack([G for G, _ in eq]) if eq else np.zeros((0, n))
+        b_eq = np.concatenate([r for _, r in eq]) if eq else np.zeros(0)
+        return QpProblem(P=P, g=g, A_eq=A_eq, b_eq=b_eq, A_in=A_in, b_in=b_in, nu_dot_map=(N, n0),
+                         active=dict(active), strict=dict(strict))
+
+    def _solve(self, problem: QpProblem) -> QpResult:
+        solver = self._solvers.get(problem.key)
+        if solver is None:
+            eq_mask = np.ones(problem.A_eq.shape, dtype=bool)
+            in_mask = problem.A_in != 0.0
+            solver = self._solvers[problem.key] = FixedQp(problem.P.shape[0], eq_mask, in_mask, rebuild=self.rebuild)
+        return solver.solve(problem.P, problem.g, problem.A_eq, problem.b_eq, problem.A_in, problem.b_in)
+
+    def _world_wrenches(self, x: np.ndarray, active: dict[str, bool], terms: DynamicsTerms) -> dict[str, np.ndarray]:
+        """Wrench per foot in world axes at the contact point (zeros for a foot that is not a contact)."""
+        out, i = {}, 0
+        for foot in FEET:
+            if active[foot]:
+                f = x[self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)]
+                R = terms.feet[foot].rotation
+                out[foot] = np.concatenate([R @ f[:3], R @ f[3:]])
+                i += 1
+            else:
+                out[foot] = np.zeros(WRENCH)
+        return out
+
+    def _upright_chest_rotation(self, mj_model: mujoco.MjModel) -> np.ndarray:
+        """R_world_chest at the nominal standing posture facing +x: the torso reference at yaw 0."""
+        q, v = self.state_map.to_pinocchio(standing_state(self.robot, mj_model), np.zeros(mj_model.nv))
+        return self.dynamics.compute(q, v).chest.rotation
+
+
+__all__ = ["QpProblem", "TaskRow", "TorqueQp", "critical_damping"]
