@@ -165,6 +165,8 @@ class TorqueQp:
             problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False))
             result = self._solve(problem)
             status, solve_time = "relaxed", solve_time + result.solve_time
+            if not result.ok:
+                self.counts[f"failed:{result.status}"] += 1
         if result.ok:
             tau = np.clip(result.x[: self.nj], -self.tau_max, self.tau_max)
             N, n0 = problem.nu_dot_map
