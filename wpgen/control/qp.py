@@ -44,13 +44,15 @@ class QpResult:
 
 
 def solver_settings(**overrides: float | int | bool | str) -> clarabel.DefaultSettings:
-    """clarabel settings allowing data updates; single-threaded (the machine is shared); ``overrides`` by name."""
+    """clarabel settings allowing data updates, single-threaded, no iterative refinement; ``overrides`` by name."""
     settings = clarabel.DefaultSettings()
     settings.verbose = False
     settings.presolve_enable = False
     settings.chordal_decomposition_enable = False
     settings.input_sparse_dropzeros = False
     settings.max_threads = 1
+    # Measured on the walking QPs of straight.yaml: 0.59 -> 0.41 ms p50, torques within 1e-3 N m.
+    settings.iterative_refinement_enable = False
     for key, value in overrides.items():
         setattr(settings, key, value)
     return settings

@@ -133,6 +133,7 @@ class TorqueQp:
         }
         self.R_upright_chest = self._upright_chest_rotation(mj_model)
         self._joint_selection = np.eye(self.nv)[BASE_NV:]
+        self._inequality_cache: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray]] = {}
         self._solvers: dict[tuple[bool, ...], FixedQp] = {}
         self.last_tau = np.zeros(self.nj)
         self.counts: Counter[str] = Counter()
@@ -242,23 +243,41 @@ class TorqueQp:
         solved = np.linalg.solve(terms.mass_matrix, rhs)
         N, n0 = solved[:, :n], solved[:, n]
 
-        def affine(task: TaskRow) -> tuple[np.ndarray, np.ndarray]:  # J nu_dot(x) = r  <=>  (J N) x = r - J n0
-            return task.J @ N, task.r - task.J @ n0
-
-        eq = [affine(tasks[t]) for t in TASKS if strict[t]]
+        # Every task at once: J nu_dot(x) = r  <=>  (J N) x = r - J n0 (the posture's J selects the joints).
+        names = [*TASKS, "torso"]
+        J = np.vstack([tasks[t].J for t in names])
+        JN = J @ solved
+        sizes = [len(tasks[t].r) for t in names]
+        splits = np.cumsum(sizes)[:-1]
+        G_all = dict(zip(names, np.split(JN[:, :n], splits)))
+        r_all = dict(zip(names, np.split(np.concatenate([tasks[t].r for t in names]) - JN[:, n], splits)))
+        G_all["posture"], r_all["posture"] = N[BASE_NV:], tasks["posture"].r - n0[BASE_NV:]
         weights = {"torso": p.torso_weight, "posture": p.torque_posture_weight}
         weights.update({t: p.torque_relaxed_weight for t in TASKS if not strict[t]})
-        P = np.zeros((n, n))
-        g = np.zeros(n)
-        for name, weight in weights.items():
-            G, r = affine(tasks[name])
-            P += weight * (G.T @ G)
-            g -= weight * (G.T @ r)
+        soft = list(weights)
+        root = np.concatenate([np.full(len(r_all[t]), np.sqrt(weights[t])) for t in soft])
+        G = np.vstack([G_all[t] for t in soft]) * root[:, None]
+        r = np.concatenate([r_all[t] for t in soft]) * root
+        P = G.T @ G
+        g = -(G.T @ r)
         diagonal = np.full(n, p.torque_weight)
         loads = {"left": 1.0 - left_load, "right": left_load}  # F_r weighs ||f_l||^2, F_l weighs ||f_r||^2
         for i, foot in enumerate(feet):
             diagonal[self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = p.force_weight * loads[foot] + 1e-9
         P[np.diag_indices(n)] += diagonal
+        A_in, b_in = self._inequalities(tuple(feet))
+        hard = [t for t in TASKS if strict[t]]
+        A_eq = np.vstack([G_all[t] for t in hard]) if hard else np.zeros((0, n))
+        b_eq = np.concatenate([r_all[t] for t in hard]) if hard else np.zeros(0)
+        return QpProblem(P=P, g=g, A_eq=A_eq, b_eq=b_eq, A_in=A_in, b_in=b_in, nu_dot_map=(N, n0),
+                         active=dict(active), strict=dict(strict))
+
+    def _inequalities(self, feet: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+        """Constant rows ``A_in x <= b_in``: eq. 27 for each foot in ``feet``, then the torque limits."""
+        cached = self._inequality_cache.get(feet)
+        if cached is not None:
+            return cached
+        n = self.nj + WRENCH * len(feet)
         m_contact = ROWS_PER_FOOT * len(feet)
         A_in = np.zeros((m_contact + 2 * self.nj, n))
         b_in = np.empty(m_contact + 2 * self.nj)
@@ -269,10 +288,10 @@ class TorqueQp:
         A_in[m_contact : m_contact + self.nj, : self.nj] = np.eye(self.nj)
         A_in[m_contact + self.nj :, : self.nj] = -np.eye(self.nj)
         b_in[m_contact:] = np.concatenate([self.tau_max, self.tau_max])
-        A_eq = np.vstack([G for G, _ in eq]) if eq else np.zeros((0, n))
-        b_eq = np.concatenate([r for _, r in eq]) if eq else np.zeros(0)
-        return QpProblem(P=P, g=g, A_eq=A_eq, b_eq=b_eq, A_in=A_in, b_in=b_in, nu_dot_map=(N, n0),
-                         active=dict(active), strict=dict(strict))
+        A_in.setflags(write=False)
+        b_in.setflags(write=False)
+        self._inequality_cache[feet] = (A_in, b_in)
+        return A_in, b_in
 
     def _solve(self, problem: QpProblem) -> QpResult:
         solver = self._solvers.get(problem.key)
