@@ -228,7 +228,7 @@ def test_a_foot_whose_plan_and_force_disagree_is_relaxed_into_the_cost(controlle
     right = controller.dynamics.compute(q, v).feet["right"]
     # aimed touchdown_depth below the floor: the task asks the foot down
     assert (rows["right"].r + right.drift)[2] == pytest.approx(
-        -controller.params.feet_kp[2] * controller.params.torque_touchdown_depth, rel=1e-6)
+        -controller.params.torque_feet_kp[2] * controller.params.torque_touchdown_depth, rel=1e-6)
 
 
 def test_an_infeasible_stack_falls_back_to_relaxed_tasks_then_to_the_last_torque(controller, standing, monkeypatch):

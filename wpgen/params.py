@@ -101,7 +101,8 @@ class ControllerParams:
     # Torque QP (wpgen/control/torque_qp.py); sources and measurements in models/icub/robot.yaml.
     torque_com_kp: float = 150.0  # [1/s^2] CoM task stiffness
     torque_com_kd: float = 24.5  # [1/s] CoM task damping (2 sqrt(kp): critically damped)
-    torque_feet_kd: tuple[float, float, float, float, float, float] = (17.3, 17.3, 20.0, 44.7, 44.7, 44.7)  # [1/s] swing
+    torque_feet_kp: tuple[float, float, float, float, float, float] = (1000.0,) * 6  # [1/s^2] swing foot PD
+    torque_feet_kd: tuple[float, float, float, float, float, float] = (63.2,) * 6  # [1/s] 2 sqrt(kp)
     torque_contact_kp: float = 10.0  # [1/s^2] small PD of a foot in contact towards its planned pose
     torque_contact_kd: float = 6.3  # [1/s]
     torque_torso_kp: float = 100.0  # [1/s^2] chest orientation (SO(3) PD)

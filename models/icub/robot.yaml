@@ -128,3 +128,19 @@ controller:
   torsional_friction: 0.01333  # WBC 1/75
   fz_min: 10.0            # WBC f_z,min
   torque_max: 50.0        # WBC tau_max
+  # Torque QP (wpgen/control/torque_qp.py). Measured with wpgen.control.bench_torque.play_run on
+  # straight.yaml (QP at 100 Hz, physics 1 kHz): CoM RMS 0.15 mm, landing 0.58 mm mean, no fallback.
+  torque_com_kp: 150.0    # [1/s^2] research/mujoco_walking.md: CoM gain ~150 walked (40 gave 7 mm on turn_right)
+  torque_com_kd: 24.5     # [1/s] 2 sqrt(kp), critically damped
+  torque_feet_kp: [1000.0, 1000.0, 1000.0, 1000.0, 1000.0, 1000.0]  # [1/s^2] swing; measured: landing 0.58 mm (WBC's 75-500: 1.21 mm)
+  torque_feet_kd: [63.2, 63.2, 63.2, 63.2, 63.2, 63.2]  # [1/s] 2 sqrt(kp)
+  torque_contact_kp: 10.0  # [1/s^2] foot in contact: rigid (zero acceleration) plus this small PD to the plan
+  torque_contact_kd: 6.3   # [1/s]
+  torque_torso_kp: 100.0   # [1/s^2] chest SO(3) PD (wpgen choice)
+  torque_torso_kd: 20.0    # [1/s]
+  torque_posture_kp: 100.0  # [1/s^2] postural PD towards the IK posture (wpgen choice)
+  torque_posture_kd: 20.0  # [1/s]
+  torque_posture_weight: 1.0  # the paper's unit weight of the postural term (eq. 28)
+  torque_relaxed_weight: 1000.0  # a foot task whose planned contact and measured force disagree, in the cost
+  torque_touchdown_depth: 0.002  # [m] research/mujoco_walking.md: land aiming 2 mm below the floor
+  torque_cop_margin: 0.01  # [m] research/mujoco_walking.md minimal QP: CoP in the sole shrunk by 1 cm

@@ -210,7 +210,7 @@ class TorqueQp:
                 kp, kd = np.full(6, p.torque_contact_kp), np.full(6, p.torque_contact_kd)
                 acc_ff, vel_ref = np.zeros(6), np.zeros(6)
             else:
-                kp, kd = np.asarray(p.feet_kp), np.asarray(p.torque_feet_kd)
+                kp, kd = np.asarray(p.torque_feet_kp), np.asarray(p.torque_feet_kd)
                 acc_ff, vel_ref = plan.acceleration, plan.velocity
                 if plan.contact:  # planned down but the floor does not push yet: aim below the floor
                     position_ref = position_ref - np.array([0.0, 0.0, p.torque_touchdown_depth])
