@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import mujoco
 import numpy as np
 import pinocchio as pin
 import pytest
 
+from wpgen.control.bench_torque import play_run
 from wpgen.control.contacts import contact_rows
 from wpgen.control.dynamics import FEET
 from wpgen.control.mujoco_state import StateMap
@@ -14,7 +17,9 @@ from wpgen.control.qp import QpResult
 from wpgen.control.torque_qp import TorqueQp
 from wpgen.control.torque_types import FootReference, TorqueReference
 from wpgen.params import GRAVITY, ControllerParams, build_params
+from wpgen.pipeline import plan_to_folder
 from wpgen.robot import load_robot
+from wpgen.scenario import load_scenario
 from wpgen.sim.measure import Sensors
 from wpgen.sim.mujoco_model import load_scene, standing_state, use_actuators
 
@@ -283,3 +288,11 @@ def test_stands_two_seconds_in_mujoco_under_torque_control(robot, mj_model, cont
     assert np.all(np.isfinite(data.qpos))
     assert max(errors) < 1e-3
     assert controller.statistics()["counts"] == {"solved": len(errors)}
+
+
+def test_walks_the_first_step_of_straight_yaml_in_mujoco(tmp_path):
+    run, _ = plan_to_folder(load_scenario(Path(__file__).parent.parent / "scenarios" / "straight.yaml"), tmp_path / "run")
+    result = play_run(run, duration=2.0)  # the left foot lifts at 0.82 s and lands at 1.42 s
+    assert not result.fell
+    assert result.com_rms < 1e-3 and result.landing_max < 2e-3
+    assert result.counts == {"solved": 200}
