@@ -62,7 +62,7 @@ class TorqueCommand:
         contacts: {"left", "right"}: the foot was a contact of the QP (planned and loaded).
         strict: {"com", "left", "right"}: the task was an equality (True) or relaxed into the cost (False).
         status: "solved" (the stack as designed), "relaxed" (fallback: every high-priority task in the
-            cost), "held" (fallback: the last torque held) or "initial" (nothing solved yet).
+            cost) or "held" (fallback: the last torque held; zeros before any solve succeeded).
         iterations: Interior-point iterations of the accepted solve (0 when held).
         fallback: A fallback produced this command.
         solve_time: Clarabel time of the accepted solve (updates and solves of fallbacks included) [s].
