@@ -65,11 +65,6 @@ TASKS = ("com", "left", "right")
 """High-priority tasks, in the order of the equality rows."""
 
 
-def critical_damping(kp: np.ndarray | float) -> np.ndarray:
-    """kd = 2 sqrt(kp) [1/s] for stiffness kp [1/s^2]."""
-    return 2.0 * np.sqrt(np.asarray(kp, dtype=float))
-
-
 @dataclass(frozen=True)
 class TaskRow:
     """One task as ``J nu_dot = r``: J (rows, nv), r (rows,) = reference acceleration - J'nu."""
@@ -320,4 +315,4 @@ class TorqueQp:
         return self.dynamics.compute(q, v).chest.rotation
 
 
-__all__ = ["QpProblem", "TaskRow", "TorqueQp", "critical_damping"]
+__all__ = ["QpProblem", "TaskRow", "TorqueQp"]
