@@ -20,6 +20,7 @@ from wpgen.errors import InputError
 from wpgen.params import PlannerParams
 import numpy as np
 
+from wpgen.planner.foot_offset import foot_offset, lateral_offset
 from wpgen.planner.footsteps import left_in_right_y
 from wpgen.planner.segment import MIDDLE_LOAD, GaitSamples, MergeState
 from wpgen.planner.timeline import MergePoint, SolePose, Step, Timeline, Transfer, full_load, other
@@ -30,15 +31,14 @@ from wpgen.planner.unicycle import UnicycleState, state_from_sole
 def step_targets(reference: Any, start: UnicycleState, params: PlannerParams) -> list[tuple[Foot, SolePose]]:
     """The footholds of the sequence, the closing (parallel) step included, in order."""
     foot: Foot = "right" if reference.turn < 0 else "left"
-    m = params.nominal_width / 2.0
     x, y, theta = start.x, start.y, start.theta
     targets: list[tuple[Foot, SolePose]] = []
     for _ in range(int(reference.count)):
         heading = theta + reference.turn / 2.0  # advance along the mean heading of the arc
         x, y = x + reference.length * math.cos(heading), y + reference.length * math.sin(heading)
         theta += reference.turn
-        side = m if foot == "left" else -m
-        targets.append((foot, SolePose(x - side * math.sin(theta), y + side * math.cos(theta), theta)))
+        dx, dy = foot_offset(theta, lateral_offset(foot, params.nominal_width))
+        targets.append((foot, SolePose(x + dx, y + dy, theta)))
         foot = other(foot)
     last_foot, last_pose = targets[-1]
     targets.append((foot, last_pose.parallel(last_foot, params.nominal_width)))

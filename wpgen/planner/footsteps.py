@@ -15,6 +15,8 @@ from __future__ import annotations
 import numpy as np
 
 from wpgen.params import PlannerParams
+from wpgen.planner.angles import yaw_difference
+from wpgen.planner.foot_offset import foot_offset, lateral_offset
 from wpgen.planner.timeline import SolePose, other
 from wpgen.planner.types import Foot
 from wpgen.planner.unicycle import UnicycleTrajectory
@@ -32,9 +34,8 @@ SQUARE_YAW_TOLERANCE = 0.02
 
 def candidate_poses(unicycle: UnicycleTrajectory, foot: Foot, params: PlannerParams) -> np.ndarray:
     """(n, 3) candidate footholds (x, y, yaw) of `foot` at every unicycle sample (eq. 14)."""
-    m = params.nominal_width / 2.0 if foot == "left" else -params.nominal_width / 2.0
-    c, s = np.cos(unicycle.theta), np.sin(unicycle.theta)
-    return np.column_stack((unicycle.position[:, 0] - m * s, unicycle.position[:, 1] + m * c, unicycle.theta))
+    dx, dy = foot_offset(unicycle.theta, lateral_offset(foot, params.nominal_width))
+    return np.column_stack((unicycle.position[:, 0] + dx, unicycle.position[:, 1] + dy, unicycle.theta))
 
 
 def left_in_right_y(left: np.ndarray, right: np.ndarray) -> np.ndarray:
@@ -51,12 +52,12 @@ def left_in_right_y(left: np.ndarray, right: np.ndarray) -> np.ndarray:
 def feasible(candidates: np.ndarray, foot: Foot, stance: SolePose, params: PlannerParams) -> np.ndarray:
     """(n,) True where the swing foot `foot` landing at a candidate meets eq. 17c-e w.r.t. the stance foot.
 
-    17c: ``||x_swing - x_stance|| <= d_max``; 17d: ``|theta_swing - theta_stance| <= theta_max``;
+    17c: ``||x_swing - x_stance|| <= d_max``; 17d: ``|theta_swing - theta_stance| <= theta_max`` (wrapped);
     17e: the left foot's y in the right foot's frame ``>= w_min`` (the feet never cross).
     """
     stance_pose = np.array([stance.x, stance.y, stance.yaw])
     distance = np.hypot(candidates[:, 0] - stance.x, candidates[:, 1] - stance.y)
-    turn = np.abs(candidates[:, 2] - stance.yaw)
+    turn = np.abs(yaw_difference(candidates[:, 2], stance.yaw))
     if foot == "left":
         width = left_in_right_y(candidates, stance_pose)
     else:
@@ -75,7 +76,7 @@ def is_tiny(candidates: np.ndarray, current: SolePose, params: PlannerParams) ->
     (walkingV2Unicycle.ini minStepLength / minAngleVariation): the robot stands instead of stepping in place.
     """
     length = np.hypot(candidates[:, 0] - current.x, candidates[:, 1] - current.y)
-    turn = np.abs(candidates[:, 2] - current.yaw)
+    turn = np.abs(yaw_difference(candidates[:, 2], current.yaw))
     return (length < params.min_step_length) & (turn < params.min_step_turn)
 
 

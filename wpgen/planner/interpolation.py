@@ -1,7 +1,7 @@
 """From a timeline to the sampled contact schedule: feet, contacts, load and ZMP reference (paper III-A).
 
 - Swing feet (reference_impl.md section 3): x, y and yaw follow a cubic from lift-off to impact
-  with zero velocity at both ends; z rises to ``step_height`` at ``swing_apex_ratio`` of the swing
+  with zero velocity at both ends, the yaw turning the short way (wrapped difference); z rises to ``step_height`` at ``swing_apex_ratio`` of the swing
   and lands, with zero vertical velocity at lift-off, apex and landing. A foot is in contact
   (z exactly 0, pose frozen) from its impact sample to its lift-off sample, both included.
 - Load: ``left_load`` follows a cubic Hermite during each switch and is held in between;
@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from wpgen.params import PlannerParams
+from wpgen.planner.angles import yaw_difference
 from wpgen.planner.timeline import FEET, Timeline, Transfer
 from wpgen.planner.types import PHASES, ContactSchedule
 
@@ -81,8 +82,9 @@ def feet_trajectories(timeline: Timeline, params: PlannerParams) -> dict[str, tu
             s = (k[swing] - step.lift) / (step.impact - step.lift)
             blend = smoothstep(s)[:, None]
             begin = np.array([step.start.x, step.start.y, step.start.yaw])
-            end = np.array([step.target.x, step.target.y, step.target.yaw])
-            planar = begin + (end - begin) * blend
+            change = np.array([step.target.x - step.start.x, step.target.y - step.start.y,
+                               yaw_difference(step.target.yaw, step.start.yaw)])  # the yaw turns the short way
+            planar = begin + change * blend
             pose[swing] = np.column_stack(
                 (planar[:, 0], planar[:, 1], swing_height(s, params.step_height, params.swing_apex_ratio), planar[:, 2])
             )

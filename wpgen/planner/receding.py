@@ -28,7 +28,7 @@ from wpgen.planner.fixed_steps import fixed_steps_timeline
 from wpgen.planner.interpolation import concatenate, interpolate, load_profile, slice_schedule
 from wpgen.planner.lag import lag_metrics, stitch_unicycles
 from wpgen.planner.references import reference_kind
-from wpgen.planner.segment import MergeState, Replan, initial_state, replan
+from wpgen.planner.segment import MergeState, Replan, initial_state, measured_sole, replan
 from wpgen.planner.timeline import FEET, MergePoint, SolePose, Step, Timeline
 from wpgen.planner.types import ContactSchedule, Foot, Foothold, PlanSegment, WalkPlan
 from wpgen.planner.unicycle import UnicycleTrajectory
@@ -73,7 +73,8 @@ def merge_state(
         merge: One of its merge points.
         dt: Control period [s].
         measured_feet: {"left": (x, y, yaw), "right": (x, y, yaw)} measured sole poses [m, rad] that replace
-            the planned footholds (both feet are on the ground at a merge point).
+            the planned footholds (both feet are on the ground at a merge point); wrapped yaws are taken on the
+            planned yaws' branch.
     """
     feet = dict(timeline.feet)
     impacts = dict(timeline.impacts)
@@ -81,7 +82,7 @@ def merge_state(
         if step.impact <= merge.k:
             feet[step.foot], impacts[step.foot] = step.target, step.impact
     if measured_feet is not None:
-        feet = {foot: SolePose(*map(float, measured_feet[foot])) for foot in FEET}
+        feet = {foot: measured_sole(measured_feet[foot], feet[foot].yaw) for foot in FEET}
     load, rate = load_profile(timeline, np.array([merge.k]), dt)
     return MergeState(
         merge.k, feet, impacts, float(load[0]), float(rate[0]), merge.standing_since, merge.earliest_start

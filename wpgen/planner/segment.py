@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from wpgen.params import PlannerParams
+from wpgen.planner.angles import unwrap_near
 from wpgen.planner.footsteps import best_candidate, candidate_poses, feasible, is_square, is_tiny, step_cost
 from wpgen.planner.references import joystick_axes, waypoint_path
 from wpgen.planner.timeline import FEET, MergePoint, SolePose, Step, Timeline, Transfer, full_load, other
@@ -133,13 +134,24 @@ def initial_state(params: PlannerParams, measured_feet: dict[str, Any] | None = 
     Args:
         params: Planner parameters (nominal_width).
         measured_feet: Optional measured sole poses {"left": (x, y, yaw), "right": (x, y, yaw)} [m, rad]
-            replacing the nominal ones.
+            replacing the nominal ones; yaws may be wrapped (the right yaw is taken on the left one's branch).
     """
     half = params.nominal_width / 2.0
     feet = {"left": SolePose(0.0, half, 0.0), "right": SolePose(0.0, -half, 0.0)}
     if measured_feet is not None:
-        feet = {foot: SolePose(*map(float, measured_feet[foot])) for foot in FEET}
+        left = SolePose(*map(float, measured_feet["left"]))
+        feet = {"left": left, "right": measured_sole(measured_feet["right"], left.yaw)}
     return MergeState(0, feet, {"left": 0, "right": 0}, MIDDLE_LOAD, 0.0, standing_since=0, earliest_start=0)
+
+
+def measured_sole(pose: Any, planned_yaw: float) -> SolePose:
+    """A measured sole pose (x [m], y [m], yaw [rad]) with its yaw on the branch of `planned_yaw` [rad].
+
+    Measured yaws are often wrapped to (-pi, pi]; the plan's yaws are continuous, so the measured one is
+    replaced by the equal angle nearest to the plan (outputs stay continuous, swings turn the short way).
+    """
+    x, y, yaw = map(float, pose)
+    return SolePose(x, y, unwrap_near(yaw, planned_yaw))
 
 
 def unicycle_from(
@@ -445,4 +457,4 @@ def _committed(merges: list[MergePoint], steps: list[Step], k_start: int, k_end:
     return tuple(m for m in inside if m.standing_since is None or m.k > steps[0].impact)
 
 
-__all__ = ["GaitSamples", "MIDDLE_LOAD", "MergeState", "Replan", "initial_state", "replan", "unicycle_from"]
+__all__ = ["GaitSamples", "MIDDLE_LOAD", "MergeState", "Replan", "initial_state", "measured_sole", "replan", "unicycle_from"]

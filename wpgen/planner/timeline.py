@@ -12,6 +12,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from wpgen.planner.angles import yaw_difference
+from wpgen.planner.foot_offset import foot_offset
 from wpgen.planner.types import Foot
 
 FEET: tuple[Foot, Foot] = ("left", "right")
@@ -38,13 +40,12 @@ class SolePose:
     def parallel(self, foot: Foot, width: float) -> "SolePose":
         """Where the other foot stands parallel to this `foot`, `width` [m] apart (eq. 14 with equal theta)."""
         side = -1.0 if foot == "left" else 1.0  # the other foot is to the right of a left foot
-        return SolePose(
-            self.x - side * width * math.sin(self.yaw), self.y + side * width * math.cos(self.yaw), self.yaw
-        )
+        dx, dy = foot_offset(self.yaw, side * width)
+        return SolePose(self.x + dx, self.y + dy, self.yaw)
 
     def distance(self, other_pose: "SolePose") -> tuple[float, float]:
-        """(planar distance [m], absolute yaw difference [rad]) to another pose."""
-        return math.hypot(self.x - other_pose.x, self.y - other_pose.y), abs(self.yaw - other_pose.yaw)
+        """(planar distance [m], absolute wrapped yaw difference [rad]) to another pose."""
+        return math.hypot(self.x - other_pose.x, self.y - other_pose.y), abs(yaw_difference(self.yaw, other_pose.yaw))
 
 
 @dataclass(frozen=True)

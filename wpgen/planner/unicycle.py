@@ -32,6 +32,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from wpgen.params import PlannerParams
+from wpgen.planner.foot_offset import foot_offset, lateral_offset
+from wpgen.planner.types import Foot
 
 
 @dataclass(frozen=True)
@@ -99,10 +101,10 @@ def feedback_gains(params: PlannerParams) -> tuple[float, float]:
     return k, k * params.reference_offset * omega_max / v_max
 
 
-def state_from_sole(x: float, y: float, yaw: float, foot: str, params: PlannerParams) -> UnicycleState:
-    """The unicycle a sole was placed from, inverting eq. 14 (x_l = x + R(theta) [0, m], m = width / 2)."""
-    m = params.nominal_width / 2.0 if foot == "left" else -params.nominal_width / 2.0
-    return UnicycleState(x + m * math.sin(yaw), y - m * math.cos(yaw), yaw)
+def state_from_sole(x: float, y: float, yaw: float, foot: Foot, params: PlannerParams) -> UnicycleState:
+    """The unicycle a sole was placed from, inverting eq. 14 (:mod:`wpgen.planner.foot_offset`)."""
+    dx, dy = foot_offset(yaw, lateral_offset(foot, params.nominal_width))  # type: ignore[arg-type]
+    return UnicycleState(x - dx, y - dy, yaw)
 
 
 def integrate_carrot(
