@@ -12,5 +12,4 @@ reference:
     - {t: 20.0, x: 1.0, y: 0.0}
     - {t: 21.0, x: 0.0, y: 0.0}
 planner:
-  t_min: 3.0
-  joystick_reach: 0.063   # keeps the press linear: v_max falls to 0.0315 m/s with t_min 3 s (reach x gain = v_max)
+  t_min: 3.0              # joystick_reach follows: v_max falls to 0.0315 m/s, and a full press still reaches it

@@ -158,6 +158,7 @@ def test_brisk_fixed_steps_are_balanced(tmp_path: Path) -> None:
     scenario = parse_scenario(
         "name: brisk\nrobot: icub\nduration: 14.0\n"
         "reference: {kind: steps, count: 8, length: 0.1, duration: 0.8, double_support: 0.2}\n"
+        "planner: {t_min: 0.8}\n"
     )
     result = plan_scenario(scenario)
     robot, s, zmp = result.robot, result.plan.schedule, result.com.zmp

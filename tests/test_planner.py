@@ -170,7 +170,8 @@ def test_initial_measured_feet_replace_the_nominal_stance() -> None:
 
 def test_fixed_steps_follow_the_sequence_and_close_the_feet() -> None:
     ref = StepsReference(kind="steps", count=6, length=0.1, duration=1.25, double_support=0.65, turn=0.05)
-    plan = plan_walk(ref, 15.0, PARAMS)
+    params = icub_params(t_min=1.25)  # the paper's IV-A timing
+    plan = plan_walk(ref, 15.0, params)
     steps = steps_of(plan)
     assert len(steps) == 7 and steps[0].foot == "left"
     assert np.allclose(np.diff([f.impact_time for f in steps]), 1.25)
@@ -178,12 +179,13 @@ def test_fixed_steps_follow_the_sequence_and_close_the_feet() -> None:
     assert steps[0].lift_time == pytest.approx(PARAMS.steps_lead_in + 0.32)
     assert steps[1].impact_time - steps[1].lift_time == pytest.approx(0.6)
     assert [f.yaw for f in steps] == pytest.approx([0.05 * i for i in range(1, 7)] + [0.3])
-    assert plan_problems(plan, PARAMS, 15.0, steps_kind=True) == []
+    assert plan_problems(plan, params, 15.0, steps_kind=True) == []
 
 
 def test_fixed_steps_that_do_not_fit_are_refused() -> None:
-    ref = StepsReference(kind="steps", count=10, length=0.1, duration=1.25, double_support=0.65, turn=0.0)
-    expected = r"10 steps of 1.25 s plus the closing step end at t=13.92 s, but the walk must be over by t=11.70 s"
+    ref = StepsReference(kind="steps", count=10, length=0.1, duration=1.3, double_support=0.65, turn=0.0)
+    expected = (r"reference.count: 10 steps of 1.3 s \(after 0.5 s standing, plus the closing step\) end at t=14.47 s, "
+                r"but the walk must be over by t=11.70 s")
     with pytest.raises(InputError, match=expected):
         plan_walk(ref, 14.0, PARAMS)
 

@@ -17,14 +17,14 @@ axis = st.one_of(st.just(0.0), st.floats(-1.0, 1.0))
 
 @st.composite
 def joystick_profiles(draw: st.DrawFn) -> tuple[object, float]:
-    duration = draw(st.floats(0.5, 50.0))
+    duration = round(draw(st.floats(0.5, 50.0)), 2)  # [s] on the 10 ms grid
     times = sorted(set(draw(st.lists(st.floats(0.0, duration), min_size=1, max_size=6))))
     return joystick(*[(t, draw(axis), draw(axis)) for t in times]), duration
 
 
 @st.composite
 def waypoint_profiles(draw: st.DrawFn) -> tuple[object, float]:
-    duration = draw(st.floats(0.5, 50.0))
+    duration = round(draw(st.floats(0.5, 50.0)), 2)  # [s] on the 10 ms grid
     times = sorted(set(draw(st.lists(st.floats(0.0, duration), min_size=1, max_size=5))))
     coordinate = st.floats(-1.5, 1.5)
     points = [Waypoint(t=t, x=draw(coordinate), y=draw(coordinate)) for t in times]

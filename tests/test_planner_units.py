@@ -37,7 +37,7 @@ def test_speed_limits_follow_the_step_constraints() -> None:
 
 @pytest.mark.parametrize("axis", [0, 1])
 def test_joystick_speed_grows_linearly_up_to_a_full_press(axis: int) -> None:
-    """A full press just reaches the saturation, so every press gives a proportional speed (eq. 5)."""
+    """A full press reaches the saturation exactly (derived joystick_reach), every press a proportional speed (eq. 5)."""
     v_max, omega_max = velocity_limits(PARAMS)
     rates = []
     for press in (0.25, 0.5, 1.0):
@@ -46,7 +46,7 @@ def test_joystick_speed_grows_linearly_up_to_a_full_press(axis: int) -> None:
         assert not u.saturated.any()
         rates.append(u.position[-1, 0] / 2.0 if axis == 0 else u.theta[-1] / 2.0)
     limit = v_max if axis == 0 else omega_max
-    assert rates[2] == pytest.approx(limit, rel=0.01) and rates[2] <= limit
+    assert rates[2] == pytest.approx(limit, rel=1e-9)
     assert rates[0] == pytest.approx(rates[2] / 4) and rates[1] == pytest.approx(rates[2] / 2)
 
 

@@ -181,7 +181,8 @@ def test_deep_nesting_refused() -> None:
 
 def test_crossing_fixed_steps_refused() -> None:
     data = dict(VALID, duration=30.0,
-                reference={"kind": "steps", "count": 6, "length": 0.0, "duration": 1.3, "double_support": 0.5, "turn": 0.785})
+                reference={"kind": "steps", "count": 6, "length": 0.0, "duration": 1.3, "double_support": 0.5, "turn": 0.785},
+                planner={"theta_max": 1.0})
     error = _refused(_yaml(data))
     assert error.field == "reference.turn" and "would cross" in error.message
 
@@ -205,12 +206,12 @@ def test_alias_bomb_refused() -> None:
 
 
 def test_steps_must_fit_in_duration() -> None:
-    data = dict(VALID, reference={"kind": "steps", "count": 20, "length": 0.1, "duration": 1.0, "double_support": 0.5})
+    data = dict(VALID, reference={"kind": "steps", "count": 20, "length": 0.1, "duration": 1.3, "double_support": 0.5})
     error = _refused(_yaml(data))
     assert error.field == "reference.count"
     data["reference"]["double_support"] = 1.5
     error = _refused(_yaml(data))
-    assert "must leave a swing" in error.message
+    assert error.field == "reference.double_support" and "leaves a swing of -0.200 s, shorter than 0.05 s" in error.message
 
 
 def test_load_scenario_file_problems(tmp_path: Path) -> None:
@@ -247,7 +248,7 @@ _BASES = [
     VALID,
     {"name": "s", "robot": "icub", "duration": 20.0,
      "reference": {"kind": "steps", "count": 4, "length": 0.1, "duration": 1.3, "double_support": 0.6, "turn": 0.1},
-     "planner": {"t_min": 1.5}, "pushes": [{"t": 3.0, "body": "chest", "force": [0.0, 30.0, 0.0], "duration": 0.1}]},
+     "planner": {"t_min": 1.2}, "pushes": [{"t": 3.0, "body": "chest", "force": [0.0, 30.0, 0.0], "duration": 0.1}]},
     {"name": "w", "robot": "icub", "duration": 20.0,
      "reference": {"kind": "waypoints", "points": [{"t": 0.0, "x": 0.1, "y": 0.0}, {"t": 9.0, "x": 1.0, "y": 0.5}]},
      "mpc": {"kind": "preview"}},

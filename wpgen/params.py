@@ -37,7 +37,7 @@ class PlannerParams:
     step_height: float = 0.02  # [m] swing apex height
     switch_ratio: float = 0.5  # [-] share of a step spent in double support
     horizon: float = 6.0  # [s] planner horizon T
-    joystick_reach: float = 0.145  # [m] distance of F* from F at full joystick (unicycle_gain * reach = v_max)
+    joystick_reach: float | None = None  # [m] F* from F at full joystick; None: v_max / unicycle_gain (a full press is the fastest walk)
     unicycle_gain: float = 0.5  # [1/s] K of eq. 5 (forward; the lateral gain is scaled, see planner/unicycle.py)
     reference_offset: float = 0.1  # [m] d_1 of Fig. 1 (F ahead of the unicycle)
     min_step_length: float = 0.05  # [m] a step shorter than this (and turning less than min_step_turn) is not taken
@@ -113,7 +113,7 @@ def build_params(cls: type[P], defaults: dict[str, Any], overrides: dict[str, An
 
     Unknown names raise :class:`InputError` listing the valid ones.
     """
-    types = {f.name: type(f.default) for f in dataclasses.fields(cls)}
+    types = {f.name: field_kind(f) for f in dataclasses.fields(cls)}
     merged: dict[str, Any] = {}
     for source in (defaults or {}), (overrides or {}):
         for key, value in source.items():
@@ -121,6 +121,11 @@ def build_params(cls: type[P], defaults: dict[str, Any], overrides: dict[str, An
                 raise InputError(f"{where or cls.__name__}: unknown parameter '{key}'; valid: {', '.join(types)}")
             merged[key] = _typed(value, types[key], f"{where or cls.__name__}.{key}")
     return cls(**merged)  # type: ignore[call-arg]
+
+
+def field_kind(f: dataclasses.Field) -> type:
+    """The type of a parameter field: that of its default (float for an optional number, default None)."""
+    return float if f.default is None else type(f.default)
 
 
 def _typed(value: Any, kind: type, name: str) -> Any:

@@ -25,9 +25,6 @@ from wpgen.yaml12 import SafeLoader12
 MAX_DURATION = 3600.0
 """Longest scenario [s] (one hour of walking; longer is surely a typo)."""
 
-MIN_PHASE = 0.05
-"""Shortest double support or swing of a fixed step [s] (5 control samples)."""
-
 MAX_FILE_BYTES = 1_000_000
 MAX_YAML_NODES = 200_000
 """YAML node budget: refuses alias bombs before they expand."""
@@ -102,17 +99,8 @@ class StepsReference(_Model):
     count: Annotated[int, Field(ge=1, le=1000)]
     length: Annotated[float, Field(ge=-0.5, le=0.5)]  # [m] between consecutive footholds, along the walk
     duration: Annotated[float, Field(gt=0.2, le=30.0)]  # [s] impact to impact
-    double_support: Annotated[float, Field(ge=MIN_PHASE, le=30.0)]  # [s]
+    double_support: Annotated[float, Field(gt=0.0, le=30.0)]  # [s] (phase rules: wpgen.planner.rules)
     turn: Annotated[float, Field(ge=-math.pi / 4, le=math.pi / 4)] = 0.0  # [rad] yaw change per step
-
-    @model_validator(mode="after")
-    def _double_support_shorter(self) -> "StepsReference":
-        if not self.double_support + MIN_PHASE <= self.duration:
-            raise ValueError(
-                f"double_support ({self.double_support} s) must leave a swing of at least {MIN_PHASE} s "
-                f"in the step duration ({self.duration} s)"
-            )
-        return self
 
 
 Reference = Annotated[Union[JoystickReference, WaypointsReference, StepsReference], Field(discriminator="kind")]
@@ -171,7 +159,7 @@ def _override_model(cls: type, name: str) -> type[BaseModel]:
         if bounds is not None:
             lo, hi, inclusive = bounds
             constraint = {"ge" if inclusive else "gt": lo, "le": hi}
-        default = f.default
+        default = 0.0 if f.default is None else f.default  # an optional number (None: derived) is a float
         if isinstance(default, bool):
             annotation: Any = bool
         elif isinstance(default, int):
@@ -347,40 +335,19 @@ def _check_robot_and_params(scenario: Scenario, source: str, lines: dict[tuple[A
         planner = build_params(PlannerParams, spec.get("planner") or {}, scenario.overrides("planner"), where="planner")
     except (InputError, TypeError) as exc:
         raise ScenarioError(source, "planner", str(exc), lines.get(("planner",))) from None
-    from wpgen.planner.receding import planner_param_problems
+    from wpgen.planner.rules import reference_problems
 
-    problems = planner_param_problems(planner)
     mpc = build_params(MpcParams, spec.get("mpc") or {}, scenario.overrides("mpc"), where="mpc")
+    problems = reference_problems(scenario.reference, scenario.duration, planner, DT)
     if mpc.horizon_samples * DT > planner.horizon:
-        problems.append(("horizon", f"the MPC previews {mpc.horizon_samples * DT:.2f} s, more than the planner horizon "
-                                    f"({planner.horizon} s) it previews"))
-    ref = scenario.reference
-    if isinstance(ref, StepsReference):
-        from wpgen.planner.fixed_steps import crossing_step, last_impact_sample
-        from wpgen.planner.receding import stop_sample
-
-        last, stop = last_impact_sample(ref, planner, DT), stop_sample(scenario.duration, planner, DT)
-        if last > stop:
-            raise ScenarioError(
-                source, "reference.count",
-                f"{ref.count} steps of {ref.duration} s (after {planner.steps_lead_in} s standing, plus the closing "
-                f"step) end at t={last * DT:.2f} s, but the walk must be over by t={stop * DT:.2f} s to switch "
-                f"({planner.last_switch_time} s) and stand still ({planner.rest_time} s) before the scenario ends "
-                f"at {scenario.duration} s",
-                _nearest_line(lines, ("reference", "count")),
-            )
-        crossing = crossing_step(ref, planner)
-        if crossing is not None:
-            raise ScenarioError(
-                source, "reference.turn",
-                f"foothold {crossing} of the sequence puts the left sole less than w_min ({planner.w_min} m) to the "
-                "left of the right sole (eq. 17e): the feet would cross; use a smaller turn or a longer step",
-                _nearest_line(lines, ("reference", "turn")),
-            )
+        problems.append(("planner.horizon", f"the MPC previews {mpc.horizon_samples * DT:.2f} s, more than the "
+                                            f"planner horizon ({planner.horizon} s) it previews"))
     if problems:
-        key, message = problems[0]
-        path = ("planner", key) if ("planner", key) in lines else ("planner",)
-        raise ScenarioError(source, f"planner.{key}", message + " (robot defaults merged with the scenario)", _nearest_line(lines, path))
+        field, message = problems[0]
+        path = tuple(int(p) if p.isdigit() else p for p in field.split("."))
+        if path[0] == "planner":
+            message += " (robot defaults merged with the scenario)"
+        raise ScenarioError(source, field, message, _nearest_line(lines, path))
     for stage, cls in (("mpc", MpcParams), ("ik", IkParams), ("controller", ControllerParams)):
         try:
             build_params(cls, spec.get(stage) or {}, scenario.overrides(stage), where=stage)

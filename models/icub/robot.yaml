@@ -79,7 +79,7 @@ planner:
   step_height: 0.02       # walkingV2Unicycle.ini stepHeight
   switch_ratio: 0.5       # switchOverSwingRatio 1.0 -> DS share r/(1+r) = 50 %
   horizon: 6.0            # walkingV2Unicycle.ini plannerHorizon
-  joystick_reach: 0.145   # wpgen: = v_max / unicycle_gain (0.0727 / 0.5), so a full press just reaches v_max and speed grows linearly with the press
+  # joystick_reach is derived: v_max / unicycle_gain (0.0727 / 0.5 = 0.145 m), so a full press is always the fastest walk the limits allow
   unicycle_gain: 0.5      # wpgen: K of eq. 5, time constant 2 s ~ one step at full speed (the reference's 10 only suits its fixed goal far ahead)
   reference_offset: 0.1   # walkingV2Unicycle.ini referencePosition (0.1, 0)
   min_step_length: 0.05   # walkingV2Unicycle.ini minStepLength

@@ -65,6 +65,7 @@ name: bench_mpc
 robot: icub
 duration: {seconds}
 reference: {{kind: steps, count: {count}, length: 0.14, duration: {STEP_DURATION}, double_support: 0.25, turn: 0.1}}
+planner: {{t_min: {STEP_DURATION}, d_max: 0.2}}  # brisker than iCub's step limits (swings land 0.198 m away), on purpose
 """
     scenario = parse_scenario(text, "<bench mpc>")
     robot = load_robot(scenario.robot)

@@ -16,12 +16,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from wpgen.errors import InputError
 from wpgen.params import PlannerParams
-import numpy as np
-
 from wpgen.planner.foot_offset import foot_offset, lateral_offset
-from wpgen.planner.footsteps import left_in_right_y
 from wpgen.planner.segment import MIDDLE_LOAD, GaitSamples, MergeState
 from wpgen.planner.timeline import MergePoint, SolePose, Step, Timeline, Transfer, full_load, other
 from wpgen.planner.types import Foot
@@ -53,29 +49,14 @@ def last_impact_sample(reference: Any, params: PlannerParams, dt: float) -> int:
     return first_lift + step - double + int(reference.count) * step
 
 
-def crossing_step(reference: Any, params: PlannerParams) -> int | None:
-    """Index (1-based) of the first foothold of the sequence that puts the left sole less than ``w_min``
-    to the left of the right sole (eq. 17e: the feet would cross or collide), or None."""
-    m = params.nominal_width / 2.0
-    feet = {"left": SolePose(0.0, m, 0.0), "right": SolePose(0.0, -m, 0.0)}
-    start = state_from_sole(0.0, m, 0.0, "left", params)
-    for i, (foot, pose) in enumerate(step_targets(reference, start, params), start=1):
-        feet[foot] = pose
-        left, right = feet["left"], feet["right"]
-        offset = left_in_right_y(np.array([left.x, left.y, left.yaw]), np.array([right.x, right.y, right.yaw]))[0]
-        if offset < params.w_min - 1e-9:
-            return i
-    return None
-
-
 def fixed_steps_timeline(
-    reference: Any, state: MergeState, params: PlannerParams, *, k_end: int, k_stop: int, dt: float
+    reference: Any, state: MergeState, params: PlannerParams, *, k_end: int, dt: float
 ) -> Timeline:
     """The whole walk of a ``steps`` reference, from the initial state to the scenario end.
 
-    Raises:
-        InputError: The sequence does not end (last impact) by ``k_stop``, i.e. the scenario is too short
-            to walk it and stand still for last_switch_time + rest_time afterwards.
+    The sequence must meet the rules of :func:`wpgen.planner.rules.steps_problems` (eq. 16-17, phases,
+    its last impact in time to stand still before ``k_end``); :func:`wpgen.planner.receding.plan_walk`
+    checks them first.
     """
     gait = GaitSamples.from_params(params, dt)
     step = round(reference.duration / dt)
@@ -84,13 +65,6 @@ def fixed_steps_timeline(
     targets = step_targets(reference, state_from_sole(left.x, left.y, left.yaw, "left", params), params)
     lead_in = round(params.steps_lead_in / dt)
     first_lift = lead_in + max(1, double // 2)
-    last_impact = last_impact_sample(reference, params, dt)
-    if last_impact > k_stop:
-        raise InputError(
-            f"planner: {int(reference.count)} steps of {reference.duration} s plus the closing step end at "
-            f"t={last_impact * dt:.2f} s, but the walk must be over by t={k_stop * dt:.2f} s to stand still "
-            f"{params.last_switch_time + params.rest_time:.2f} s before the scenario ends"
-        )
     feet = dict(state.feet)
     steps, transfers, merges = [], [], []
     load, switch_start, lift = MIDDLE_LOAD, lead_in, first_lift
@@ -99,7 +73,7 @@ def fixed_steps_timeline(
         transfers.append(Transfer(switch_start, lift, load, full_load(other(foot))))
         if i > 0:
             merges.append(MergePoint(switch_start + round(gait.merge_ratio * (lift - switch_start))))
-        steps.append(Step(foot, feet[foot], target, lift, impact))
+        steps.append(Step(foot, feet[foot], target, lift, impact, from_standing=i == 0))
         feet[foot] = target
         load, switch_start, lift = full_load(other(foot)), impact, impact + double
     settled = switch_start + gait.final_switch
@@ -119,4 +93,4 @@ def fixed_steps_timeline(
     )
 
 
-__all__ = ["crossing_step", "fixed_steps_timeline", "last_impact_sample", "step_targets"]
+__all__ = ["fixed_steps_timeline", "last_impact_sample", "step_targets"]

@@ -28,39 +28,21 @@ from wpgen.planner.fixed_steps import fixed_steps_timeline
 from wpgen.planner.interpolation import concatenate, interpolate, load_profile, slice_schedule
 from wpgen.planner.lag import lag_metrics, stitch_unicycles
 from wpgen.planner.references import reference_kind
+from wpgen.planner.rules import Problem, planner_param_problems, reference_problems, stop_sample
 from wpgen.planner.segment import MergeState, Replan, initial_state, measured_sole, replan
 from wpgen.planner.timeline import FEET, MergePoint, SolePose, Step, Timeline
 from wpgen.planner.types import ContactSchedule, Foot, Foothold, PlanSegment, WalkPlan
 from wpgen.planner.unicycle import UnicycleTrajectory
 
 
-def stop_sample(duration: float, params: PlannerParams, dt: float = DT) -> int:
-    """Last sample at which a foot may land: the walk must then switch and stand still before `duration` [-]."""
-    return math.floor((duration - params.last_switch_time - params.rest_time) / dt + 1e-9)
+def check_planner_params(params: PlannerParams, dt: float = DT) -> None:
+    """Refuse parameter combinations the planner cannot honour, with :class:`InputError` (rules.py)."""
+    _refuse(planner_param_problems(params, dt))
 
 
-def planner_param_problems(params: PlannerParams) -> list[tuple[str, str]]:
-    """(field, message) of every parameter combination the planner cannot honour (empty when fine)."""
-    problems = []
-    if params.t_min > params.t_max:
-        problems.append(("t_min", f"t_min ({params.t_min} s) is larger than t_max ({params.t_max} s)"))
-    if params.nominal_width >= params.d_max:
-        problems.append(("nominal_width", f"nominal_width ({params.nominal_width} m) must be below d_max ({params.d_max} m), "
-                                          "or no step fits (eq. 17c)"))
-    if params.w_min > params.nominal_width:
-        problems.append(("w_min", f"w_min ({params.w_min} m) exceeds nominal_width ({params.nominal_width} m): "
-                                  "standing square would break eq. 17e"))
-    if params.rest_time < 0.0 or params.standing_replan_period <= 0.0:
-        problems.append(("rest_time", f"rest_time ({params.rest_time} s) must be >= 0 and standing_replan_period "
-                                      f"({params.standing_replan_period} s) > 0"))
-    return problems
-
-
-def check_planner_params(params: PlannerParams) -> None:
-    """Refuse parameter combinations the planner cannot honour, with :class:`InputError`."""
-    problems = planner_param_problems(params)
+def _refuse(problems: list[Problem]) -> None:
     if problems:
-        raise InputError("planner: " + "; ".join(message for _, message in problems))
+        raise InputError("; ".join(f"{field}: {message}" for field, message in problems))
 
 
 def merge_state(
@@ -99,35 +81,43 @@ def _footholds(initial: dict[Foot, SolePose], steps: list[Step], dt: float) -> t
     return tuple(rows)
 
 
-def _step_stats(footholds: tuple[Foothold, ...]) -> dict[str, Any]:
-    """Step durations (impact to the other foot's previous impact) and swing lengths of the executed walk."""
+def _step_stats(footholds: tuple[Foothold, ...], steps: list[Step], dt: float) -> dict[str, Any]:
+    """Figures of the executed walk: steps and pauses apart.
+
+    A step's duration runs from the other foot's previous impact to its impact (eq. 16). A step that starts
+    from standing (after a stop) does not have one: the impact-to-impact interval that contains a stop is a
+    pause, reported as ``pauses`` and ``pause_interval_max`` [s]. Swing lengths cover every step.
+    """
+    from_standing = {s.impact * dt for s in steps if s.from_standing}
     last: dict[str, Foothold] = {}
-    durations, lengths = [], []
+    durations, pauses, lengths = [], [], []
     for f in footholds:
         stance = last.get("right" if f.foot == "left" else "left")
         if f.lift_time is not None and stance is not None:
             if stance.impact_time > 0:
-                durations.append(f.impact_time - stance.impact_time)
+                (pauses if f.impact_time in from_standing else durations).append(f.impact_time - stance.impact_time)
             previous = last[f.foot]
             lengths.append(math.hypot(f.x - previous.x, f.y - previous.y))
         last[f.foot] = f
-    summary: dict[str, Any] = {"steps": len(lengths)}
+    summary: dict[str, Any] = {"steps": len(lengths), "pauses": len(pauses)}
     if durations:
         summary.update(step_duration_min=min(durations), step_duration_max=max(durations))
+    if pauses:
+        summary.update(pause_interval_max=max(pauses))
     if lengths:
         summary.update(swing_length_mean=float(np.mean(lengths)), swing_length_max=max(lengths))
     return summary
 
 
-def _fixed_walk(reference: Any, state: MergeState, params: PlannerParams, n: int, k_stop: int, dt: float) -> WalkPlan:
+def _fixed_walk(reference: Any, state: MergeState, params: PlannerParams, n: int, dt: float) -> WalkPlan:
     """A ``steps`` reference: one plan for the whole walk, cut at its merge points into segments."""
-    timeline = fixed_steps_timeline(reference, state, params, k_end=n, k_stop=k_stop, dt=dt)
+    timeline = fixed_steps_timeline(reference, state, params, k_end=n, dt=dt)
     schedule = interpolate(timeline, params, dt)
     horizon = round(params.horizon / dt)
     starts = [0] + [m.k for m in timeline.merges if m.k < n]
     segments = tuple(PlanSegment(k * dt, slice_schedule(schedule, k, min(k + horizon, n) + 1)) for k in starts)
     footholds = _footholds(timeline.feet, list(timeline.steps), dt)
-    stats = {"replans": len(segments), **_step_stats(footholds)}
+    stats = {"replans": len(segments), **_step_stats(footholds, list(timeline.steps), dt)}
     return WalkPlan(footholds, schedule, segments, "steps", lag={}, stats=stats)
 
 
@@ -157,17 +147,18 @@ def plan_walk(
         The executed footholds, the stitched schedule, every replan and the lag of the unicycle.
 
     Raises:
-        InputError: Unknown reference kind, impossible parameters, or a steps sequence too long for the scenario.
+        InputError: Unknown reference kind, or a rule of :mod:`wpgen.planner.rules` broken: impossible parameters,
+            a duration off the control grid, a steps sequence breaking eq. 16-17 or too long for the scenario.
         InfeasibleError: A replan has no merge point within its horizon.
     """
     kind = reference_kind(reference)
-    check_planner_params(params)
+    _refuse(reference_problems(reference, duration, params, dt))
     n = round(duration / dt)
     k_stop = stop_sample(duration, params, dt)
     state = initial_state(params, measured_feet)
     if kind == "steps":
         started = time.perf_counter()
-        plan = _fixed_walk(reference, state, params, n, k_stop, dt)
+        plan = _fixed_walk(reference, state, params, n, dt)
         if timings is not None:
             timings.add("planner", time.perf_counter() - started)
         return plan
@@ -202,7 +193,7 @@ def plan_walk(
     footholds = _footholds(start_feet, executed, dt)
     final_left = next((s.target for s in reversed(executed) if s.foot == "left"), start_feet["left"])
     lag = lag_metrics(stitch_unicycles(pieces), final_left, params, dt)
-    stats = {"replans": len(segments), **_step_stats(footholds)}
+    stats = {"replans": len(segments), **_step_stats(footholds, executed, dt)}
     return WalkPlan(footholds, concatenate(parts), tuple(segments), kind, lag=lag, stats=stats)
 
 

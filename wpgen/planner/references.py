@@ -1,6 +1,7 @@
 """What the unicycle follows: the desired point F* of each reference kind (CONTRACT.md, paper IV-B).
 
-- ``joystick``: axes (x, y) in [-1, 1], linear between keyframes and held after the last.
+- ``joystick``: axes (x, y) in [-1, 1], at rest before the first keyframe, linear between keyframes
+  and held after the last.
   F* = F + R(theta) (x, y) joystick_reach. Online, a replan at time t knows only the value at t
   and holds it over its horizon (the future of a joystick is unknown).
 - ``waypoints``: a world-frame trajectory of F*, linear between points and held after the last
@@ -31,8 +32,11 @@ def reference_kind(reference: Any) -> str:
 
 
 def joystick_axes(reference: Any, t: float) -> tuple[float, float]:
-    """Joystick axes (x, y) [-] at time t [s]: linear between keyframes, held outside them."""
+    """Joystick axes (x, y) [-] at time t [s]: at rest (0, 0) before the first keyframe, linear between
+    keyframes, held after the last (a joystick nobody touches yet is at rest)."""
     times = [float(f.t) for f in reference.keyframes]
+    if t < times[0] - 1e-9:
+        return 0.0, 0.0
     return (
         float(np.interp(t, times, [float(f.x) for f in reference.keyframes])),
         float(np.interp(t, times, [float(f.y) for f in reference.keyframes])),

@@ -182,6 +182,7 @@ class _Choice:
     lift: int
     switch_start: int
     cost: float
+    from_standing: bool = False
 
 
 @dataclass
@@ -303,7 +304,7 @@ class _Builder:
             return None
         lift = int(impact[best]) - round((1.0 - gait.switch_ratio) * duration[best])
         target = SolePose(*map(float, poses[best]))
-        return _Choice(swing, target, int(impact[best]), lift, switch_start, float(cost[best]))
+        return _Choice(swing, target, int(impact[best]), lift, switch_start, float(cost[best]), from_standing=True)
 
     def take(self, choice: _Choice, merge_in_switch: bool) -> None:
         """Append a step, its switch (load onto the stance foot by lift-off) and the switch's merge point."""
@@ -313,7 +314,9 @@ class _Builder:
         )
         if merge_in_switch:
             self.double_support_merge(choice.switch_start, choice.lift)
-        self.steps.append(Step(choice.foot, self.feet[choice.foot], choice.target, choice.lift, choice.impact))
+        self.steps.append(
+            Step(choice.foot, self.feet[choice.foot], choice.target, choice.lift, choice.impact, choice.from_standing)
+        )
         self.feet[choice.foot] = choice.target
         self.impacts[choice.foot] = choice.impact
         self.load, self.load_rate = full_load(stance), 0.0

@@ -58,6 +58,7 @@ class Step:
         target: Its foothold at impact.
         lift: Sample of lift-off (the last sample in contact at `start`).
         impact: Sample of impact (the first sample in contact at `target`).
+        from_standing: The step starts a walk from standing still (its switch starts from rest).
     """
 
     foot: Foot
@@ -65,6 +66,7 @@ class Step:
     target: SolePose
     lift: int
     impact: int
+    from_standing: bool = False
 
 
 @dataclass(frozen=True)

@@ -91,6 +91,17 @@ def velocity_limits(params: PlannerParams) -> tuple[float, float]:
     return v_max, omega_max
 
 
+def joystick_reach(params: PlannerParams) -> float:
+    """Distance [m] of F* from F at a full joystick press: ``joystick_reach``, or v_max / unicycle_gain when unset.
+
+    Derived, a full press asks eq. 5 for exactly v_max (and, by the lateral gain, omega_max): the fastest walk
+    the step limits allow, whatever t_min, t_max or d_max are, with speed proportional to the press.
+    """
+    if params.joystick_reach is not None:
+        return params.joystick_reach
+    return velocity_limits(params)[0] / params.unicycle_gain
+
+
 def feedback_gains(params: PlannerParams) -> tuple[float, float]:
     """Diagonal of K in the unicycle frame (eq. 5): (forward [1/s], lateral [1/s]).
 
@@ -126,8 +137,9 @@ def integrate_carrot(
     """
     v_max, omega_max = velocity_limits(params)
     k_fwd, k_lat = feedback_gains(params)
-    v_cmd = k_fwd * params.joystick_reach * axes[0]
-    omega_cmd = k_lat * params.joystick_reach * axes[1] / params.reference_offset
+    reach = joystick_reach(params)
+    v_cmd = k_fwd * reach * axes[0]
+    omega_cmd = k_lat * reach * axes[1] / params.reference_offset
     v = min(max(v_cmd, -v_max), v_max)
     omega = min(max(omega_cmd, -omega_max), omega_max)
     saturated = abs(v_cmd) > v_max + 1e-12 or abs(omega_cmd) > omega_max + 1e-12
@@ -182,6 +194,7 @@ __all__ = [
     "feedback_gains",
     "integrate_carrot",
     "integrate_tracking",
+    "joystick_reach",
     "state_from_sole",
     "velocity_limits",
 ]
