@@ -45,7 +45,7 @@ def test_nominal_posture_stands_flat_with_com_over_the_soles(robot) -> None:
     assert lsole.rotation[:, 2] @ np.array([0, 0, 1]) == pytest.approx(1.0, abs=1e-4)
     mid = (lsole.translation + rsole.translation) / 2
     height = com[2] - mid[2]
-    assert height == pytest.approx(robot.defaults["mpc"]["com_height"], abs=0.005)
+    assert height == pytest.approx(build_params(MpcParams, robot.defaults["mpc"]).com_height, abs=0.005)
     forward = lsole.rotation.T @ (com - mid)  # in the sole frame: x forward
     rect = robot.soles["left"]
     assert rect.x_min < forward[0] < rect.x_max

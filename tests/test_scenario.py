@@ -135,7 +135,7 @@ def _mutated(path: str, value: object, delete: bool = False) -> str:
         ("reference.keyframes", [], "reference.keyframes", "at least 1"),
         ("reference.keyframes.1.x", 1.5, "reference.keyframes.1.x", "less than or equal to 1"),
         ("reference.keyframes.1.y", -2, "reference.keyframes.1.y", "greater than or equal to -1"),
-        ("reference.keyframes.1.t", 0.0, "reference.keyframes", "strictly increasing"),
+        ("reference.keyframes.1.t", 0.0, "reference.keyframes.1.t", "strictly increasing"),
         ("reference.keyframes.1.t", 50.0, "reference.keyframes.1.t", "after the scenario's end"),
         ("reference.keyframes.0.t", -1.0, "reference.keyframes.0.t", "greater than or equal to 0"),
         ("planner", {"t_min": 6.0}, "planner.t_min", "is larger than t_max"),
@@ -146,7 +146,7 @@ def _mutated(path: str, value: object, delete: bool = False) -> str:
         ("planner", [1, 2], "planner", "mapping"),
         ("mpc", {"kind": "lqr"}, "mpc.kind", "'mpc' or 'preview'"),
         ("mpc", {"horizon_samples": 100.5}, "mpc.horizon_samples", "whole number"),
-        ("mpc", {"horizon_samples": 50}, "mpc.horizon_samples", "greater than or equal to 100"),
+        ("mpc", {"horizon_samples": 50}, "mpc.horizon_samples", "at least 100 (1.0 s at 0.01 s), got 50"),
         ("name", "a" * 65, "name", "at most 64 characters"),
         ("mpc", {"backend": "gurobi"}, "mpc.backend", "unknown QP backend 'gurobi'; available: auto, "),
         ("controller", {"friction": 0.0}, "controller.friction", "greater than 0"),
@@ -300,3 +300,29 @@ def test_arbitrary_text_accepts_or_refuses_cleanly(text: str) -> None:
         parse_scenario(text, "noise.yaml")
     except ScenarioError:
         pass
+
+
+def test_an_out_of_order_keyframe_is_pointed_at_on_its_own_line() -> None:
+    text = _yaml(VALID).replace("t: 2.0", "t: 0.0")
+    error = _refused(text)
+    keyframe_lines = [i for i, line in enumerate(text.splitlines(), 1) if "- t:" in line]
+    assert error.field == "reference.keyframes.1.t" and error.line == keyframe_lines[1]
+    assert "t=0.0 s after t=0.0 s" in error.message
+
+
+def test_json_schema_describes_every_parameter_with_its_unit() -> None:
+    import dataclasses
+
+    from wpgen.params import IkParams, MpcParams, PlannerParams
+
+    definitions = scenario_json_schema()["$defs"]
+    for cls, name in ((PlannerParams, "PlannerOverrides"), (MpcParams, "MpcOverrides"), (IkParams, "IkOverrides")):
+        properties = definitions[name]["properties"]
+        for f in dataclasses.fields(cls):
+            assert properties[f.name]["description"] == f"{f.metadata['description']} [{f.metadata['unit']}]"
+
+
+def test_params_field_names_is_gone() -> None:
+    import wpgen.params
+
+    assert not hasattr(wpgen.params, "field_names")

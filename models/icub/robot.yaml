@@ -67,54 +67,11 @@ nominal_posture:
   r_shoulder_roll: 0.4
   r_elbow: 0.6
 
-planner:
-  t_min: 1.3              # paper IV-B (a step lasts between 1.3 s and 5.0 s)
-  t_max: 5.0              # paper IV-B
-  d_max: 0.175            # paper IV-B (swing foot lands within 0.175 m of the stance foot)
-  theta_max: 0.17453      # 10 deg, walkingV2Unicycle.ini maxAngleVariation
-  w_min: 0.12             # walkingV2Unicycle.ini minWidth
-  k_t: 2.5                # walkingV2Unicycle.ini timeWeight
-  k_x: 1.0                # walkingV2Unicycle.ini positionWeight
-  nominal_width: 0.14     # walkingV2Unicycle.ini nominalWidth (iCub hip width 0.1403 m)
-  step_height: 0.02       # walkingV2Unicycle.ini stepHeight
-  switch_ratio: 0.5       # switchOverSwingRatio 1.0 -> DS share r/(1+r) = 50 %
-  horizon: 6.0            # walkingV2Unicycle.ini plannerHorizon
-  # joystick_reach is derived: v_max / unicycle_gain (0.0727 / 0.5 = 0.145 m), so a full press is always the fastest walk the limits allow
-  unicycle_gain: 0.5      # wpgen: K of eq. 5, time constant 2 s ~ one step at full speed (the reference's 10 only suits its fixed goal far ahead)
-  reference_offset: 0.1   # walkingV2Unicycle.ini referencePosition (0.1, 0)
-  min_step_length: 0.05   # walkingV2Unicycle.ini minStepLength
-  min_step_turn: 0.08727  # 5 deg, minAngleVariation
-  v_max_factor: 0.9       # UFP saturation factors
-  omega_max_factor: 0.7
-  last_switch_time: 0.8   # lastStepSwitchTime
-  swing_apex_ratio: 0.5   # footApexTime
-  merge_point_ratio: 0.5  # UFP default mergePointRatio
-  zmp_offset_x: 0.0265    # sole rectangle centre
-  zmp_offset_y: 0.0
-  rest_time: 1.5          # wpgen: standing still after a stop / before the end: ZMP settled, CoM at rest >= 0.5 s despite the 1 s MPC preview
-  standing_replan_period: 0.5  # wpgen: while standing the reference is re-read every 0.5 s (the shortest step takes 1.3 s)
-  steps_lead_in: 0.5      # wpgen, measured: a steps walk stands 0.5 s first; starting its first switch at t = 0 cannot be balanced with double supports <= 0.25 s
-
-mpc:
-  kind: mpc
-  backend: auto
-  horizon_samples: 100    # walkingV2MPC.ini: 100 samples of 0.01 s
-  com_height: 0.52        # CoM height of the nominal posture (0.519 m), see above
-  zmp_weight: 5.0e+4      # wpgen, measured: walkingV2MPC.ini ZMP_Weight 500 (with CoMJerk_Weight 1) lets the ZMP lag its reference by 1-2 cm and a walk of 1.18 s steps turning 7 deg diverges sideways (8 cm of slack); 5e4 tracks within 5-10 mm rms and no public or random walk needs slack
-  jerk_weight: 1.0        # walkingV2MPC.ini CoMJerk_Weight
-  zmp_margin: 0.01        # wpgen choice: 1 cm inside the physical sole
-  slack_weight: 1.0e+7    # wpgen, measured: w_s [1/m^2] = 200 x zmp_weight; higher buys the polygon with jerk (an unreachable 0.3 s step then breaks the 5 mm table-cart check), lower lets walks use slack
-  slack_linear_weight: 2.0e+5  # wpgen, measured: w_l [1/m], exact penalty (no slack while the edge multipliers of a sample, cost scaled by 1/(2 dt), sum below w_l/2): the largest sum is 1.9e4 on the public scenarios, 5.9e4 on a random walk of 1.18 s steps turning 7 deg
-
-ik:
-  backend: placo          # placo QP 0.03-0.05 ms vs 0.40 ms for Pinocchio + clarabel (wpgen/ik/whole_body.py)
-  max_iterations: 10      # QP solves per sample; 1.0 on average with the constant-velocity warm start
-  tolerance: 1.0e-5       # [m]/[rad] a sample stops iterating when every hard task is this close
-  torso_weight: 1.0       # chest upright (soft); WC QP-IK also weighs its chest task above the regularisation
-  posture_weight: 0.05    # regularisation toward nominal_posture (soft); chest stays within 2 deg of upright
-  com_tolerance: 1.0e-3   # [m] issue 5 accuracy goal; beyond it the IK raises (target unreachable)
-  foot_tolerance: 1.0e-3  # [m] issue 5
-  yaw_tolerance: 0.01     # [rad] issue 5 (applied to the whole sole rotation error)
+# Stage defaults: iCub's values, each with its source, are the defaults of wpgen/params.py (one source; the README's
+# parameter table lists them). A section here overrides them for this robot; iCub needs no override.
+planner: {}
+mpc: {}
+ik: {}
 
 controller:
   position_kp: 1000.0     # [N m/rad] wpgen choice: standing error 9 mrad (300 leaves 33 mrad, still oscillating), models/icub/README.md

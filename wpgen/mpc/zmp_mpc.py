@@ -41,21 +41,15 @@ from wpgen.mpc.backends import Backend, MpcProblem, TickData, backend_chain, mak
 from wpgen.mpc.horizon import PreviewWindows
 from wpgen.mpc.polygon import support_polygons
 from wpgen.mpc.preview import PreviewController
+from wpgen.mpc.rules import KINDS, MIN_HORIZON, check_mpc_params  # noqa: F401 (re-exported)
 from wpgen.mpc.types import ComTrajectory
 from wpgen.params import DT, MpcParams
 from wpgen.planner.types import WalkPlan
 from wpgen.robot import SoleRectangle
 from wpgen.timing import Timings
 
-KINDS = ("mpc", "preview")
-"""Values of ``mpc.kind``."""
-
 SLACK_REPORTED = 1e-5
 """Slack [m] above which a sample counts as outside the constrained polygon (below: solver tolerance)."""
-
-MIN_HORIZON = 1.0
-"""Shortest preview N dt [s] accepted (issue 4). Eq. 19 has no terminal cost, so a short window lets
-the unstable table-cart diverge: with iCub's weights the CoM runs away for N dt <= 0.6 s."""
 
 LOST_BALANCE_DISTANCE = 0.25
 """Distance [m] of the CoM outside the support polygon at which a walk is lost: no ZMP in the feet
@@ -136,32 +130,6 @@ class RecedingMpc:
             },
             "preview_slack_max": self._preview_slack_max,
         }
-
-
-def check_mpc_params(params: MpcParams, dt: float = DT) -> None:
-    """Refuse MPC parameters that cannot work, naming the field.
-
-    Args:
-        params: The parameters.
-        dt: Control period [s].
-
-    Raises:
-        InputError: Unknown kind, a preview shorter than MIN_HORIZON, a non-number, non-positive
-            height or weights, negative margin or linear slack weight.
-    """
-    if params.kind not in KINDS:
-        raise InputError(f"mpc.kind: '{params.kind}' is not one of {', '.join(KINDS)}")
-    n = params.horizon_samples
-    if isinstance(n, bool) or not isinstance(n, int) or n * dt < MIN_HORIZON - 1e-9:
-        raise InputError(f"mpc.horizon_samples: expected an integer of at least {MIN_HORIZON / dt:.0f} "
-                         f"({MIN_HORIZON} s at {dt} s), got {n!r}")
-    for name, low in (("com_height", 0.0), ("zmp_weight", 0.0), ("jerk_weight", 0.0), ("slack_weight", 0.0),
-                      ("zmp_margin", None), ("slack_linear_weight", None)):
-        value = getattr(params, name)
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise InputError(f"mpc.{name}: expected a number, got {value!r}")
-        if (low is not None and not value > low) or value < 0:
-            raise InputError(f"mpc.{name}: {value} must be {'> 0' if low is not None else '>= 0'}")
 
 
 def slack_summary(t: np.ndarray, slack: np.ndarray) -> dict[str, Any]:

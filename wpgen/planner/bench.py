@@ -14,7 +14,7 @@ import numpy as np
 from wpgen.params import DT, PlannerParams, build_params
 from wpgen.planner.receding import plan_walk
 from wpgen.robot import read_robot_yaml
-from wpgen.scenario import JoystickKeyframe, JoystickReference
+from wpgen.planner.references import Joystick, Keyframe
 from wpgen.timing import Timings
 
 PROFILE = (
@@ -33,11 +33,9 @@ PROFILE = (
 """Joystick keyframes (share of the duration, x, y): full press, turns both ways, a stop, backwards, slow."""
 
 
-def bench_reference(duration: float) -> JoystickReference:
+def bench_reference(duration: float) -> Joystick:
     """The benchmark's joystick profile stretched over `duration` [s]."""
-    return JoystickReference(
-        kind="joystick", keyframes=[JoystickKeyframe(t=share * duration, x=x, y=y) for share, x, y in PROFILE]
-    )
+    return Joystick(tuple(Keyframe(share * duration, x, y) for share, x, y in PROFILE))
 
 
 def bench_planner(duration: float = 120.0, repeats: int = 3) -> dict[str, Any]:

@@ -14,13 +14,31 @@ The planner reads only attributes of the reference object (``kind``, ``keyframes
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, Literal
 
 import numpy as np
 
 from wpgen.errors import InputError
 
 REFERENCE_KINDS = ("joystick", "waypoints", "steps")
+
+
+@dataclass(frozen=True)
+class Keyframe:
+    """Joystick axes x, y [-] in [-1, 1] at time t [s] (the planner's own type; scenario files give the same)."""
+
+    t: float
+    x: float
+    y: float
+
+
+@dataclass(frozen=True)
+class Joystick:
+    """A joystick reference built in code (benchmarks, tests): keyframes strictly increasing in t."""
+
+    keyframes: tuple[Keyframe, ...]
+    kind: Literal["joystick"] = "joystick"
 
 
 def reference_kind(reference: Any) -> str:
@@ -66,4 +84,4 @@ def waypoint_path(reference: Any, t: np.ndarray, dt: float) -> tuple[np.ndarray,
     return point, (at(t + dt) - point) / dt
 
 
-__all__ = ["REFERENCE_KINDS", "joystick_axes", "reference_kind", "waypoint_path"]
+__all__ = ["REFERENCE_KINDS", "Joystick", "Keyframe", "joystick_axes", "reference_kind", "waypoint_path"]

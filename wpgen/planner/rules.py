@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from wpgen.params import DT, PlannerParams
+from wpgen.params import DT, PlannerParams, field_problems
 from wpgen.planner.angles import yaw_difference
 from wpgen.planner.fixed_steps import last_impact_sample, step_targets
 from wpgen.planner.footsteps import CONSTRAINT_SLACK, left_in_right_y
@@ -76,8 +76,10 @@ def phase_problems(double_support: float, swing: float, where: str, what: str) -
 
 
 def planner_param_problems(params: PlannerParams, dt: float = DT) -> list[Problem]:
-    """Every planner parameter combination the planner cannot honour (any reference kind)."""
-    problems: list[Problem] = []
+    """Every planner parameter combination the planner cannot honour (any reference kind), declared bounds first."""
+    problems: list[Problem] = field_problems(params, "planner")
+    if problems:
+        return problems
     if params.t_min > params.t_max:
         problems.append(("planner.t_min", f"t_min ({params.t_min} s) is larger than t_max ({params.t_max} s)"))
     if params.nominal_width >= params.d_max:

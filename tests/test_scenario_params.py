@@ -1,0 +1,32 @@
+"""One source per parameter (wpgen/params.py): the README's table and the stages' rules come from it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from wpgen.errors import InputError
+from wpgen.mpc.rules import check_mpc_params
+from wpgen.params import IkParams, MpcParams, PlannerParams, field_problems, parameter_table
+from wpgen.robot import read_robot_yaml
+
+README = (Path(__file__).parent.parent / "README.md").read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize("cls, stage", [(PlannerParams, "planner"), (MpcParams, "mpc"), (IkParams, "ik")])
+def test_the_readme_table_is_the_declared_parameters(cls: type, stage: str) -> None:
+    assert parameter_table(cls, stage) in README, f"regenerate the {stage} table: wpgen.params.parameter_table"
+
+
+def test_icub_does_not_repeat_the_stage_defaults() -> None:
+    spec = read_robot_yaml("icub")
+    assert spec["planner"] == {} and spec["mpc"] == {} and spec["ik"] == {}
+
+
+def test_a_direct_caller_meets_the_declared_bounds() -> None:
+    assert field_problems(PlannerParams(), "planner") == []
+    assert field_problems(PlannerParams(switch_ratio=0.97), "planner") == [
+        ("planner.switch_ratio", "0.97 must be <= 0.95")]
+    with pytest.raises(InputError, match=r"mpc.com_height: 0.05 must be >= 0.1 \[m\]"):
+        check_mpc_params(MpcParams(com_height=0.05))

@@ -1,0 +1,126 @@
+"""Scenario validation: schema, then every rule of every stage, before anything runs.
+
+The stages own their rules (:mod:`wpgen.planner.rules`, :mod:`wpgen.mpc.rules`, the field
+declarations of :mod:`wpgen.params`); this module sits above them, applies them to the
+robot defaults merged with the scenario's overrides, adds the rules across stages (the MPC
+previews no further than the planner plans) and points each problem at its YAML line.
+
+    scenario = load_scenario("scenarios/turn_right.yaml")
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from wpgen.errors import InputError, ScenarioError, UnknownRobotError
+from wpgen.mpc.backends import backend_chain
+from wpgen.mpc.rules import mpc_param_problems
+from wpgen.params import DT, ControllerParams, IkParams, MpcParams, PlannerParams, build_params, field_problems
+from wpgen.planner.rules import Problem, reference_problems
+from wpgen.robot import read_robot_yaml
+from wpgen.scenario.messages import describe
+from wpgen.scenario.schema import Scenario, _FieldError
+from wpgen.scenario.yaml_lines import Lines, dotted, nearest_line, read_yaml
+
+MAX_FILE_BYTES = 1_000_000
+
+STAGES = {"planner": PlannerParams, "mpc": MpcParams, "ik": IkParams, "controller": ControllerParams}
+"""Parameter class of each stage section of a scenario."""
+
+
+def _path(field: str) -> tuple[Any, ...]:
+    return tuple(int(p) if p.isdigit() else p for p in field.split("."))
+
+
+def stage_problems(scenario: Scenario, spec: dict[str, Any]) -> list[Problem]:
+    """Every rule the scenario breaks once merged with the robot's defaults `spec` (robot.yaml), in stage order."""
+    built = {}
+    for stage, cls in STAGES.items():
+        try:
+            built[stage] = build_params(cls, spec.get(stage) or {}, scenario.overrides(stage), where=stage)
+        except (InputError, TypeError) as exc:
+            return [(stage, str(exc))]
+    planner, mpc = built["planner"], built["mpc"]
+    rect = [min(r["x_max"] - r["x_min"], r["y_max"] - r["y_min"]) for r in (spec.get("sole_rectangle") or {}).values()]
+    problems = reference_problems(scenario.reference, scenario.duration, planner, DT)
+    problems += mpc_param_problems(mpc, DT, min(rect) if rect else None) + field_problems(built["ik"], "ik")
+    if mpc.horizon_samples * DT > planner.horizon:
+        problems.append(("planner.horizon", f"the MPC previews {mpc.horizon_samples * DT:.2f} s, more than the "
+                                            f"planner horizon ({planner.horizon} s) it previews"))
+    backend = scenario.overrides("mpc").get("backend")
+    if backend is not None:
+        try:
+            backend_chain(backend)
+        except InputError as exc:
+            problems.append(("mpc.backend", str(exc).removeprefix("mpc.backend: ")))
+    return problems
+
+
+def _check_stages(scenario: Scenario, source: str, lines: Lines) -> None:
+    """The robot exists and the merged parameters (robot defaults + overrides) meet every stage's rules."""
+    try:
+        spec = read_robot_yaml(scenario.robot)
+    except UnknownRobotError as exc:
+        raise ScenarioError(source, "robot", str(exc), lines.get(("robot",))) from None
+    problems = stage_problems(scenario, spec)
+    if problems:
+        field, message = problems[0]
+        if field.split(".")[0] in STAGES and field.split(".")[0] != field and _path(field) not in lines:
+            message += " (robot defaults merged with the scenario)"
+        raise ScenarioError(source, field, message, nearest_line(lines, _path(field)))
+
+
+def parse_scenario(text: str, source: str = "<string>") -> Scenario:
+    """Parse and validate a scenario from YAML text; raises :class:`ScenarioError` naming `source`."""
+    data, lines = read_yaml(text, source)
+    if not isinstance(data, dict):
+        got = "nothing (null)" if data is None else f"a {type(data).__name__}"
+        raise ScenarioError(source, "", f"expected a mapping of scenario fields at the top level, got {got}", 1)
+    try:
+        scenario = Scenario.model_validate(data)
+    except ValidationError as exc:
+        errors = exc.errors(include_url=False)
+        first = errors[0]
+        path = tuple(p for p in first["loc"] if not (isinstance(p, str) and p in {"joystick", "waypoints", "steps"}))
+        cause = (first.get("ctx") or {}).get("error")
+        if isinstance(cause, _FieldError):
+            path = _path(cause.field)
+            message = cause.message
+        else:
+            message = describe(first)
+        more = f" (and {len(errors) - 1} more problem{'s' if len(errors) > 2 else ''})" if len(errors) > 1 else ""
+        raise ScenarioError(source, dotted(path), message + more, nearest_line(lines, path)) from None
+    _check_stages(scenario, source, lines)
+    return scenario
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Read and validate a scenario file; raises :class:`ScenarioError` with file, field and line."""
+    p = Path(path)
+    if not p.exists():
+        raise ScenarioError(str(p), "", "no such file")
+    if not p.is_file():
+        raise ScenarioError(str(p), "", "not a regular file")
+    if p.stat().st_size > MAX_FILE_BYTES:
+        raise ScenarioError(str(p), "", f"file is larger than {MAX_FILE_BYTES // 1000} kB; a scenario is a short YAML file")
+    try:
+        text = p.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(str(p), "", f"not UTF-8 text (byte {exc.start})") from None
+    except OSError as exc:
+        raise ScenarioError(str(p), "", f"cannot be read: {exc.strerror}") from None
+    return parse_scenario(text, str(p))
+
+
+def stage_params(scenario: Scenario, robot_defaults: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """The parameter objects actually used: robot defaults overridden by the scenario."""
+    return {
+        stage: build_params(cls, robot_defaults.get(stage) or {}, scenario.overrides(stage), where=stage)
+        for stage, cls in STAGES.items()
+    }
+
+
+__all__ = ["MAX_FILE_BYTES", "STAGES", "load_scenario", "parse_scenario", "stage_params", "stage_problems"]
