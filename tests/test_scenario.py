@@ -135,7 +135,7 @@ def _mutated(path: str, value: object, delete: bool = False) -> str:
         ("reference.keyframes", [], "reference.keyframes", "at least 1"),
         ("reference.keyframes.1.x", 1.5, "reference.keyframes.1.x", "less than or equal to 1"),
         ("reference.keyframes.1.y", -2, "reference.keyframes.1.y", "greater than or equal to -1"),
-        ("reference.keyframes.1.t", 0.0, "reference.keyframes", "strictly increasing"),
+        ("reference.keyframes.1.t", 0.0, "reference.keyframes.1.t", "strictly increasing"),
         ("reference.keyframes.1.t", 50.0, "reference.keyframes.1.t", "after the scenario's end"),
         ("reference.keyframes.0.t", -1.0, "reference.keyframes.0.t", "greater than or equal to 0"),
         ("planner", {"t_min": 6.0}, "planner.t_min", "is larger than t_max"),
@@ -146,7 +146,7 @@ def _mutated(path: str, value: object, delete: bool = False) -> str:
         ("planner", [1, 2], "planner", "mapping"),
         ("mpc", {"kind": "lqr"}, "mpc.kind", "'mpc' or 'preview'"),
         ("mpc", {"horizon_samples": 100.5}, "mpc.horizon_samples", "whole number"),
-        ("mpc", {"horizon_samples": 50}, "mpc.horizon_samples", "greater than or equal to 100"),
+        ("mpc", {"horizon_samples": 50}, "mpc.horizon_samples", "at least 100 (1.0 s at 0.01 s), got 50"),
         ("name", "a" * 65, "name", "at most 64 characters"),
         ("mpc", {"backend": "gurobi"}, "mpc.backend", "unknown QP backend 'gurobi'; available: auto, "),
         ("controller", {"friction": 0.0}, "controller.friction", "greater than 0"),
@@ -181,7 +181,8 @@ def test_deep_nesting_refused() -> None:
 
 def test_crossing_fixed_steps_refused() -> None:
     data = dict(VALID, duration=30.0,
-                reference={"kind": "steps", "count": 6, "length": 0.0, "duration": 1.3, "double_support": 0.5, "turn": 0.785})
+                reference={"kind": "steps", "count": 6, "length": 0.0, "duration": 1.3, "double_support": 0.5, "turn": 0.785},
+                planner={"theta_max": 1.0})
     error = _refused(_yaml(data))
     assert error.field == "reference.turn" and "would cross" in error.message
 
@@ -205,12 +206,12 @@ def test_alias_bomb_refused() -> None:
 
 
 def test_steps_must_fit_in_duration() -> None:
-    data = dict(VALID, reference={"kind": "steps", "count": 20, "length": 0.1, "duration": 1.0, "double_support": 0.5})
+    data = dict(VALID, reference={"kind": "steps", "count": 20, "length": 0.1, "duration": 1.3, "double_support": 0.5})
     error = _refused(_yaml(data))
     assert error.field == "reference.count"
     data["reference"]["double_support"] = 1.5
     error = _refused(_yaml(data))
-    assert "must leave a swing" in error.message
+    assert error.field == "reference.double_support" and "leaves a swing of -0.200 s, shorter than 0.05 s" in error.message
 
 
 def test_load_scenario_file_problems(tmp_path: Path) -> None:
@@ -247,7 +248,7 @@ _BASES = [
     VALID,
     {"name": "s", "robot": "icub", "duration": 20.0,
      "reference": {"kind": "steps", "count": 4, "length": 0.1, "duration": 1.3, "double_support": 0.6, "turn": 0.1},
-     "planner": {"t_min": 1.5}, "pushes": [{"t": 3.0, "body": "chest", "force": [0.0, 30.0, 0.0], "duration": 0.1}]},
+     "planner": {"t_min": 1.2}, "pushes": [{"t": 3.0, "body": "chest", "force": [0.0, 30.0, 0.0], "duration": 0.1}]},
     {"name": "w", "robot": "icub", "duration": 20.0,
      "reference": {"kind": "waypoints", "points": [{"t": 0.0, "x": 0.1, "y": 0.0}, {"t": 9.0, "x": 1.0, "y": 0.5}]},
      "mpc": {"kind": "preview"}},
@@ -299,3 +300,29 @@ def test_arbitrary_text_accepts_or_refuses_cleanly(text: str) -> None:
         parse_scenario(text, "noise.yaml")
     except ScenarioError:
         pass
+
+
+def test_an_out_of_order_keyframe_is_pointed_at_on_its_own_line() -> None:
+    text = _yaml(VALID).replace("t: 2.0", "t: 0.0")
+    error = _refused(text)
+    keyframe_lines = [i for i, line in enumerate(text.splitlines(), 1) if "- t:" in line]
+    assert error.field == "reference.keyframes.1.t" and error.line == keyframe_lines[1]
+    assert "t=0.0 s after t=0.0 s" in error.message
+
+
+def test_json_schema_describes_every_parameter_with_its_unit() -> None:
+    import dataclasses
+
+    from wpgen.params import IkParams, MpcParams, PlannerParams
+
+    definitions = scenario_json_schema()["$defs"]
+    for cls, name in ((PlannerParams, "PlannerOverrides"), (MpcParams, "MpcOverrides"), (IkParams, "IkOverrides")):
+        properties = definitions[name]["properties"]
+        for f in dataclasses.fields(cls):
+            assert properties[f.name]["description"] == f"{f.metadata['description']} [{f.metadata['unit']}]"
+
+
+def test_params_field_names_is_gone() -> None:
+    import wpgen.params
+
+    assert not hasattr(wpgen.params, "field_names")

@@ -29,12 +29,12 @@ ROOT = Path(__file__).resolve().parent.parent
 WALK = """
 name: short_steps
 robot: icub
-duration: 6.5
+duration: 7.0
 reference:
   kind: steps
   count: 2
   length: 0.08
-  duration: 1.2
+  duration: 1.3
   double_support: 0.4
   turn: 0.0
 """
@@ -60,7 +60,7 @@ def walk():
 def test_short_walk_closed_loop_tracks_the_plan(walk) -> None:
     info, frame = walk.info, walk.frame
     assert info["completed"] and not info["fell"] and info["t_fall"] is None
-    assert len(frame) == 651 and np.allclose(np.diff(frame["t"]), 0.01)
+    assert len(frame) == 701 and np.allclose(np.diff(frame["t"]), 0.01)
     metrics = info["metrics"]
     assert metrics["com_rms"] < 2e-3  # goal 1 mm, acceptance 5 mm
     assert metrics["landings"] >= 2 and metrics["foot_landing_error_max"] < 0.01
@@ -73,7 +73,7 @@ def test_measured_columns_are_one_physical_state(walk) -> None:
     """Forward kinematics (Pinocchio) of the measured base pose and joints gives the measured CoM and soles."""
     robot = load_robot("icub")
     model, data = robot.model, robot.model.createData()
-    for k in (0, 150, 300, 450, 650):
+    for k in (0, 150, 300, 450, 700):
         row = walk.frame.iloc[k]
         quat = np.array([row.base_qx, row.base_qy, row.base_qz, row.base_qw])
         q = robot.q_from_joints(np.array([row.base_x, row.base_y, row.base_z]), quat, row[[f"q_{j}" for j in robot.joints]].to_numpy(float))
@@ -145,7 +145,7 @@ def test_view_without_display_says_so(tmp_path: Path, monkeypatch: pytest.Monkey
 @pytest.mark.skipif(not Path("/proc").is_dir(), reason="waits on /proc to see the simulation start")
 def test_sigterm_writes_a_valid_partial_output(tmp_path: Path) -> None:
     scenario = tmp_path / "long.yaml"
-    scenario.write_text(WALK.replace("duration: 6.5", "duration: 60.0").replace("count: 2", "count: 30"))
+    scenario.write_text(WALK.replace("duration: 7.0", "duration: 60.0").replace("count: 2", "count: 30"))
     run = tmp_path / "run"
     child = subprocess.Popen([sys.executable, "-m", "wpgen", "simulate", str(scenario), "--out", str(run), "--quiet"],
                              cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

@@ -1,6 +1,7 @@
 """What the unicycle follows: the desired point F* of each reference kind (CONTRACT.md, paper IV-B).
 
-- ``joystick``: axes (x, y) in [-1, 1], linear between keyframes and held after the last.
+- ``joystick``: axes (x, y) in [-1, 1], at rest before the first keyframe, linear between keyframes
+  and held after the last.
   F* = F + R(theta) (x, y) joystick_reach. Online, a replan at time t knows only the value at t
   and holds it over its horizon (the future of a joystick is unknown).
 - ``waypoints``: a world-frame trajectory of F*, linear between points and held after the last
@@ -13,13 +14,31 @@ The planner reads only attributes of the reference object (``kind``, ``keyframes
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, Literal
 
 import numpy as np
 
 from wpgen.errors import InputError
 
 REFERENCE_KINDS = ("joystick", "waypoints", "steps")
+
+
+@dataclass(frozen=True)
+class Keyframe:
+    """Joystick axes x, y [-] in [-1, 1] at time t [s] (the planner's own type; scenario files give the same)."""
+
+    t: float
+    x: float
+    y: float
+
+
+@dataclass(frozen=True)
+class Joystick:
+    """A joystick reference built in code (benchmarks, tests): keyframes strictly increasing in t."""
+
+    keyframes: tuple[Keyframe, ...]
+    kind: Literal["joystick"] = "joystick"
 
 
 def reference_kind(reference: Any) -> str:
@@ -31,8 +50,11 @@ def reference_kind(reference: Any) -> str:
 
 
 def joystick_axes(reference: Any, t: float) -> tuple[float, float]:
-    """Joystick axes (x, y) [-] at time t [s]: linear between keyframes, held outside them."""
+    """Joystick axes (x, y) [-] at time t [s]: at rest (0, 0) before the first keyframe, linear between
+    keyframes, held after the last (a joystick nobody touches yet is at rest)."""
     times = [float(f.t) for f in reference.keyframes]
+    if t < times[0] - 1e-9:
+        return 0.0, 0.0
     return (
         float(np.interp(t, times, [float(f.x) for f in reference.keyframes])),
         float(np.interp(t, times, [float(f.y) for f in reference.keyframes])),
@@ -62,4 +84,4 @@ def waypoint_path(reference: Any, t: np.ndarray, dt: float) -> tuple[np.ndarray,
     return point, (at(t + dt) - point) / dt
 
 
-__all__ = ["REFERENCE_KINDS", "joystick_axes", "reference_kind", "waypoint_path"]
+__all__ = ["REFERENCE_KINDS", "Joystick", "Keyframe", "joystick_axes", "reference_kind", "waypoint_path"]

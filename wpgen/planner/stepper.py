@@ -49,9 +49,10 @@ class RecedingPlanner:
         measured_feet: dict[str, Any] | None = None,
         timings: Timings | None = None,
     ) -> None:
-        from wpgen.planner.receding import check_planner_params, stop_sample
+        from wpgen.planner.receding import _refuse
+        from wpgen.planner.rules import reference_problems, stop_sample
 
-        check_planner_params(params)
+        _refuse(reference_problems(reference, duration, params, dt))
         self.reference = reference
         self.kind = reference_kind(reference)
         self.params = params
@@ -133,7 +134,7 @@ class RecedingPlanner:
         footholds = _footholds(self.start_feet, self._executed, self.dt)
         final_left = next((s.target for s in reversed(self._executed) if s.foot == "left"), self.start_feet["left"])
         lag = lag_metrics(stitch_unicycles(self._pieces), final_left, self.params, self.dt)
-        stats = {"replans": len(self.segments), **_step_stats(footholds)}
+        stats = {"replans": len(self.segments), **_step_stats(footholds, self._executed, self.dt)}
         if self.corrections:
             stats["feet_corrections"] = len(self.corrections)
         return WalkPlan(footholds, concatenate(self._parts), tuple(self.segments), self.kind, lag=lag, stats=stats)
@@ -144,7 +145,7 @@ class RecedingPlanner:
         from wpgen.planner.receding import _fixed_walk
 
         started = time.perf_counter()
-        self._fixed = _fixed_walk(self.reference, state, self.params, self.n, self.k_stop, self.dt)
+        self._fixed = _fixed_walk(self.reference, state, self.params, self.n, self.dt)
         self.segments = list(self._fixed.segments)
         if self.timings is not None:
             self.timings.add("planner", time.perf_counter() - started)

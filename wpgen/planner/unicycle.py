@@ -32,6 +32,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from wpgen.params import PlannerParams
+from wpgen.planner.foot_offset import foot_offset, lateral_offset
+from wpgen.planner.types import Foot
 
 
 @dataclass(frozen=True)
@@ -89,6 +91,17 @@ def velocity_limits(params: PlannerParams) -> tuple[float, float]:
     return v_max, omega_max
 
 
+def joystick_reach(params: PlannerParams) -> float:
+    """Distance [m] of F* from F at a full joystick press: ``joystick_reach``, or v_max / unicycle_gain when unset.
+
+    Derived, a full press asks eq. 5 for exactly v_max (and, by the lateral gain, omega_max): the fastest walk
+    the step limits allow, whatever t_min, t_max or d_max are, with speed proportional to the press.
+    """
+    if params.joystick_reach is not None:
+        return params.joystick_reach
+    return velocity_limits(params)[0] / params.unicycle_gain
+
+
 def feedback_gains(params: PlannerParams) -> tuple[float, float]:
     """Diagonal of K in the unicycle frame (eq. 5): (forward [1/s], lateral [1/s]).
 
@@ -99,10 +112,10 @@ def feedback_gains(params: PlannerParams) -> tuple[float, float]:
     return k, k * params.reference_offset * omega_max / v_max
 
 
-def state_from_sole(x: float, y: float, yaw: float, foot: str, params: PlannerParams) -> UnicycleState:
-    """The unicycle a sole was placed from, inverting eq. 14 (x_l = x + R(theta) [0, m], m = width / 2)."""
-    m = params.nominal_width / 2.0 if foot == "left" else -params.nominal_width / 2.0
-    return UnicycleState(x + m * math.sin(yaw), y - m * math.cos(yaw), yaw)
+def state_from_sole(x: float, y: float, yaw: float, foot: Foot, params: PlannerParams) -> UnicycleState:
+    """The unicycle a sole was placed from, inverting eq. 14 (:mod:`wpgen.planner.foot_offset`)."""
+    dx, dy = foot_offset(yaw, lateral_offset(foot, params.nominal_width))  # type: ignore[arg-type]
+    return UnicycleState(x - dx, y - dy, yaw)
 
 
 def integrate_carrot(
@@ -124,8 +137,9 @@ def integrate_carrot(
     """
     v_max, omega_max = velocity_limits(params)
     k_fwd, k_lat = feedback_gains(params)
-    v_cmd = k_fwd * params.joystick_reach * axes[0]
-    omega_cmd = k_lat * params.joystick_reach * axes[1] / params.reference_offset
+    reach = joystick_reach(params)
+    v_cmd = k_fwd * reach * axes[0]
+    omega_cmd = k_lat * reach * axes[1] / params.reference_offset
     v = min(max(v_cmd, -v_max), v_max)
     omega = min(max(omega_cmd, -omega_max), omega_max)
     saturated = abs(v_cmd) > v_max + 1e-12 or abs(omega_cmd) > omega_max + 1e-12
@@ -180,6 +194,7 @@ __all__ = [
     "feedback_gains",
     "integrate_carrot",
     "integrate_tracking",
+    "joystick_reach",
     "state_from_sole",
     "velocity_limits",
 ]
