@@ -2,4 +2,5 @@
 
 from wpgen.cli import app
 
-app(prog_name="wpgen")
+if __name__ == "__main__":  # not when a worker process of `wpgen regress` re-imports the main module
+    app(prog_name="wpgen")

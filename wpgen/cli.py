@@ -321,12 +321,50 @@ def report(
     _not_built("report", "the report stage")
 
 
+class RegressStage(str, Enum):
+    plan = "plan"
+    position = "position"
+    torque = "torque"
+
+
 @app.command()
 def regress(
-    scenarios: list[Path] = typer.Argument(None, help="Scenario files (default scenarios/*.yaml)."),
+    scenarios: list[Path] = typer.Argument(None, metavar="[SCENARIOS]...",
+                                           help="Scenario files or folders (default scenarios/*.yaml)."),
+    baselines: Path = typer.Option(Path("tests/baselines"), "--baselines", help="Folder of the baseline JSON files."),
+    update: bool = typer.Option(False, "--update", help="Rewrite the baselines (atomically) and say what changed."),
+    jobs: Optional[int] = typer.Option(None, "--jobs", "-j", min=1, help="Worker processes (default: the cores)."),
+    stages: Optional[list[RegressStage]] = typer.Option(None, "--stage",
+                                                        help="Run only this stage (repeatable): plan | position | torque."),
+    show_all: bool = typer.Option(False, "--all", help="List every metric (with --update: every change, timings too)."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
 ) -> None:
-    """Scenario regression for CI: plan (and simulate) every scenario and compare figures with the baselines."""
-    _not_built("regress", "scenario regression")
+    """Scenario regression for CI: plan and simulate every scenario, compare its metrics with the baselines.
+
+    Exit 1 on any regression beyond the metric's tolerance, fall, or failed stage, naming the
+    scenario and the metric; exit 2 on bad input (a scenario file, a missing or unreadable baseline).
+    The stages run in parallel on worker processes (--jobs 1: in this process).
+    """
+    with _errors():
+        from wpgen.regress import STAGES, run_regression
+        from wpgen.regress.runner import default_jobs
+        from wpgen.regress.table import print_report
+
+        if not scenarios and not Path("scenarios").is_dir():
+            raise InputError("no scenarios/ folder here: run from the repository root or give scenario files")
+        files = _scenario_files(scenarios or [Path("scenarios")])
+        progress = StageProgress(quiet)
+        try:
+            report = run_regression(
+                files, baselines=baselines, update=update, jobs=jobs or default_jobs(),
+                stages=tuple(s.value for s in stages) if stages else STAGES,
+                on_done=lambda outcome, done, total: progress("regress", done / total),
+            )
+        finally:
+            progress.close()
+        print_report(report, Console(highlight=False, width=max(out.width, 150)), err, show_all=show_all)
+        if report.exit_code:
+            raise typer.Exit(report.exit_code)
 
 
 class BenchTarget(str, Enum):
