@@ -39,6 +39,8 @@ class BodyReferences:
         lfoot, rfoot: (4,) planned sole poses (x, y, z, yaw) [m, m, m, rad].
         lfoot_contact, rfoot_contact: The plan puts the foot on the ground.
         left_load: Share of the weight on the left foot [0, 1].
+        lfoot_motion, rfoot_motion: (velocity (6,), acceleration (6,)) of the planned soles, world, linear then
+            angular [m/s, rad/s, m/s^2, rad/s^2], by central differences of the plan (None unless asked for).
     """
 
     k: int
@@ -51,6 +53,23 @@ class BodyReferences:
     lfoot_contact: bool
     rfoot_contact: bool
     left_load: float
+    lfoot_motion: tuple[np.ndarray, np.ndarray] | None = None
+    rfoot_motion: tuple[np.ndarray, np.ndarray] | None = None
+
+
+def sole_motion(poses: np.ndarray, i: int, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """(velocity (6,), acceleration (6,)) of flat sole poses (L, 4) at row i by central differences (one-sided at the ends)."""
+    lo, hi = max(i - 1, 0), min(i + 1, len(poses) - 1)
+    before, here, after = poses[lo], poses[i], poses[hi]
+    span = (hi - lo) * dt
+    velocity, acceleration = np.zeros(6), np.zeros(6)
+    if span > 0:
+        step = after - before
+        velocity[:3], velocity[5] = step[:3] / span, step[3] / span
+    if hi - lo == 2:
+        curve = after - 2.0 * here + before
+        acceleration[:3], acceleration[5] = curve[:3] / dt**2, curve[3] / dt**2
+    return velocity, acceleration
 
 
 def schedule_row(schedule: ContactSchedule, i: int) -> dict[str, Any]:
@@ -73,11 +92,13 @@ class PlanningLoop:
         params: Stage parameters {"planner": PlannerParams, "mpc": MpcParams, ...}.
         timings: Receives "planner" and "mpc" durations.
         dt: Control period [s].
+        foot_motion: Also give the soles' planned velocities and accelerations (the torque QP's feedforward).
     """
 
     def __init__(self, scenario: Any, robot: Robot, params: dict[str, Any], *, timings: Timings | None = None,
-                 dt: float = DT) -> None:
+                 dt: float = DT, foot_motion: bool = False) -> None:
         self.robot = robot
+        self.foot_motion = foot_motion
         self.dt = dt
         self.n = round(scenario.duration / dt) + 1
         self.planner = RecedingPlanner(scenario.reference, scenario.duration, params["planner"], dt=dt, timings=timings)
@@ -92,6 +113,10 @@ class PlanningLoop:
         i = k - round(segment.t_merge / self.dt)
         chi = self.mpc.state
         z = self.com_height
+        motion = {}
+        if self.foot_motion:
+            motion = {"lfoot_motion": sole_motion(segment.schedule.lfoot, i, self.dt),
+                      "rfoot_motion": sole_motion(segment.schedule.rfoot, i, self.dt)}
         return BodyReferences(
             k=k,
             t=round(k * self.dt, 9),
@@ -99,6 +124,7 @@ class PlanningLoop:
             com_vel=np.array([chi[1, 0], chi[1, 1], 0.0]),
             com_acc=np.array([chi[2, 0], chi[2, 1], 0.0]),
             **schedule_row(segment.schedule, i),
+            **motion,
         )
 
     def tick(self, k: int, *, mpc_state: np.ndarray | None = None,
@@ -121,4 +147,4 @@ class PlanningLoop:
         return plan, self.mpc.result(plan, self.robot.soles)
 
 
-__all__ = ["BodyReferences", "PlanningLoop", "schedule_row"]
+__all__ = ["BodyReferences", "PlanningLoop", "schedule_row", "sole_motion"]

@@ -119,8 +119,8 @@ class RecedingPlanner:
             planned = merge_state(self._timeline, self._merge, self.dt)
             self.corrections.append({
                 "t": round(k * self.dt, 6),
-                "planned": {f: list(planned.feet[f]) for f in planned.feet},
-                "measured": {f: list(state.feet[f]) for f in state.feet},
+                "planned": {f: [p.x, p.y, p.yaw] for f, p in planned.feet.items()},
+                "measured": {f: [p.x, p.y, p.yaw] for f, p in state.feet.items()},
             })
         self._replan(state)
         return True

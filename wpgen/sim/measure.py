@@ -59,6 +59,7 @@ class Measurement:
         lfoot, rfoot: (4,) sole poses (x, y, z, yaw) [m, m, m, rad], yaw in (-pi, pi].
         contacts: {"left": FootContact, "right": FootContact}.
         tau: (23,) joint torques the actuators applied in the last physics step [N m].
+        qpos, qvel: The whole MuJoCo state (for controllers that convert it, e.g. to Pinocchio's).
     """
 
     t: float
@@ -73,6 +74,8 @@ class Measurement:
     rfoot: np.ndarray
     contacts: dict[str, FootContact]
     tau: np.ndarray
+    qpos: np.ndarray
+    qvel: np.ndarray
 
     def cop(self) -> np.ndarray:
         """(2,) centre of pressure of both feet [m] (NaN when neither carries weight)."""
@@ -185,6 +188,8 @@ class Sensors:
             rfoot=sole_pose(d, ix.sole_sites["right"]),
             contacts=self.foot_contacts(),
             tau=d.qfrc_actuator[ix.qvel].copy(),
+            qpos=d.qpos.copy(),
+            qvel=d.qvel.copy(),
         )
 
     def touching_floor(self) -> list[str]:

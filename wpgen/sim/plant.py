@@ -90,8 +90,13 @@ class MujocoPlant:
         """Schedule an external force [N] on `body` from t [s] for `duration` [s]."""
         self.pushes.append(Push(float(t), float(t) + float(duration), self.body_id(body), np.asarray(force, float)))
 
-    def start(self, base_position: np.ndarray, base_quat_wxyz: np.ndarray, q: np.ndarray, settle_time: float) -> None:
-        """Put the robot at rest in a configuration, hold it there `settle_time` [s], then start the clock at 0."""
+    def start(self, base_position: np.ndarray, base_quat_wxyz: np.ndarray, q: np.ndarray, settle_time: float,
+              hold=None) -> None:
+        """Put the robot at rest in a configuration, hold it there `settle_time` [s], then start the clock at 0.
+
+        Position mode holds the set-points at `q`; torque mode calls ``hold(measurement) -> tau`` every
+        control period (the controller standing on its first references) or, without it, a stiff joint PD.
+        """
         m, d, ix = self.model, self.data, self.index
         mujoco.mj_resetData(m, d)
         d.qpos[ix.base_qpos : ix.base_qpos + 3] = base_position
@@ -101,10 +106,16 @@ class MujocoPlant:
         if self.mode == "position":
             d.ctrl[ix.position_actuators] = q
         mujoco.mj_forward(m, d)
-        for _ in range(int(round(settle_time / m.opt.timestep))):
-            if self.mode == "torque":
-                d.ctrl[ix.motor_actuators] = self._gravity_hold()
-            mujoco.mj_step(m, d)
+        if self.mode == "torque" and hold is not None:
+            for _ in range(int(round(settle_time / self.dt))):
+                d.ctrl[ix.motor_actuators] = hold(self.measure())
+                for _ in range(self.substeps):
+                    mujoco.mj_step(m, d)
+        else:
+            for _ in range(int(round(settle_time / m.opt.timestep))):
+                if self.mode == "torque":
+                    d.ctrl[ix.motor_actuators] = self._gravity_hold()
+                mujoco.mj_step(m, d)
         d.time = 0.0
         self.base_height0 = float(d.qpos[ix.base_qpos + 2])
 

@@ -84,8 +84,9 @@ class SimLog:
         return frame
 
 
-STATUS_CODES = {"ok": 0, "uncorrected": 1, "held": 2, "fallback": 3}
-"""``command_status`` column: how the command of each sample was obtained."""
+STATUS_CODES = {"ok": 0, "solved": 0, "uncorrected": 1, "relaxed": 1, "held": 2, "fallback": 3}
+"""``command_status`` column: how the command of each sample was obtained (0 as asked; 1 position: the CoM
+correction dropped, torque: high-priority tasks relaxed into the cost; 2 the last command held)."""
 
 
 def simulate(
@@ -114,41 +115,50 @@ def simulate(
     """
     if mode not in MODES:
         raise InputError(f"--mode: '{mode}' is not one of {', '.join(MODES)}")
-    if mode == "torque":
-        from wpgen.errors import NotImplementedStageError
-
-        raise NotImplementedStageError("simulate --mode torque: the torque QP is not built yet (issue 9)")
     robot = load_robot(scenario.robot)
     params = stage_params(scenario, robot.defaults)
     cparams = params["controller"]
-    feedback_kind = feedback or cparams.feedback
+    feedback_kind = (feedback or cparams.feedback) if mode == "position" else "none"
     com_feedback = ComFeedback(feedback_kind, cparams.feedback_kc, cparams.feedback_kd, cparams.feedback_ki,
                                cparams.feedback_max_correction, cparams.feedback_blend, DT)
     timings = Timings()
     plant = MujocoPlant(robot, mode, cparams)
     for push in scenario.pushes:
         plant.add_push(push.t, push.body, push.force, push.duration)
-    loop = PlanningLoop(scenario, robot, params, timings=timings)
-    controller = PositionController(robot, params["ik"], com_feedback)
+    loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=mode == "torque")
+    if mode == "position":
+        controller: Any = PositionController(robot, params["ik"], com_feedback)
+    else:
+        from wpgen.control.torque import TorqueController
+
+        controller = TorqueController(robot, cparams, params["ik"], plant.model)
     return _run(scenario, robot, params, loop, plant, controller, com_feedback, timings, on_progress, should_stop)
 
 
 def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: PlanningLoop, plant: MujocoPlant,
-         controller: PositionController, com_feedback: ComFeedback, timings: Timings,
+         controller: Any, com_feedback: ComFeedback, timings: Timings,
          on_progress: ProgressCallback | None, should_stop: Callable[[], bool] | None) -> SimResult:
+    """The loop of both modes. Position: the IK's set-points for sample k+1, interpolated over the period.
+    Torque: the QP's torques from the references and the state of sample k, held over the period; the
+    planner replans at merge points from the measured feet (paper III-A end, Fig. 8)."""
+    torque_mode = plant.mode == "torque"
     log = SimLog(robot.joints)
     refs = loop.references(0)
     command = controller.start(refs)
-    plant.start(command.base_position, command.base_quat_wxyz, command.q, params["controller"].settle_time)
+    hold = (lambda m: controller.torque(refs, m).tau) if torque_mode else None
+    plant.start(command.base_position, command.base_quat_wxyz, command.q, params["controller"].settle_time, hold)
     fell_reason: str | None = None
     t_fall: float | None = None
     interrupted = False
     wall_start = time.perf_counter()
     next_report = 0.0
+    status, com_target, q_ref = 0, command.com_target, command.q
     for k in range(loop.n):
         tick_start = time.perf_counter()
         measured = plant.measure()
-        log.append(measured, refs, command.com_target, command.q, STATUS_CODES.get(command.status, 3))
+        if torque_mode:
+            q_ref, com_target = controller.posture, refs.com
+        log.append(measured, refs, com_target, q_ref, status)
         fell_reason = plant.fall(measured)
         if fell_reason is not None:
             t_fall = refs.t
@@ -159,12 +169,17 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
             interrupted = True
             break
         mpc_state = com_feedback.mpc_state(loop.mpc.state, measured.com, measured.com_vel)
-        refs_next = loop.tick(k, mpc_state=mpc_state)
+        refs_next = loop.tick(k, mpc_state=mpc_state, measured_feet=measured.feet_xy_yaw() if torque_mode else None)
         started = time.perf_counter()
         command_next = controller.command(refs_next, refs, measured)
-        timings.add("ik", time.perf_counter() - started)
+        timings.add("qp" if torque_mode else "ik", time.perf_counter() - started)
         started = time.perf_counter()
-        plant.step_position(command.q, command_next.q)
+        if torque_mode:
+            plant.step_torque(command_next.tau)
+            status = STATUS_CODES.get(command_next.status, 3)
+        else:
+            plant.step_position(command.q, command_next.q)
+            status, com_target, q_ref = STATUS_CODES.get(command_next.status, 3), command_next.com_target, command_next.q
         timings.add("physics", time.perf_counter() - started)
         refs, command = refs_next, command_next
         timings.add("tick", time.perf_counter() - tick_start)
@@ -199,7 +214,8 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         "pushes": [{"t": p.t, "body": p.body, "force": list(p.force), "duration": p.duration} for p in scenario.pushes],
         "metrics": sim_metrics(frame, plan, robot),
         "controller": controller.stats(),
-        "timings": timings.summary(),
+        "timings": {**timings.summary(), **({f"qp_{k}": v for k, v in controller.timings().items()} if torque_mode else {})},
+        "feet_corrections": loop.planner.corrections,
     }
     return SimResult(frame, info, plan)
 

@@ -1,0 +1,93 @@
+"""Torque control in the loop (paper III-C, experiment IV-C): the stack-of-tasks QP on the measured state.
+
+Every tick the QP (:class:`~wpgen.control.torque_qp.TorqueQp`, eq. 20-28) turns the references of
+the current sample (the MPC's CoM with its acceleration as feedforward, the planned soles with
+their velocities and accelerations, the planner's load) and the measured MuJoCo state into joint
+torques for the motors, held over the control period. The postural task follows the whole-body
+IK of the same references (the paper's Fig. 6: the IK output feeds the QP's posture), solved
+one sample ahead.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from wpgen.architecture import BodyReferences
+from wpgen.control.base import PositionCommand
+from wpgen.control.torque_qp import TorqueQp
+from wpgen.control.torque_types import FootReference, TorqueCommand, TorqueReference
+from wpgen.ik.whole_body import UnreachableTargetError, WholeBodyIk, mean_yaw
+from wpgen.params import DT, ControllerParams, IkParams
+from wpgen.robot import Robot
+
+
+class TorqueController:
+    """Torque QP + IK posture, commanding MuJoCo's motors.
+
+    Args:
+        robot: The robot.
+        params: Controller parameters (``torque_*`` gains and weights).
+        ik_params: IK parameters (posture references).
+        mj_model: The simulated model (armature, damping, torque limits, contact frames).
+        dt: Control period [s].
+    """
+
+    mode = "torque"
+
+    def __init__(self, robot: Robot, params: ControllerParams, ik_params: IkParams, mj_model: mujoco.MjModel,
+                 dt: float = DT) -> None:
+        self.robot = robot
+        self.qp = TorqueQp(robot, params, mj_model, dt)
+        self.ik = WholeBodyIk(robot, ik_params, dt=dt)
+        self.posture = robot.nominal_posture.copy()
+        self.ik_failures = 0
+
+    def start(self, refs: BodyReferences) -> PositionCommand:
+        """Settle the IK at sample 0: the robot's initial configuration, and the first posture reference."""
+        self.ik.reset(refs.lfoot, refs.rfoot)
+        self.ik.solve(refs.lfoot, refs.rfoot, refs.com, refs.t, settle=True)
+        base_position, base_quat_wxyz, q = self.ik.configuration()
+        self.posture = q.copy()
+        return PositionCommand(q, base_position, base_quat_wxyz, np.asarray(refs.com, float))
+
+    def reference(self, refs: BodyReferences) -> TorqueReference:
+        """The QP's references of one sample (feet motion from the plan's finite differences)."""
+        feet = {}
+        for side, pose, contact, motion in (("left", refs.lfoot, refs.lfoot_contact, refs.lfoot_motion),
+                                           ("right", refs.rfoot, refs.rfoot_contact, refs.rfoot_motion)):
+            velocity, acceleration = motion if motion is not None else (np.zeros(6), np.zeros(6))
+            feet[side] = FootReference(pose=pose, velocity=velocity, acceleration=acceleration, contact=contact)
+        return TorqueReference(com=refs.com, com_vel=refs.com_vel, com_acc=refs.com_acc, left=feet["left"],
+                               right=feet["right"], left_load=refs.left_load, posture=self.posture,
+                               torso_yaw=mean_yaw(float(refs.lfoot[3]), float(refs.rfoot[3])))
+
+    def torque(self, refs_now: BodyReferences, measured: Any) -> TorqueCommand:
+        """Torques for the period starting at refs_now.t, from the state measured then."""
+        q, v = self.qp.state_map.to_pinocchio(measured.qpos, measured.qvel)
+        fz = {foot: contact.fz for foot, contact in measured.contacts.items()}
+        return self.qp.solve(q, v, self.reference(refs_now), fz)
+
+    def command(self, refs_next: BodyReferences, refs_now: BodyReferences, measured: Any) -> TorqueCommand:
+        """Torques for [t_k, t_k+1) (references and state of sample k), then the posture of sample k+1."""
+        command = self.torque(refs_now, measured)
+        try:
+            self.ik.solve(refs_next.lfoot, refs_next.rfoot, refs_next.com, refs_next.t, diagnose=False)
+            self.posture = self.ik.configuration()[2]
+        except UnreachableTargetError:
+            self.ik_failures += 1  # keep the last posture reference
+        return command
+
+    def stats(self) -> dict[str, Any]:
+        """QP statuses, fallbacks, structures and the IK posture failures."""
+        stats = self.qp.statistics()
+        return {"qp": {k: v for k, v in stats.items() if k != "timings"}, "ik_posture_failures": self.ik_failures}
+
+    def timings(self) -> dict[str, Any]:
+        """The QP's own timings (qp, model, tick) [ms]."""
+        return dict(self.qp.statistics().get("timings", {}))
+
+
+__all__ = ["TorqueController"]
