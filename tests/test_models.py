@@ -13,10 +13,10 @@ import pytest
 
 from wpgen.errors import ModelError
 from wpgen.robot import MODELS_DIR, load_robot
-from wpgen.sim.mjcf_settings import MjcfSettings
+from wpgen.models import build_mjcf
+from wpgen.models.mjcf_settings import MjcfSettings
 from wpgen.sim.mujoco_model import (
     STAND_KEY,
-    build_mjcf,
     load_mjcf,
     load_scene,
     mujoco_index,

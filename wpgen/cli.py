@@ -435,7 +435,7 @@ def models_build(
     """Generate the MuJoCo robot and scene XML from the robot's URDF."""
     with _errors():
         from wpgen.robot import load_robot
-        from wpgen.sim.mujoco_model import build_mjcf
+        from wpgen.models import build_mjcf
 
         for path in build_mjcf(load_robot(robot), out_dir):
             typer.echo(str(path))

@@ -1,6 +1,6 @@
 """Names and addresses of the robot inside a compiled MuJoCo model, and its standing state.
 
-The MJCF built by :mod:`wpgen.sim.mjcf_build` names every element after the URDF:
+The MJCF built by :mod:`wpgen.models.mjcf_build` names every element after the URDF:
 joints as in ``robot.joints``, the free joint ``root``, sites at the sole and chest
 frames, foot boxes as in robot.yaml. Actuators are ``<joint>_position`` (group 0)
 and ``<joint>_motor`` (group 1). :func:`mujoco_index` turns those names into the
@@ -16,7 +16,7 @@ import numpy as np
 
 from wpgen.errors import ModelError
 from wpgen.robot import Robot
-from wpgen.sim.urdf_to_mjcf import FREE_JOINT
+from wpgen.sim.mjcf_names import FREE_JOINT
 
 POSITION_SUFFIX = "_position"
 """Position actuator of joint j: ``j + POSITION_SUFFIX``."""

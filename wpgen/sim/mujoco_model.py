@@ -1,6 +1,6 @@
 """The robot in MuJoCo: ``icub.xml`` + ``scene.xml`` generated from the URDF, loading, name maps.
 
-``build_mjcf`` (``wpgen models build``) writes ``models/<robot>/<robot>.xml`` (the
+``wpgen.models.build_mjcf`` (``wpgen models build``, not needed at run time) writes ``models/<robot>/<robot>.xml`` (the
 robot: free joint on the base, the 23 controlled joints, position and torque
 actuators, foot boxes, sole/chest sites, tracking camera, ``stand`` keyframe)
 and ``scene.xml`` (floor, light, sky; includes the robot). Both are committed;
@@ -27,31 +27,8 @@ import mujoco
 
 from wpgen.errors import ModelError
 from wpgen.robot import Robot
-from wpgen.sim.mjcf_build import STAND_KEY, floor_height, robot_spec, robot_xml, scene_xml
-from wpgen.sim.mjcf_settings import MjcfSettings
+from wpgen.sim.mjcf_names import STAND_KEY, mesh_dir
 from wpgen.sim.mujoco_index import MOTOR_GROUP, POSITION_GROUP, MujocoIndex, mujoco_index, standing_state
-from wpgen.sim.urdf_to_mjcf import mesh_dir
-
-
-def build_mjcf(robot: Robot, out_dir: Path | None = None, settings: MjcfSettings = MjcfSettings()) -> list[Path]:
-    """Generate ``<robot>.xml`` and ``scene.xml`` from the robot's URDF (``wpgen models build``).
-
-    Args:
-        robot: The robot (URDF, joints, frames, nominal posture, controller defaults).
-        out_dir: Where to write; default ``robot.folder``.
-        settings: Physics choices not fixed by the URDF.
-
-    Returns:
-        The written paths: [robot file, scene file].
-    """
-    out = Path(out_dir) if out_dir is not None else robot.folder
-    out.mkdir(parents=True, exist_ok=True)
-    spec = robot_spec(robot, settings)
-    robot_file = out / f"{robot.name}.xml"
-    scene_file = out / "scene.xml"
-    robot_file.write_text(robot_xml(robot, spec))
-    scene_file.write_text(scene_xml(robot, robot_file.name, floor_height(robot, spec.compile())))
-    return [robot_file, scene_file]
 
 
 def load_mjcf(robot: Robot, path: Path) -> mujoco.MjModel:
@@ -91,7 +68,6 @@ def use_actuators(model: mujoco.MjModel, kind: Literal["position", "torque"]) ->
 __all__ = [
     "STAND_KEY",
     "MujocoIndex",
-    "build_mjcf",
     "load_mjcf",
     "load_scene",
     "mujoco_index",

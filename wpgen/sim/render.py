@@ -17,9 +17,7 @@ import pandas as pd
 
 from wpgen.errors import WpgenError
 from wpgen.robot import Robot
-
-CAMERA = "track"
-"""Camera of the robot model used for every picture."""
+from wpgen.sim.mjcf_names import CAMERA
 
 VIDEO_SIZE = (640, 360)
 """Video width and height [px]."""

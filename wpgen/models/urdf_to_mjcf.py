@@ -23,23 +23,10 @@ import numpy as np
 
 from wpgen.errors import ModelError
 from wpgen.robot import Robot
-
-MESH_SUBDIR = Path("iCub") / "meshes" / "simmechanics"
-"""Folder of the iCub meshes inside ``robot.package_dir`` (``package://iCub/meshes/simmechanics/...``)."""
-
-FREE_JOINT = "root"
-"""Name of the free joint of the base body."""
+from wpgen.sim.mjcf_names import FREE_JOINT, MESH_SUBDIR, mesh_dir
 
 SITE_FRAMES = ("left_sole", "right_sole", "chest")
 """``robot.frames`` fields that get a site of the same name as the frame."""
-
-
-def mesh_dir(robot: Robot) -> Path:
-    """Installed folder holding the robot's mesh files (resolves the mesh file names of the MJCF)."""
-    folder = robot.package_dir / MESH_SUBDIR
-    if not folder.is_dir():
-        raise ModelError(f"mesh folder not found: {folder} (is icub-models installed?)")
-    return folder
 
 
 def urdf_for_mujoco(robot: Robot) -> str:

@@ -1,7 +1,7 @@
 """From the fused URDF tree to the wpgen MJCF: joint dynamics, actuators, contacts, options, scene.
 
-Second step of ``wpgen models build`` (the first is :mod:`wpgen.sim.urdf_to_mjcf`). Every
-value not taken from the URDF comes from :class:`wpgen.sim.mjcf_settings.MjcfSettings` or
+Second step of ``wpgen models build`` (the first is :mod:`wpgen.models.urdf_to_mjcf`). Every
+value not taken from the URDF comes from :class:`wpgen.models.mjcf_settings.MjcfSettings` or
 robot.yaml; models/icub/README.md lists the steps and their reasons.
 """
 
@@ -15,7 +15,7 @@ import numpy as np
 
 from wpgen.errors import ModelError
 from wpgen.robot import Robot, read_robot_yaml
-from wpgen.sim.mjcf_settings import MjcfSettings
+from wpgen.models.mjcf_settings import MjcfSettings
 from wpgen.sim.mujoco_index import (
     FLOOR,
     MOTOR_GROUP,
@@ -25,10 +25,9 @@ from wpgen.sim.mujoco_index import (
     mujoco_index,
     standing_state,
 )
-from wpgen.sim.urdf_to_mjcf import fused_tree
+from wpgen.models.urdf_to_mjcf import fused_tree
+from wpgen.sim.mjcf_names import CAMERA, STAND_KEY
 
-CAMERA = "track"
-STAND_KEY = "stand"
 FLOOR_TOLERANCE = 1e-4
 """Largest height difference [m] between the two foot box bottoms standing in the nominal posture."""
 
@@ -65,7 +64,7 @@ SCENE_TEMPLATE = """\
 def robot_spec(robot: Robot, settings: MjcfSettings) -> mujoco.MjSpec:
     """The robot's MuJoCo spec, without floor (``meshdir`` is this machine's mesh folder).
 
-    Starts from the fused URDF tree (:func:`wpgen.sim.urdf_to_mjcf.fused_tree`) and adds the
+    Starts from the fused URDF tree (:func:`wpgen.models.urdf_to_mjcf.fused_tree`) and adds the
     joint dynamics, the actuators, the contact classes, the options, the camera and the
     ``stand`` keyframe.
     """
