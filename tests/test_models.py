@@ -12,6 +12,7 @@ import pinocchio as pin
 import pytest
 
 from wpgen.errors import ModelError
+from wpgen.params import ControllerParams, build_params
 from wpgen.robot import MODELS_DIR, load_robot
 from wpgen.models import build_mjcf
 from wpgen.models.mjcf_settings import MjcfSettings
@@ -142,7 +143,7 @@ def test_foot_contacts_are_elliptic_and_only_the_floor_touches_the_robot(model, 
 
 
 def test_effort_limits_come_from_the_urdf_or_torque_max(robot, model, index) -> None:
-    torque_max = robot.defaults["controller"]["torque_max"]
+    torque_max = build_params(ControllerParams, robot.defaults["controller"]).torque_max
     pin_model = robot.model
     effort = {pin_model.names[j]: pin_model.effortLimit[pin_model.joints[j].idx_v] for j in range(2, pin_model.njoints)}
     for k, name in enumerate(robot.joints):

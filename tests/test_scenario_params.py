@@ -8,20 +8,21 @@ import pytest
 
 from wpgen.errors import InputError
 from wpgen.mpc.rules import check_mpc_params
-from wpgen.params import IkParams, MpcParams, PlannerParams, field_problems, parameter_table
+from wpgen.params import ControllerParams, IkParams, MpcParams, PlannerParams, field_problems, parameter_table
 from wpgen.robot import read_robot_yaml
 
 README = (Path(__file__).parent.parent / "README.md").read_text(encoding="utf-8")
 
 
-@pytest.mark.parametrize("cls, stage", [(PlannerParams, "planner"), (MpcParams, "mpc"), (IkParams, "ik")])
+@pytest.mark.parametrize("cls, stage", [(PlannerParams, "planner"), (MpcParams, "mpc"), (IkParams, "ik"),
+                                        (ControllerParams, "controller")])
 def test_the_readme_table_is_the_declared_parameters(cls: type, stage: str) -> None:
     assert parameter_table(cls, stage) in README, f"regenerate the {stage} table: wpgen.params.parameter_table"
 
 
 def test_icub_does_not_repeat_the_stage_defaults() -> None:
     spec = read_robot_yaml("icub")
-    assert spec["planner"] == {} and spec["mpc"] == {} and spec["ik"] == {}
+    assert spec["planner"] == {} and spec["mpc"] == {} and spec["ik"] == {} and spec["controller"] == {}
 
 
 def test_a_direct_caller_meets_the_declared_bounds() -> None:

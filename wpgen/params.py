@@ -144,42 +144,69 @@ class IkParams:
 
 @dataclass(frozen=True)
 class ControllerParams:
-    """Joint-position and torque-QP controllers (paper III-C; WBC initStateMachineWalking.m)."""
+    """Joint-position control (IK + servos) and the torque QP (paper III-B, III-C; WBC initStateMachineWalking.m)."""
 
-    position_kp: float = 10000.0  # [N m/rad] MuJoCo position actuator stiffness
-    position_kv: float = 200.0  # [N m s/rad] damping
-    feedback: str = "ik"  # position mode CoM loop: none | ik | mpc-blend (wpgen.control.feedback)
-    feedback_kc: float = 3.0  # [-] IK-level CoM correction, proportional on c_mpc - c_meas
-    feedback_kd: float = 0.1  # [s] derivative on v_mpc - v_meas
-    feedback_ki: float = 2.0  # [1/s] integral
-    feedback_max_correction: float = 0.02  # [m] clamp of the correction
-    feedback_blend: float = 0.05  # [-] share of the measured CoM state in the MPC state (mpc-blend)
-    physics_timestep: float = 0.001  # [s] MuJoCo step (the control period stays DT)
-    settle_time: float = 0.5  # [s] the robot stands on its initial configuration this long before t = 0
-    com_kp: tuple[float, float, float] = (60.0, 70.0, 70.0)  # [1/s^2] CoM task PD (WBC Kp_CoM)
-    feet_kp: tuple[float, float, float, float, float, float] = (75.0, 75.0, 100.0, 500.0, 500.0, 500.0)
-    torso_weight: float = 0.1  # w_rot
-    torque_weight: float = 0.1  # w_tau
-    force_weight: float = 0.01  # w_f of the load-switching cost
-    friction: float = 1.0 / 3.0  # mu, static friction coefficient
-    torsional_friction: float = 1.0 / 75.0
-    fz_min: float = 10.0  # [N] minimum normal force of a foot in contact
-    torque_max: float = 50.0  # [N m] joint torque saturation
-    # Torque QP (wpgen/control/torque_qp.py); sources and measurements in models/icub/robot.yaml.
-    torque_com_kp: float = 150.0  # [1/s^2] CoM task stiffness
-    torque_com_kd: float = 24.5  # [1/s] CoM task damping (2 sqrt(kp): critically damped)
-    torque_feet_kp: tuple[float, float, float, float, float, float] = (1000.0,) * 6  # [1/s^2] swing foot PD
-    torque_feet_kd: tuple[float, float, float, float, float, float] = (63.2,) * 6  # [1/s] 2 sqrt(kp)
-    torque_contact_kp: float = 10.0  # [1/s^2] small PD of a foot in contact towards its planned pose
-    torque_contact_kd: float = 6.3  # [1/s]
-    torque_torso_kp: float = 100.0  # [1/s^2] chest orientation (SO(3) PD)
-    torque_torso_kd: float = 20.0  # [1/s]
-    torque_posture_kp: float = 100.0  # [1/s^2] postural task
-    torque_posture_kd: float = 20.0  # [1/s]
-    torque_posture_weight: float = 1.0  # weight of the postural task in the cost
-    torque_relaxed_weight: float = 1.0e3  # weight of a high-priority task moved to the cost
-    torque_touchdown_depth: float = 0.002  # [m] a foot planned down but not loaded is aimed this far below its plan
-    torque_cop_margin: float = 0.01  # [m] the CoP is kept this far inside the sole rectangle
+    position_kp: float = param(10000.0, "N m/rad", "MuJoCo position servo stiffness; measured: at 1000 the stance "
+                               "joints sag ~20 mrad under load and straight.yaml falls at 4.1 s (research/"
+                               "mujoco_walking.md), 10000 walks every public scenario", bounds=(0.0, 1e5, False))
+    position_kv: float = param(200.0, "N m s/rad", "position servo damping (lag kv/kp = 20 ms)", bounds=(0.0, 1e4, True))
+    feedback: str = param("ik", "-", "position-mode CoM loop (wpgen/control/feedback.py): the IK-level correction; "
+                          "resetting the MPC to the measured CoM runs away under servos", choices=("none", "ik", "mpc-blend"))
+    feedback_kc: float = param(3.0, "-", "IK-level CoM correction, proportional on c_mpc - c_meas (measured: alone, "
+                               "1-2 drive the IK target out of reach at 6-8 s)", bounds=(0.0, 100.0, True))
+    feedback_kd: float = param(0.1, "s", "IK-level CoM correction, derivative on v_mpc - v_meas", bounds=(0.0, 10.0, True))
+    feedback_ki: float = param(2.0, "1/s", "IK-level CoM correction, integral", bounds=(0.0, 100.0, True))
+    feedback_max_correction: float = param(0.02, "m", "clamp of the IK-level correction (unclamped, a push makes the "
+                                           "target jump further than the joint speed limits follow)", bounds=(0.0, 0.2, True))
+    feedback_blend: float = param(0.05, "-", "mpc-blend: share of the measured CoM state in the MPC state (0.2 and "
+                                  "0.5 run away within 2 s)", bounds=(0.0, 1.0, True))
+    physics_timestep: float = param(0.001, "s", "MuJoCo step (1 kHz, iCub's joint loop; the control period stays "
+                                    "10 ms)", bounds=(1e-4, 0.01, True))
+    settle_time: float = param(0.5, "s", "the robot stands on its initial configuration this long before t = 0",
+                               bounds=(0.0, 10.0, True))
+    com_kp: tuple[float, float, float] = param((60.0, 70.0, 70.0), "1/s^2", "WBC Kp_CoM (reference only; the "
+                                               "torque QP uses torque_com_kp)", bounds=(0.0, 1e4, False))
+    feet_kp: tuple[float, float, float, float, float, float] = param(
+        (75.0, 75.0, 100.0, 500.0, 500.0, 500.0), "1/s^2", "WBC Kp_feet (reference only; the QP uses torque_feet_kp)",
+        bounds=(0.0, 1e5, False))
+    torso_weight: float = param(0.1, "-", "torque QP: weight of the chest orientation task (WBC w_rot)",
+                                bounds=(0.0, 1e6, True))
+    torque_weight: float = param(0.1, "-", "torque QP: torque regularisation w_tau (WBC)", bounds=(0.0, 1e6, True))
+    force_weight: float = param(0.01, "-", "torque QP: w_f of the contact-switching cost (WBC w_fL = w_fR)",
+                                bounds=(0.0, 1e6, True))
+    friction: float = param(0.3333, "-", "torque QP: friction coefficient mu of the pyramid (WBC 1/3)",
+                            bounds=(0.0, 2.0, False))
+    torsional_friction: float = param(0.01333, "m", "torque QP: torsional friction bound (WBC 1/75)",
+                                      bounds=(0.0, 1.0, True))
+    fz_min: float = param(10.0, "N", "torque QP: least normal force of a foot in contact (WBC f_z,min)",
+                          bounds=(0.0, 1000.0, True))
+    torque_max: float = param(50.0, "N m", "joint torque cap where the URDF gives none (WBC tau_max)",
+                              bounds=(0.0, 1000.0, False))
+    torque_com_kp: float = param(150.0, "1/s^2", "torque QP CoM stiffness (research/mujoco_walking.md: ~150 walked, "
+                                 "40 gave 7 mm on turn_right)", bounds=(0.0, 1e5, True))
+    torque_com_kd: float = param(24.5, "1/s", "torque QP CoM damping, 2 sqrt(kp)", bounds=(0.0, 1e4, True))
+    torque_feet_kp: tuple[float, float, float, float, float, float] = param(
+        (1000.0,) * 6, "1/s^2", "torque QP swing foot PD (measured: landing 0.58 mm; WBC's 75-500 gave 1.21 mm)",
+        bounds=(0.0, 1e5, True))
+    torque_feet_kd: tuple[float, float, float, float, float, float] = param(
+        (63.2,) * 6, "1/s", "torque QP swing foot damping, 2 sqrt(kp)", bounds=(0.0, 1e4, True))
+    torque_contact_kp: float = param(10.0, "1/s^2", "torque QP foot in contact: rigid plus this small PD to its plan",
+                                     bounds=(0.0, 1e4, True))
+    torque_contact_kd: float = param(6.3, "1/s", "torque QP foot in contact damping", bounds=(0.0, 1e4, True))
+    torque_torso_kp: float = param(100.0, "1/s^2", "torque QP chest SO(3) PD (wpgen choice)", bounds=(0.0, 1e5, True))
+    torque_torso_kd: float = param(20.0, "1/s", "torque QP chest damping", bounds=(0.0, 1e4, True))
+    torque_posture_kp: float = param(100.0, "1/s^2", "torque QP postural PD towards the IK posture (wpgen choice)",
+                                     bounds=(0.0, 1e5, True))
+    torque_posture_kd: float = param(20.0, "1/s", "torque QP postural damping", bounds=(0.0, 1e4, True))
+    torque_posture_weight: float = param(1.0, "-", "torque QP weight of the postural term (eq. 28, the paper's unit "
+                                         "weight)", bounds=(0.0, 1e6, True))
+    torque_relaxed_weight: float = param(1.0e3, "-", "torque QP weight of a foot task moved to the cost when its "
+                                         "planned contact and measured force disagree", bounds=(0.0, 1e9, True))
+    torque_touchdown_depth: float = param(0.002, "m", "a foot planned down but not loaded aims this far below the "
+                                          "floor (research: a 20 N contact threshold left it hovering)",
+                                          bounds=(0.0, 0.02, True))
+    torque_cop_margin: float = param(0.01, "m", "torque QP keeps each foot's CoP this far inside the sole",
+                                     bounds=(0.0, 0.03, True))
 
 
 P = TypeVar("P")

@@ -73,39 +73,4 @@ planner: {}
 mpc: {}
 ik: {}
 
-controller:
-  position_kp: 10000.0    # [N m/rad] measured (research/mujoco_walking.md, wpgen simulate): at kp 1000 the stance joints sag ~20 mrad under load and straight.yaml falls at 4.1 s; 10000 walks every public scenario
-  position_kv: 200.0      # [N m s/rad] with kp 10000: servo lag kv/kp = 20 ms, well damped
-  feedback: ik            # position-mode CoM loop (wpgen/control/feedback.py): the IK-level correction; the MPC reset runs away with servos
-  feedback_kc: 3.0        # [-] measured: kc alone (1-2) drives the IK target out of reach at 6-8 s; with kd it tracks to ~0.5 mm
-  feedback_kd: 0.1        # [s]
-  feedback_ki: 2.0        # [1/s]
-  feedback_max_correction: 0.02  # [m] unclamped, a push makes the target jump more than the joint speed limits follow
-  feedback_blend: 0.05    # [-] mpc-blend: 0.2 and 0.5 run away within 2 s; 0.05 is the largest share that walks
-  physics_timestep: 0.001 # [s] 1 kHz, iCub's joint loop; 2 ms is ~1.6x faster and costs ~1 mm of CoM accuracy
-  settle_time: 0.5        # [s] standing on the initial configuration before the clock starts
-  com_kp: [60.0, 70.0, 70.0]                          # WBC Kp_CoM
-  feet_kp: [75.0, 75.0, 100.0, 500.0, 500.0, 500.0]   # WBC Kp_feet
-  torso_weight: 0.1       # WBC w_rot
-  torque_weight: 0.1      # WBC w_tau
-  force_weight: 0.01      # WBC w_fL = w_fR
-  friction: 0.3333        # WBC mu = 1/3
-  torsional_friction: 0.01333  # WBC 1/75
-  fz_min: 10.0            # WBC f_z,min
-  torque_max: 50.0        # WBC tau_max
-  # Torque QP (wpgen/control/torque_qp.py). Measured with wpgen.control.bench_torque.play_run on
-  # straight.yaml (QP at 100 Hz, physics 1 kHz): CoM RMS 0.15 mm, landing 0.58 mm mean, no fallback.
-  torque_com_kp: 150.0    # [1/s^2] research/mujoco_walking.md: CoM gain ~150 walked (40 gave 7 mm on turn_right)
-  torque_com_kd: 24.5     # [1/s] 2 sqrt(kp), critically damped
-  torque_feet_kp: [1000.0, 1000.0, 1000.0, 1000.0, 1000.0, 1000.0]  # [1/s^2] swing; measured: landing 0.58 mm (WBC's 75-500: 1.21 mm)
-  torque_feet_kd: [63.2, 63.2, 63.2, 63.2, 63.2, 63.2]  # [1/s] 2 sqrt(kp)
-  torque_contact_kp: 10.0  # [1/s^2] foot in contact: rigid (zero acceleration) plus this small PD to the plan
-  torque_contact_kd: 6.3   # [1/s]
-  torque_torso_kp: 100.0   # [1/s^2] chest SO(3) PD (wpgen choice)
-  torque_torso_kd: 20.0    # [1/s]
-  torque_posture_kp: 100.0  # [1/s^2] postural PD towards the IK posture (wpgen choice)
-  torque_posture_kd: 20.0  # [1/s]
-  torque_posture_weight: 1.0  # the paper's unit weight of the postural term (eq. 28)
-  torque_relaxed_weight: 1000.0  # a foot task whose planned contact and measured force disagree, in the cost
-  torque_touchdown_depth: 0.002  # [m] research/mujoco_walking.md: land aiming 2 mm below the floor
-  torque_cop_margin: 0.01  # [m] research/mujoco_walking.md minimal QP: CoP in the sole shrunk by 1 cm
+controller: {}  # defaults and their sources: wpgen/params.py ControllerParams

@@ -14,6 +14,7 @@ import mujoco
 import numpy as np
 
 from wpgen.errors import ModelError
+from wpgen.params import ControllerParams, build_params
 from wpgen.robot import Robot, read_robot_yaml
 from wpgen.models.mjcf_settings import MjcfSettings
 from wpgen.sim.mujoco_index import (
@@ -27,6 +28,11 @@ from wpgen.sim.mujoco_index import (
 )
 from wpgen.models.urdf_to_mjcf import fused_tree
 from wpgen.sim.mjcf_names import CAMERA, STAND_KEY
+
+
+def controller_params(robot: Robot) -> ControllerParams:
+    """The robot's controller parameters (ControllerParams defaults and robot.yaml overrides)."""
+    return build_params(ControllerParams, robot.defaults["controller"], where="controller")
 
 FLOOR_TOLERANCE = 1e-4
 """Largest height difference [m] between the two foot box bottoms standing in the nominal posture."""
@@ -159,7 +165,7 @@ def assign_geom_classes(spec: mujoco.MjSpec, robot: Robot, classes: dict[str, mu
 
 def effort_limits(robot: Robot, spec: mujoco.MjSpec, settings: MjcfSettings) -> dict[str, float]:
     """Torque limit [N m] per joint: the URDF effort, or controller.torque_max for placeholders."""
-    torque_max = float(robot.defaults["controller"]["torque_max"])
+    torque_max = controller_params(robot).torque_max
     limits = {}
     for name in robot.joints:
         urdf_effort = float(spec.joint(name).actfrcrange[1])
@@ -169,8 +175,8 @@ def effort_limits(robot: Robot, spec: mujoco.MjSpec, settings: MjcfSettings) -> 
 
 def add_actuators(spec: mujoco.MjSpec, robot: Robot, efforts: dict[str, float]) -> None:
     """Position actuators (group 0) then motors (group 1), both in ``robot.joints`` order."""
-    kp = float(robot.defaults["controller"]["position_kp"])
-    kv = float(robot.defaults["controller"]["position_kv"])
+    params = controller_params(robot)
+    kp, kv = params.position_kp, params.position_kv
     for name in robot.joints:
         actuator = spec.add_actuator(name=name + POSITION_SUFFIX, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         actuator.set_to_position(kp=kp, kv=kv)

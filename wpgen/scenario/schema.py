@@ -1,8 +1,8 @@
 """The scenario file's schema (CONTRACT.md "Scenario file"): typed, bounded, strict pydantic models.
 
 Field bounds of the stage parameters come from their declarations in :mod:`wpgen.params`
-(one source; ``ControllerParams`` still has its bounds in :data:`CONTROLLER_BOUNDS`). Rules
-between fields and across stages are not here but in :mod:`wpgen.scenario.validation`.
+(one source). Rules between fields and across stages are not here but in
+:mod:`wpgen.scenario.validation`.
 """
 
 from __future__ import annotations
@@ -85,22 +85,12 @@ class Push(_Model):
     duration: Annotated[float, Field(gt=0.0, le=10.0)]
 
 
-CONTROLLER_BOUNDS: dict[str, tuple[float, float, bool]] = {
-        "position_kp": (0.0, 1e5, False), "position_kv": (0.0, 1e4, True), "com_kp": (0.0, 1e4, False),
-        "feet_kp": (0.0, 1e5, False), "torso_weight": (0.0, 1e6, True), "torque_weight": (0.0, 1e6, True),
-        "force_weight": (0.0, 1e6, True), "friction": (0.0, 2.0, False), "torsional_friction": (0.0, 1.0, True),
-        "fz_min": (0.0, 1000.0, True), "torque_max": (0.0, 1000.0, False),
-}
-"""Bounds (lower, upper, lower inclusive) of the controller parameters, until ControllerParams declares them with
-:func:`wpgen.params.param` as the other stages do."""
-
-
 def _override_model(cls: type, name: str) -> type[BaseModel]:
     """A pydantic model accepting any subset of the fields of parameter dataclass `cls`, each bounded."""
     fields: dict[str, Any] = {}
     for f in dataclasses.fields(cls):
         meta = f.metadata
-        bounds = meta.get("bounds") if "unit" in meta else CONTROLLER_BOUNDS.get(f.name) if cls is ControllerParams else None
+        bounds = meta.get("bounds")
         constraint: dict[str, Any] = {}
         if bounds is not None:
             lo, hi, inclusive = bounds
@@ -190,7 +180,6 @@ def scenario_json_schema() -> dict[str, Any]:
 
 
 __all__ = [
-    "CONTROLLER_BOUNDS",
     "MAX_DURATION",
     "JoystickKeyframe",
     "JoystickReference",
