@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -110,18 +111,20 @@ class Sensors:
         self.data = data
         self.index = index
         self._jac_com = np.zeros((3, model.nv))
+        self._elliptic = model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
 
-    def _floor_contacts(self) -> tuple[np.ndarray, np.ndarray]:
-        """(indices of the floor contacts in ``data.contact``, the other geom of each)."""
+    def _floor_contacts(self) -> tuple[Any, np.ndarray, np.ndarray]:
+        """(``data.contact``, indices of its floor contacts, the other geom of each)."""
         d = self.data
+        contact = d.contact
         if d.ncon == 0:
-            return np.zeros(0, int), np.zeros(0, int)
-        geoms = d.contact.geom[: d.ncon]
+            return contact, np.zeros(0, int), np.zeros(0, int)
+        geoms = contact.geom
         floor = self.index.floor_geom
-        on_floor = (geoms[:, 0] == floor) | (geoms[:, 1] == floor)
-        rows = np.flatnonzero(on_floor)
-        others = np.where(geoms[rows, 0] == floor, geoms[rows, 1], geoms[rows, 0])
-        return rows, others
+        rows = np.flatnonzero((geoms[:, 0] == floor) | (geoms[:, 1] == floor))
+        pair = geoms[rows]
+        others = np.where(pair[:, 0] == floor, pair[:, 1], pair[:, 0])
+        return contact, rows, others
 
     def foot_contacts(self) -> dict[str, FootContact]:
         """Per-foot contact force, moment about the sole origin and CoP from the floor contacts.
@@ -131,41 +134,43 @@ class Sensors:
         for all contacts at once.
         """
         m, d = self.model, self.data
-        rows, others = self._floor_contacts()
-        contact = d.contact
+        contact, rows, others = self._floor_contacts()
+        empty = FootContact(np.zeros(3), np.zeros(3), np.full(2, np.nan), 0)
+        if rows.size == 0:
+            return {"left": empty, "right": empty}
+        local = np.zeros((rows.size, 3))
+        if self._elliptic:
+            address = contact.efc_address[rows]
+            sliding = contact.dim[rows] >= 3
+            local[:, 0] = d.efc_force[address]
+            local[sliding, 1] = d.efc_force[address[sliding] + 1]
+            local[sliding, 2] = d.efc_force[address[sliding] + 2]
+        else:
+            wrench = np.zeros(6)
+            for j, i in enumerate(rows):
+                mujoco.mj_contactForce(m, d, int(i), wrench)
+                local[j] = wrench[:3]
+        frames = contact.frame[rows].reshape(-1, 3, 3)  # rows: normal, tangent 1, tangent 2 (world)
+        forces = np.einsum("kji,kj->ki", frames, local)  # the force of geom1 on geom2, world
+        forces[contact.geom[rows, 0] != self.index.floor_geom] *= -1.0  # the floor's action on the foot
+        points = contact.pos[rows]
         out = {}
         for foot in ("left", "right"):
-            mine = rows[others == self.index.foot_geoms[foot]]
-            if mine.size == 0:
-                out[foot] = FootContact(np.zeros(3), np.zeros(3), np.full(2, np.nan), 0)
+            mine = others == self.index.foot_geoms[foot]
+            if not mine.any():
+                out[foot] = empty
                 continue
-            local = np.zeros((mine.size, 3))
-            if m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC:
-                address = contact.efc_address[mine]
-                dims = contact.dim[mine]
-                local[:, 0] = d.efc_force[address]
-                sliding = dims >= 3
-                local[sliding, 1] = d.efc_force[address[sliding] + 1]
-                local[sliding, 2] = d.efc_force[address[sliding] + 2]
-            else:
-                wrench = np.zeros(6)
-                for j, i in enumerate(mine):
-                    mujoco.mj_contactForce(m, d, int(i), wrench)
-                    local[j] = wrench[:3]
-            frames = contact.frame[mine].reshape(-1, 3, 3)  # rows: normal, tangent 1, tangent 2 (world)
-            forces = np.einsum("kji,kj->ki", frames, local)  # the force of geom1 on geom2, world
-            forces[contact.geom[mine, 0] != self.index.floor_geom] *= -1.0  # the floor's action on the foot
-            points = contact.pos[mine]
-            force = forces.sum(axis=0)
-            lever = points - d.site_xpos[self.index.sole_sites[foot]]
+            f, p = forces[mine], points[mine]
+            lever = p - d.site_xpos[self.index.sole_sites[foot]]
             torque = np.array([  # sum of lever x force, written out (np.cross costs 60 us here)
-                lever[:, 1] @ forces[:, 2] - lever[:, 2] @ forces[:, 1],
-                lever[:, 2] @ forces[:, 0] - lever[:, 0] @ forces[:, 2],
-                lever[:, 0] @ forces[:, 1] - lever[:, 1] @ forces[:, 0],
+                lever[:, 1] @ f[:, 2] - lever[:, 2] @ f[:, 1],
+                lever[:, 2] @ f[:, 0] - lever[:, 0] @ f[:, 2],
+                lever[:, 0] @ f[:, 1] - lever[:, 1] @ f[:, 0],
             ])
-            weights = np.maximum(forces[:, 2], 0.0)
-            cop = (weights @ points[:, :2]) / weights.sum() if weights.sum() > 1e-9 else np.full(2, np.nan)
-            out[foot] = FootContact(force=force, torque=torque, cop=cop, points=int(mine.size))
+            weights = np.maximum(f[:, 2], 0.0)
+            total = weights.sum()
+            cop = (weights @ p[:, :2]) / total if total > 1e-9 else np.full(2, np.nan)
+            out[foot] = FootContact(force=f.sum(axis=0), torque=torque, cop=cop, points=int(mine.sum()))
         return out
 
     def read(self) -> Measurement:
@@ -194,7 +199,7 @@ class Sensors:
 
     def touching_floor(self) -> list[str]:
         """Names of the bodies other than the feet that touch the floor (a fall), from the last step's contacts."""
-        _, others = self._floor_contacts()
+        _, _, others = self._floor_contacts()
         feet = (self.index.foot_geoms["left"], self.index.foot_geoms["right"])
         others = others[(others != feet[0]) & (others != feet[1])]
         if others.size == 0:
