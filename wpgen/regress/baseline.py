@@ -158,8 +158,9 @@ class Check:
             return f"{self.key}: {now} (not in the baseline)"
         if self.unit == "bool":
             return f"{self.key} is {now}"
-        allowed = format_value(self.allowed, self.unit) if self.allowed is not None else "-"
-        return f"{self.key}: {now}, baseline {base} (tolerance {allowed})"
+        sign = {"lower": "+", "higher": "-"}.get(METRICS[self.stage][self.metric].better, "±")
+        allowed = sign + format_value(self.allowed, self.unit) if self.allowed is not None else "-"
+        return f"{self.key}: {now}, baseline {base} (allowed {allowed})"
 
 
 def _is_number(value: Any) -> bool:
@@ -185,7 +186,7 @@ def compare_value(stage: str, metric: Metric, baseline: Any, now: Any) -> Check:
     worse = diff if metric.better == "lower" else -diff
     if worse > slack:
         return check("regressed", allowed)
-    if -worse > slack:
+    if -worse > slack and not metric.timing:  # a faster machine is not an improvement of wpgen
         return check("improved", allowed)
     return check("ok", allowed)
 

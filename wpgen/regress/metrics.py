@@ -117,8 +117,9 @@ SIM_METRICS = (
            description="measured CoP inside the measured support polygon, worst sample"),
     Metric("zmp_margin_p05", "m", "higher", 0.002, description="same, 5th percentile"),
     Metric("samples_without_support", "count", "lower", 5, description="samples with no foot carrying weight"),
-    Metric("commands_not_ok", "count", "lower", 5,
-           description="ticks whose command was not the controller's first choice (retried, held, fallback)"),
+    Metric("commands_not_ok", "count", "lower", 5, 0.25,
+           description="ticks whose command was not the controller's first choice (position: IK retried or held; "
+                       "torque: QP relaxed or held)"),
     Metric("real_time_factor", "x", "higher", 0.0, 0.9, timing=True,
            description="simulated seconds per wall second (fails below a tenth)"),
 )
@@ -204,14 +205,20 @@ def plan_metrics(result: Any, wall_time: float) -> dict[str, Any]:
 def sim_metrics(info: dict[str, Any]) -> dict[str, Any]:
     """A simulation stage's metrics from its ``sim_<mode>.json`` content (:class:`~wpgen.sim.runner.SimResult` info)."""
     metrics = info.get("metrics") or {}
-    ticks = (info.get("controller") or {}).get("ticks")
+    controller = info.get("controller") or {}
+    if isinstance(controller.get("ticks"), dict):  # position: "ok" is the first choice
+        not_ok: int | None = sum(n for status, n in controller["ticks"].items() if status != "ok")
+    elif isinstance(controller.get("qp", {}).get("counts"), dict):  # torque: "solved" is; "relaxed" and "held" not
+        not_ok = sum(n for status, n in controller["qp"]["counts"].items() if status in ("relaxed", "held"))
+    else:
+        not_ok = None
     return {
         "completed": bool(info.get("completed")),
         "fell": bool(info.get("fell")),
         **{name: metrics.get(name) for name in (
             "com_rms", "com_max", "com_rms_xy", "foot_landing_error_max", "foot_landing_error_mean",
             "foot_landing_yaw_error_max", "landings", "zmp_margin_min", "zmp_margin_p05", "samples_without_support")},
-        "commands_not_ok": sum(n for status, n in ticks.items() if status != "ok") if isinstance(ticks, dict) else None,
+        "commands_not_ok": not_ok,
         "real_time_factor": info.get("real_time_factor"),
     }
 
