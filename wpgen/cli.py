@@ -253,7 +253,7 @@ def simulate(
                 signal.signal(sig, handler)
         metrics = info["metrics"]
         state = "fell at t={:.2f} s ({})".format(info["t_fall"], info["fall_reason"]) if info["fell"] else (
-            "completed" if info["completed"] else "stopped early")
+            f"stopped: {info['failure']}" if info.get("failure") else "completed" if info["completed"] else "stopped early")
         com = metrics.get("com_rms")
         landing = metrics.get("foot_landing_error_max")
         err.print(f"{folder}: {mode.value} ({info['feedback']}), {state}; {info['simulated_time']:.2f} s at "
@@ -265,7 +265,7 @@ def simulate(
             err.print(f"{'interrupted' if signum == signal.SIGINT else 'terminated'}: wrote the "
                       f"{info['simulated_time']:.2f} s simulated so far (completed: false)")
             raise typer.Exit(130 if signum == signal.SIGINT else 143)
-        if info["fell"]:
+        if info["fell"] or info.get("failure"):
             raise typer.Exit(1)
 
 
@@ -273,7 +273,7 @@ class SimProgress:
     """Simulated time and real-time factor on stderr (rich), after one second of work."""
 
     def __init__(self, quiet: bool, duration: float, delay: float = 1.0) -> None:
-        self.quiet = quiet
+        self.quiet = quiet or not err.is_terminal
         self.duration = duration
         self.delay = delay
         self.start = time.perf_counter()

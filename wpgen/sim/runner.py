@@ -20,7 +20,7 @@ import pandas as pd
 from wpgen.architecture import BodyReferences, PlanningLoop
 from wpgen.control.feedback import ComFeedback
 from wpgen.control.position import PositionController
-from wpgen.errors import InputError
+from wpgen.errors import InfeasibleError, InputError
 from wpgen.params import DT
 from wpgen.robot import Robot, load_robot
 from wpgen.scenario import Scenario, stage_params
@@ -149,6 +149,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
     plant.start(command.base_position, command.base_quat_wxyz, command.q, params["controller"].settle_time, hold)
     fell_reason: str | None = None
     t_fall: float | None = None
+    failure: str | None = None
     interrupted = False
     wall_start = time.perf_counter()
     next_report = 0.0
@@ -169,7 +170,11 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
             interrupted = True
             break
         mpc_state = com_feedback.mpc_state(loop.mpc.state, measured.com, measured.com_vel)
-        refs_next = loop.tick(k, mpc_state=mpc_state, measured_feet=measured.feet_xy_yaw() if torque_mode else None)
+        try:
+            refs_next = loop.tick(k, mpc_state=mpc_state, measured_feet=measured.feet_xy_yaw() if torque_mode else None)
+        except InfeasibleError as exc:  # e.g. a push the MPC cannot balance from the measured state: the run ends here
+            failure = str(exc)
+            break
         started = time.perf_counter()
         command_next = controller.command(refs_next, refs, measured)
         timings.add("qp" if torque_mode else "ik", time.perf_counter() - started)
@@ -191,7 +196,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
     frame = log.frame()
     plan, _ = loop.result()
     simulated = float(frame["t"].iloc[-1]) if len(frame) else 0.0
-    completed = fell_reason is None and not interrupted and len(frame) == loop.n
+    completed = fell_reason is None and failure is None and not interrupted and len(frame) == loop.n
     info = {
         "format_version": 1,
         "mode": plant.mode,
@@ -202,6 +207,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         "fell": fell_reason is not None,
         "t_fall": t_fall,
         "fall_reason": fell_reason,
+        "failure": failure,
         "simulated_time": simulated,
         "wall_time": wall,
         "real_time_factor": simulated / wall if wall > 0 else None,
