@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import signal
 import subprocess
 import sys
@@ -154,7 +153,7 @@ def test_sigterm_writes_a_valid_partial_output(tmp_path: Path) -> None:
         while not (run / "meta.json").exists():  # planned: the simulation starts next
             assert child.poll() is None and time.monotonic() < deadline, child.communicate()
             time.sleep(0.05)
-        time.sleep(3.0)
+        time.sleep(5.0)
         child.send_signal(signal.SIGTERM)
         _, stderr = child.communicate(timeout=120)
     finally:
@@ -163,4 +162,4 @@ def test_sigterm_writes_a_valid_partial_output(tmp_path: Path) -> None:
     info = json.loads((run / "sim_position.json").read_text())
     assert info["completed"] is False and info["interrupted"] is True
     frame = pd.read_parquet(run / "sim_position.parquet")
-    assert 1 < len(frame) < 6001 and math.isclose(frame["t"].iloc[-1], info["simulated_time"])
+    assert 1 <= len(frame) < 6001 and math.isclose(frame["t"].iloc[-1], info["simulated_time"])

@@ -16,7 +16,6 @@ foot boxes keep the names ``l_foot_0`` / ``r_foot_0`` of robot.yaml.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import mujoco
 import numpy as np

@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from wpgen.errors import InputError
 from wpgen.params import DT, PlannerParams, field_problems
 from wpgen.planner.angles import yaw_difference
 from wpgen.planner.fixed_steps import last_impact_sample, step_targets
@@ -186,7 +187,15 @@ def reference_problems(reference: Any, duration: float, params: PlannerParams, d
     return problems
 
 
+
+def refuse(problems: list[Problem]) -> None:
+    """Raise :class:`InputError` listing every (field, message) problem (nothing when the list is empty)."""
+    if problems:
+        raise InputError("; ".join(f"{field}: {message}" for field, message in problems))
+
+
 __all__ = [
+    "refuse",
     "GRID_TIMES",
     "MIN_PHASE",
     "Problem",

@@ -12,17 +12,97 @@ import math
 import time
 from typing import Any
 
+import numpy as np
+
 from wpgen.errors import InfeasibleError
 from wpgen.params import DT, PlannerParams
 from wpgen.planner.fixed_steps import fixed_steps_timeline
-from wpgen.planner.interpolation import concatenate, interpolate, slice_schedule
+from wpgen.planner.interpolation import concatenate, interpolate, load_profile, slice_schedule
 from wpgen.planner.lag import lag_metrics, stitch_unicycles
 from wpgen.planner.references import reference_kind
-from wpgen.planner.segment import MergeState, Replan, initial_state, replan
-from wpgen.planner.timeline import MergePoint, Step, Timeline
-from wpgen.planner.types import ContactSchedule, PlanSegment, WalkPlan
+from wpgen.planner.rules import reference_problems, refuse, stop_sample
+from wpgen.planner.segment import MergeState, Replan, initial_state, measured_sole, replan
+from wpgen.planner.timeline import FEET, MergePoint, SolePose, Step, Timeline
+from wpgen.planner.types import ContactSchedule, Foot, Foothold, PlanSegment, WalkPlan
 from wpgen.planner.unicycle import UnicycleTrajectory
 from wpgen.timing import Timings
+
+
+
+def merge_state(
+    timeline: Timeline, merge: MergePoint, dt: float, measured_feet: dict[str, Any] | None = None
+) -> MergeState:
+    """The robot at a merge point of a replan, optionally with measured sole poses.
+
+    Args:
+        timeline: The active replan.
+        merge: One of its merge points.
+        dt: Control period [s].
+        measured_feet: {"left": (x, y, yaw), "right": (x, y, yaw)} measured sole poses [m, rad] that replace
+            the planned footholds (both feet are on the ground at a merge point); wrapped yaws are taken on the
+            planned yaws' branch.
+    """
+    feet = dict(timeline.feet)
+    impacts = dict(timeline.impacts)
+    for step in timeline.steps:
+        if step.impact <= merge.k:
+            feet[step.foot], impacts[step.foot] = step.target, step.impact
+    if measured_feet is not None:
+        feet = {foot: measured_sole(measured_feet[foot], feet[foot].yaw) for foot in FEET}
+    load, rate = load_profile(timeline, np.array([merge.k]), dt)
+    return MergeState(
+        merge.k, feet, impacts, float(load[0]), float(rate[0]), merge.standing_since, merge.earliest_start
+    )
+
+
+def footholds_of(initial: dict[Foot, SolePose], steps: list[Step], dt: float) -> tuple[Foothold, ...]:
+    """footsteps.csv rows: the initial feet (impact 0, no lift), then every executed step in time order."""
+    rows = [Foothold(foot, initial[foot].x, initial[foot].y, initial[foot].yaw, 0.0) for foot in FEET]
+    rows += [
+        Foothold(s.foot, s.target.x, s.target.y, s.target.yaw, s.impact * dt, s.lift * dt)
+        for s in sorted(steps, key=lambda s: s.impact)
+    ]
+    return tuple(rows)
+
+
+def step_stats(footholds: tuple[Foothold, ...], steps: list[Step], dt: float) -> dict[str, Any]:
+    """Figures of the executed walk: steps and pauses apart.
+
+    A step's duration runs from the other foot's previous impact to its impact (eq. 16). A step that starts
+    from standing (after a stop) does not have one: the impact-to-impact interval that contains a stop is a
+    pause, reported as ``pauses`` and ``pause_interval_max`` [s]. Swing lengths cover every step.
+    """
+    from_standing = {s.impact * dt for s in steps if s.from_standing}
+    last: dict[str, Foothold] = {}
+    durations, pauses, lengths = [], [], []
+    for f in footholds:
+        stance = last.get("right" if f.foot == "left" else "left")
+        if f.lift_time is not None and stance is not None:
+            if stance.impact_time > 0:
+                (pauses if f.impact_time in from_standing else durations).append(f.impact_time - stance.impact_time)
+            previous = last[f.foot]
+            lengths.append(math.hypot(f.x - previous.x, f.y - previous.y))
+        last[f.foot] = f
+    summary: dict[str, Any] = {"steps": len(lengths), "pauses": len(pauses)}
+    if durations:
+        summary.update(step_duration_min=min(durations), step_duration_max=max(durations))
+    if pauses:
+        summary.update(pause_interval_max=max(pauses))
+    if lengths:
+        summary.update(swing_length_mean=float(np.mean(lengths)), swing_length_max=max(lengths))
+    return summary
+
+
+def fixed_walk(reference: Any, state: MergeState, params: PlannerParams, n: int, dt: float) -> WalkPlan:
+    """A ``steps`` reference: one plan for the whole walk, cut at its merge points into segments."""
+    timeline = fixed_steps_timeline(reference, state, params, k_end=n, dt=dt)
+    schedule = interpolate(timeline, params, dt)
+    horizon = round(params.horizon / dt)
+    starts = [0] + [m.k for m in timeline.merges if m.k < n]
+    segments = tuple(PlanSegment(k * dt, slice_schedule(schedule, k, min(k + horizon, n) + 1)) for k in starts)
+    footholds = footholds_of(timeline.feet, list(timeline.steps), dt)
+    stats = {"replans": len(segments), **step_stats(footholds, list(timeline.steps), dt)}
+    return WalkPlan(footholds, schedule, segments, "steps", lag={}, stats=stats)
 
 
 class RecedingPlanner:
@@ -49,10 +129,7 @@ class RecedingPlanner:
         measured_feet: dict[str, Any] | None = None,
         timings: Timings | None = None,
     ) -> None:
-        from wpgen.planner.receding import _refuse
-        from wpgen.planner.rules import reference_problems, stop_sample
-
-        _refuse(reference_problems(reference, duration, params, dt))
+        refuse(reference_problems(reference, duration, params, dt))
         self.reference = reference
         self.kind = reference_kind(reference)
         self.params = params
@@ -111,8 +188,6 @@ class RecedingPlanner:
         if self._fixed is not None:
             self._segment_index += 1
             return True
-        from wpgen.planner.receding import merge_state
-
         assert self._timeline is not None and self._merge is not None
         state = merge_state(self._timeline, self._merge, self.dt, measured_feet)
         if measured_feet is not None:
@@ -127,14 +202,12 @@ class RecedingPlanner:
 
     def result(self) -> WalkPlan:
         """The executed walk so far: footholds, stitched schedule, every replan, lag and stats."""
-        from wpgen.planner.receding import _footholds, _step_stats
-
         if self._fixed is not None:
             return self._fixed
-        footholds = _footholds(self.start_feet, self._executed, self.dt)
+        footholds = footholds_of(self.start_feet, self._executed, self.dt)
         final_left = next((s.target for s in reversed(self._executed) if s.foot == "left"), self.start_feet["left"])
         lag = lag_metrics(stitch_unicycles(self._pieces), final_left, self.params, self.dt)
-        stats = {"replans": len(self.segments), **_step_stats(footholds, self._executed, self.dt)}
+        stats = {"replans": len(self.segments), **step_stats(footholds, self._executed, self.dt)}
         if self.corrections:
             stats["feet_corrections"] = len(self.corrections)
         return WalkPlan(footholds, concatenate(self._parts), tuple(self.segments), self.kind, lag=lag, stats=stats)
@@ -142,10 +215,8 @@ class RecedingPlanner:
     # -- internals --------------------------------------------------------------------------------
 
     def _plan_fixed(self, state: MergeState) -> None:
-        from wpgen.planner.receding import _fixed_walk
-
         started = time.perf_counter()
-        self._fixed = _fixed_walk(self.reference, state, self.params, self.n, self.dt)
+        self._fixed = fixed_walk(self.reference, state, self.params, self.n, self.dt)
         self.segments = list(self._fixed.segments)
         if self.timings is not None:
             self.timings.add("planner", time.perf_counter() - started)
@@ -168,4 +239,4 @@ class RecedingPlanner:
         self._timeline, self._merge = result.timeline, merge
 
 
-__all__ = ["RecedingPlanner"]
+__all__ = ["RecedingPlanner", "fixed_walk", "footholds_of", "merge_state", "step_stats"]
