@@ -84,13 +84,24 @@ def test_zmp_stays_inside_between_samples(run) -> None:
     assert worst >= 0.5 * PARAMS.zmp_margin, f"worst margin between samples {worst * 1e3:.2f} mm"
 
 
+def _finite_difference_zmp(com: ComTrajectory, *, exact: bool) -> np.ndarray:
+    """c - z/g c'' at samples 1..n-2 from the CoM positions alone: c'' is their central second difference
+    at 100 Hz (what check_run.py does), independent of the MPC's acceleration column and matrices.
+
+    With `exact`, the difference is corrected for the jerk held over each period: for a piecewise-cubic c,
+    c_{k+1} - 2 c_k + c_{k-1} = dt^2 c''_k + dt^3 / 6 (u_k - u_{k-1}) holds exactly.
+    """
+    dt, c = 0.01, com.com[:, :2]
+    acc = (c[2:] - 2 * c[1:-1] + c[:-2]) / dt**2
+    if exact:
+        acc -= dt / 6 * (com.jerk[1:-1] - com.jerk[:-2])
+    return c[1:-1] - com.com[1:-1, 2:3] / GRAVITY * acc
+
+
 def test_zmp_column_is_the_table_cart_zmp_of_the_com_columns(run) -> None:
     _, com, _ = run
-    c = com.com[:, :2]
-    acc = (c[2:] - 2 * c[1:-1] + c[:-2]) / 0.01**2  # what check_run.py does at 100 Hz
-    zmp_lip = c[1:-1] - com.com[1:-1, 2:3] / GRAVITY * acc
-    assert np.abs(zmp_lip - com.zmp[1:-1]).max() <= 5e-3
-    np.testing.assert_allclose(com.zmp, com.com[:, :2] - PARAMS.com_height / GRAVITY * com.com_acc[:, :2], atol=1e-12)
+    assert np.abs(_finite_difference_zmp(com, exact=False) - com.zmp[1:-1]).max() <= 5e-3
+    np.testing.assert_allclose(_finite_difference_zmp(com, exact=True), com.zmp[1:-1], atol=1e-9)
 
 
 def test_com_ends_at_rest_between_the_feet(run) -> None:
@@ -162,7 +173,8 @@ def test_an_unreachable_reference_uses_slack_and_is_flagged() -> None:
     assert walking[0] <= slack["first_t"] <= slack["last_t"] <= walking[1]
     assert slack["max"] == pytest.approx(com.slack.max())
     assert any("unreachable" in w and f"t={slack['first_t']:.2f} s" in w for w in com.stats["warnings"])
-    np.testing.assert_allclose(com.zmp, com.com[:, :2] - PARAMS.com_height / GRAVITY * com.com_acc[:, :2], atol=1e-12)
+    # The reported ZMP is the one of the CoM motion, wherever the slack let it leave the polygon.
+    np.testing.assert_allclose(_finite_difference_zmp(com, exact=True), com.zmp[1:-1], atol=1e-9)
 
 
 @pytest.mark.parametrize(

@@ -2,10 +2,7 @@
 
 from __future__ import annotations
 
-import time
 from collections import defaultdict
-from contextlib import contextmanager
-from typing import Iterator
 
 import numpy as np
 
@@ -19,20 +16,9 @@ class Timings:
     def add(self, module: str, seconds: float) -> None:
         self._samples[module].append(seconds)
 
-    @contextmanager
-    def measure(self, module: str) -> Iterator[None]:
-        start = time.perf_counter()
-        try:
-            yield
-        finally:
-            self._samples[module].append(time.perf_counter() - start)
-
     def merge(self, other: "Timings") -> None:
         for key, values in other._samples.items():
             self._samples[key].extend(values)
-
-    def samples_ms(self, module: str) -> np.ndarray:
-        return np.asarray(self._samples.get(module, []), dtype=float) * 1e3
 
     def summary(self) -> dict[str, dict[str, float]]:
         """{module: {count, p50, p95, max, total}} with times in [ms]."""
