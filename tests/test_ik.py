@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from ik_fixtures import synthetic_walk
 
 from wpgen.errors import InfeasibleError, InputError, WpgenError
 from wpgen.ik import UnreachableTargetError, solve_trajectory, standing_configuration
-from wpgen.ik.synthetic import synthetic_walk
 from wpgen.params import IkParams, build_params
 from wpgen.planner.types import ContactSchedule
 from wpgen.robot import load_robot

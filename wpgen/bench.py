@@ -5,44 +5,41 @@ on a slow machine. Targets (issues 3-5, this 2-core machine): planner < 0.5 s
 for a 120 s joystick walk; MPC p50 <= 0.3 ms per 10 ms step and >= 50x faster
 than IPOPT; IK p50 <= 1 ms per sample; a 120 s walk end to end <= 6 s with
 peak RSS < 1.5 GB.
+
+The planner, IK and end-to-end benchmarks run the same joystick walk
+(:func:`wpgen.planner.bench.bench_scenario`); the MPC benchmark a fixed-step
+walk that every QP backend solves tick by tick (:mod:`wpgen.mpc.bench`).
 """
 
 from __future__ import annotations
 
 import resource
 import time
-from typing import Any
+from typing import Any, Callable
 
 from rich.console import Console
 from rich.table import Table
 
-TARGETS = ("planner", "mpc", "ik", "plan")
+MIN_DURATION = 5.0
+"""Shortest benchmark walk [s]: the shortest joystick walk that steps before its final stand."""
+
+DEFAULT_DURATION = {"planner": 120.0, "mpc": 8.0, "ik": 120.0, "plan": 120.0}
+"""Walk length [s] of each benchmark when none is given (the MPC's slow reference solvers solve every tick)."""
+
+TARGETS = tuple(DEFAULT_DURATION)
+
+NOTHING_MEASURED = "the walk took no step: nothing meaningful was measured"
 
 
 def bench_plan(duration: float = 120.0) -> dict[str, Any]:
-    """End-to-end `wpgen plan` of a long joystick walk (turning both ways, stop and go)."""
+    """End-to-end `wpgen plan` (planner, MPC, IK) of the benchmark joystick walk of `duration` [s]."""
     from wpgen.pipeline import plan_scenario
-    from wpgen.scenario import parse_scenario
+    from wpgen.planner.bench import bench_scenario
 
-    text = f"""
-name: bench_plan
-robot: icub
-duration: {duration}
-reference:
-  kind: joystick
-  keyframes:
-    - {{t: 0.0, x: 0.0, y: 0.0}}
-    - {{t: 2.0, x: 1.0, y: 0.0}}
-    - {{t: {0.3 * duration:.2f}, x: 1.0, y: 0.5}}
-    - {{t: {0.5 * duration:.2f}, x: 0.6, y: -0.5}}
-    - {{t: {0.7 * duration:.2f}, x: 1.0, y: 0.0}}
-    - {{t: {0.85 * duration:.2f}, x: 0.0, y: 0.0}}
-"""
-    scenario = parse_scenario(text, "<bench>")
+    scenario = bench_scenario(duration)
     start = time.perf_counter()
     result = plan_scenario(scenario)
     wall = time.perf_counter() - start
-    summary = result.timings.summary()
     rss_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return {
         "duration_s": duration,
@@ -50,32 +47,70 @@ reference:
         "real_time_factor": duration / wall,
         "peak_rss_mb": rss_mb,
         "samples": len(result.plan.schedule),
-        "steps": sum(1 for f in result.plan.footholds if f.impact_time > 0),
-        "stages_ms": {k: v for k, v in summary.items()},
+        "steps": int(result.plan.stats["steps"]),
+        "stages_ms": result.timings.summary(),
     }
 
 
-def run(target: str, *, duration: float = 120.0, progress: Console | None = None) -> dict[str, Any]:
-    """Run one benchmark (or all) and return its figures."""
-    targets = TARGETS if target == "all" else (target,)
+def _bench_planner(duration: float, log: Callable[[str], None]) -> dict[str, Any]:
+    from wpgen.planner.bench import bench_planner
+
+    return bench_planner(duration=duration)
+
+
+def _bench_mpc(duration: float, log: Callable[[str], None]) -> dict[str, Any]:
+    from wpgen.mpc.bench import bench_mpc
+
+    return bench_mpc(duration, log=log)
+
+
+def _bench_ik(duration: float, log: Callable[[str], None]) -> dict[str, Any]:
+    from wpgen.ik.bench import bench_ik
+
+    return bench_ik(duration)
+
+
+BENCHMARKS: dict[str, Callable[[float, Callable[[str], None]], dict[str, Any]]] = {
+    "planner": _bench_planner,
+    "mpc": _bench_mpc,
+    "ik": _bench_ik,
+    "plan": lambda duration, log: bench_plan(duration),
+}
+"""Benchmark name -> function of (walk duration [s], log line callback) returning its figures."""
+
+
+def run(
+    target: str,
+    *,
+    duration: float | None = None,
+    log: Callable[[str], None] | None = None,
+    on_result: Callable[[str, dict[str, Any]], None] | None = None,
+) -> dict[str, Any]:
+    """Run one benchmark (or ``all``, in turn) and return the figures of each.
+
+    Args:
+        target: A name of :data:`TARGETS` or ``all``.
+        duration: Walk length of every benchmark [s] (at least :data:`MIN_DURATION`); default
+            :data:`DEFAULT_DURATION`.
+        log: Called with progress lines.
+        on_result: Called with (name, figures) as each benchmark ends, before the next starts.
+
+    Returns:
+        {name: figures}; a benchmark whose walk took no step has a ``warning``.
+    """
+    if duration is not None and duration < MIN_DURATION:
+        raise ValueError(f"benchmark walks last at least {MIN_DURATION:g} s, not {duration:g} s")
+    say = log or (lambda line: None)
     results: dict[str, Any] = {}
-    for name in targets:
-        if progress is not None:
-            progress.print(f"benchmark {name} ...")
-        if name == "planner":
-            from wpgen.planner.bench import bench_planner
-
-            results[name] = bench_planner(duration=duration)
-        elif name == "mpc":
-            from wpgen.mpc.bench import bench_mpc
-
-            results[name] = bench_mpc()
-        elif name == "ik":
-            from wpgen.ik.bench import bench_ik
-
-            results[name] = bench_ik()
-        elif name == "plan":
-            results[name] = bench_plan(duration=duration)
+    for name in TARGETS if target == "all" else (target,):
+        seconds = DEFAULT_DURATION[name] if duration is None else duration
+        say(f"benchmark {name} ({seconds:g} s walk) ...")
+        figures = BENCHMARKS[name](seconds, say)
+        if figures.get("steps", figures.get("problem", {}).get("steps")) == 0:
+            figures["warning"] = NOTHING_MEASURED
+        results[name] = figures
+        if on_result is not None:
+            on_result(name, figures)
     return results
 
 
@@ -85,28 +120,35 @@ def _rows(prefix: str, value: Any) -> list[tuple[str, str]]:
         for key, sub in value.items():
             rows.extend(_rows(f"{prefix}.{key}" if prefix else str(key), sub))
         return rows
-    if isinstance(value, float):
-        return [(prefix, f"{value:.4g}")]
-    return [(prefix, str(value))]
+    return [(prefix, _cell(value))]
+
+
+def _cell(value: Any) -> str:
+    if value is None:
+        return "-"
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 
 def print_tables(results: dict[str, Any], console: Console) -> None:
-    """One table per benchmark; nested figures are flattened to dotted names."""
+    """Per benchmark: its ``tables`` (title -> rows, the first row the header), then its other figures
+    flattened to dotted names (except ``backends`` entries, which the tables show)."""
     for name, figures in results.items():
-        table_rows = figures.pop("table", None) if isinstance(figures, dict) else None
-        if table_rows:
-            table = Table(title=f"wpgen bench {name}")
-            for column in table_rows[0]:
+        for title, rows in figures.get("tables", {}).items():
+            table = Table(title=f"wpgen bench {name}: {title}")
+            for column in rows[0]:
                 table.add_column(str(column))
-            for row in table_rows[1:]:
-                table.add_row(*[f"{c:.4g}" if isinstance(c, float) else str(c) for c in row])
+            for row in rows[1:]:
+                table.add_row(*[_cell(c) for c in row])
             console.print(table)
         table = Table(title=f"wpgen bench {name}: figures")
         table.add_column("figure")
         table.add_column("value", justify="right")
-        for key, value in _rows("", figures):
-            table.add_row(key, value)
+        rest = {key: value for key, value in figures.items() if key != "tables"}
+        for key, value in _rows("", rest):
+            if ".backends." not in key:
+                table.add_row(key, value)
         console.print(table)
 
 
-__all__ = ["TARGETS", "bench_plan", "print_tables", "run"]
+__all__ = ["BENCHMARKS", "DEFAULT_DURATION", "MIN_DURATION", "NOTHING_MEASURED", "TARGETS", "bench_plan",
+           "print_tables", "run"]

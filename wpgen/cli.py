@@ -171,20 +171,29 @@ class BenchTarget(str, Enum):
 @app.command()
 def bench(
     target: BenchTarget = typer.Argument(BenchTarget.all, help="planner | mpc | ik | plan (end to end) | all"),
-    as_json: bool = typer.Option(False, "--json", help="Print the figures as JSON."),
-    duration: float = typer.Option(120.0, "--duration", help="Length of the benchmark walk [s]."),
+    as_json: bool = typer.Option(False, "--json", help="Print the figures as one JSON document at the end."),
+    duration: Optional[float] = typer.Option(
+        None, "--duration", min=5.0, max=3600.0,
+        help="Length of every benchmark walk [s], 5 to 3600 (default 120; 8 for mpc, where every QP backend "
+             "solves every tick, at two ZMP weights).",
+    ),
 ) -> None:
-    """Benchmarks (speed and memory), printed as tables or JSON; not tests."""
+    """Benchmarks (speed and memory), each printed as a table when it ends, or as JSON; not tests."""
     with _errors():
         from wpgen import bench as benchmarks
 
-        if not 1.0 <= duration <= 3600.0:
-            raise typer.BadParameter("--duration must be within [1, 3600] s")
-        results = benchmarks.run(target.value, duration=duration, progress=None if as_json else err)
+        tables = Console(highlight=False, width=max(out.width, 150))
+
+        def show(name: str, figures: dict) -> None:
+            if not as_json:
+                benchmarks.print_tables({name: figures}, tables)
+            if "warning" in figures:
+                err.print(f"warning: bench {name}: {figures['warning']}")
+
+        log = None if as_json else err.print
+        results = benchmarks.run(target.value, duration=duration, log=log, on_result=show)
         if as_json:
             out.print_json(json.dumps(results))
-        else:
-            benchmarks.print_tables(results, Console(highlight=False, width=max(out.width, 150)))
 
 
 @app.command()

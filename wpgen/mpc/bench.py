@@ -1,17 +1,23 @@
 """``wpgen bench mpc``: per-tick solve time of every QP backend on one walking problem.
 
 The problem is a brisker, curved version of the paper's first experiment: fixed
-14 cm steps of 0.9 s with 0.25 s of double support (the paper: 1.25 s and 0.65 s),
-and the paper-era ZMP weight (500), so that the support-polygon constraints are
-active on a share of the ticks.
-The fast path runs the receding horizon once; its states give the sequence
-of ticks (state, preview reference, polygons) that every backend then solves
-in order, warm-starting from its own previous solution, so all backends see
-exactly the same QPs. Each backend gets a wall-time budget: a slow one solves
-only the first ticks (the ``ticks`` column says how many). The deviation of
-each backend's ZMP prediction and first jerk from the fast path's checks
-that they solve the same problem. The speed-up over IPOPT (the paper's
-solver) is the ratio of median times on the ticks both solved.
+14 cm steps of 0.9 s with 0.25 s of double support turning 0.1 rad each (the
+paper: 1.25 s and 0.65 s, straight). It is solved at two ZMP weights: the
+shipped one (5e4), with which the ZMP tracks its reference so closely that few
+ticks meet the support-polygon edges, and the paper-era 500, with which most do.
+
+At each weight the fast path runs the receding horizon once; its states give
+the ticks (state, preview reference, polygons) of the whole walk, which every
+backend then solves in order, so all backends see exactly the same QPs. The
+``formulation`` column says which QP a backend solves (the condensed one or the
+paper's multiple shooting) and whether it warm-starts from its previous
+solution. A backend whose mean time per tick exceeds ``tick_limit_s`` is
+stopped and listed without figures. The figures of the others are all taken on
+the same ticks, those every one of them solved: failures are counted and
+excluded. The share of constrained ticks (an active edge in the fast path's
+solution) is given for those ticks. The deviation of each backend's ZMP
+prediction from the fast path's checks that they solve the same problem. The
+speed-up over IPOPT (the paper's solver) is the ratio of the medians.
 
 This is a measurement, not a test: it never fails on a slow machine.
 """
@@ -19,14 +25,15 @@ This is a measurement, not a test: it never fails on a slow machine.
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
 from wpgen.mpc.backends import available_backends, make_backend
-from wpgen.mpc.backends.base import MpcProblem, QpSolution, TickData
-from wpgen.mpc.backends.condensed import UNCONSTRAINED
+from wpgen.mpc.backends.base import Backend, MpcProblem, QpSolution, TickData
+from wpgen.mpc.backends.condensed import UNCONSTRAINED, CondensedBackend
 from wpgen.mpc.horizon import PreviewWindows
 from wpgen.mpc.zmp_mpc import track_zmp
 from wpgen.params import DT, MpcParams
@@ -46,20 +53,23 @@ so the benchmark exercises the constrained QPs, not only the unconstrained optim
 STEP_DURATION = 0.9
 """Impact-to-impact duration of the benchmark walk's steps [s]."""
 
+TICK_LIMIT_S = 1.0
+"""Mean time per tick [s] above which a backend is stopped (qpOASES through casadi takes seconds)."""
+
 REFERENCE = "condensed"
 """The backend whose ticks and solutions the others are compared with."""
 
 
 def benchmark_walk(seconds: float) -> tuple[WalkPlan, Robot, MpcParams]:
-    """The benchmark walk planned for iCub; with the robot and its MPC parameters.
+    """The benchmark walk planned for iCub; with the robot and its shipped MPC parameters.
 
     Fixed 14 cm steps of 0.9 s (0.25 s double support) turning 0.1 rad each, as many as fit in
-    `seconds` [s] with the lead-in, the closing step and the final stand.
+    `seconds` [s] (at least 4.5) with the lead-in, the closing step and the final stand.
     """
     from wpgen.planner import plan_walk
     from wpgen.scenario import parse_scenario, stage_params
 
-    count = max(2, int((seconds - 4.0) / STEP_DURATION))
+    count = max(1, int((seconds - 4.0) / STEP_DURATION))
     text = f"""
 name: bench_mpc
 robot: icub
@@ -70,7 +80,7 @@ reference: {{kind: steps, count: {count}, length: 0.14, duration: {STEP_DURATION
     robot = load_robot(scenario.robot)
     params = stage_params(scenario, robot.defaults)
     plan = plan_walk(scenario.reference, scenario.duration, params["planner"], dt=DT)
-    return plan, robot, dataclasses.replace(params["mpc"], zmp_weight=PAPER_ZMP_WEIGHT)
+    return plan, robot, params["mpc"]
 
 
 def _ticks(plan: WalkPlan, robot: Robot, params: MpcParams, problem: MpcProblem) -> list[TickData]:
@@ -81,119 +91,190 @@ def _ticks(plan: WalkPlan, robot: Robot, params: MpcParams, problem: MpcProblem)
     return [windows.tick(states[k], float(t)) for k, t in enumerate(plan.schedule.t[:-1])]
 
 
-def _median(values: Any) -> float | None:
-    """Median, or None (JSON null) for no values."""
-    return float(np.percentile(values, 50)) if len(values) else None
+def formulation(backend: Backend) -> str:
+    """Which QP `backend` solves (condensed, or the paper's multiple shooting) and whether it warm-starts
+    from its previous solution (warm) or not (cold)."""
+    if isinstance(backend, CondensedBackend):
+        return "condensed, warm"
+    return "multi-shooting, " + ("warm" if getattr(backend, "warm_start", False) else "cold")
 
 
-def _run_backend(name: str, problem: MpcProblem, ticks: list[TickData], budget_s: float,
-                 reference: list[QpSolution] | None) -> tuple[dict[str, Any], np.ndarray, list[QpSolution]]:
-    """Solve the ticks in order until the budget [s] is spent; figures, times [ms] and solutions.
+@dataclasses.dataclass(frozen=True, eq=False)
+class BackendRun:
+    """One backend's pass over the ticks.
 
-    ``active_p50_ms`` is the median over the ticks where the reference solution has an active edge.
+    Attributes:
+        name: Backend name.
+        formulation: See :func:`formulation`.
+        build_ms: Time to build the backend [ms].
+        ms: (k,) time of each tick attempted [ms]; k < len(ticks) when stopped.
+        solutions: The k solutions.
+        stopped: Stopped for exceeding the mean time per tick.
     """
+
+    name: str
+    formulation: str
+    build_ms: float
+    ms: np.ndarray
+    solutions: list[QpSolution]
+    stopped: bool
+
+    @property
+    def solved(self) -> np.ndarray:
+        return np.array([s.solved for s in self.solutions], dtype=bool)
+
+
+def run_backend(name: str, problem: MpcProblem, ticks: list[TickData], tick_limit_s: float = TICK_LIMIT_S) -> BackendRun:
+    """Solve the ticks in order; stop once the mean time per tick exceeds `tick_limit_s` [s]."""
     start = time.perf_counter()
     backend = make_backend(name, problem)
     build_ms = (time.perf_counter() - start) * 1e3
-    times, iterations, solutions = [], [], []
-    failures, zmp_dev, jerk_dev = 0, 0.0, 0.0
-    began = time.perf_counter()
-    for k, tick in enumerate(ticks):
+    seconds, solutions = [], []
+    for tick in ticks:
         t0 = time.perf_counter()
-        solution = backend.solve(tick)
-        times.append(time.perf_counter() - t0)
-        solutions.append(solution)
-        if not solution.solved:
-            failures += 1
-        else:
-            if solution.iterations >= 0:
-                iterations.append(solution.iterations)
-            if reference is not None and reference[k].solved:
-                zmp_dev = max(zmp_dev, float(np.abs(solution.zmp - reference[k].zmp).max()))
-                jerk_dev = max(jerk_dev, float(np.abs(solution.jerk - reference[k].jerk).max()))
-        if time.perf_counter() - began > budget_s:
+        solutions.append(backend.solve(tick))
+        seconds.append(time.perf_counter() - t0)
+        if len(solutions) < len(ticks) and sum(seconds) > tick_limit_s * len(seconds):
             break
-    ms = np.asarray(times) * 1e3
-    active = np.array([s.status != UNCONSTRAINED for s in (reference or solutions)[: len(ms)]])
-    figures = {
-        "ticks": len(ms),
+    return BackendRun(name, formulation(backend), build_ms, np.asarray(seconds) * 1e3, solutions,
+                      stopped=len(solutions) < len(ticks))
+
+
+def _median(values: Any) -> float | None:
+    """Median, or None (JSON null) for no values."""
+    return float(np.median(values)) if len(values) else None
+
+
+def _run_figures(run: BackendRun, common: np.ndarray, constrained: np.ndarray, reference: BackendRun) -> dict[str, Any]:
+    """Figures of a completed run on the `common` ticks (boolean mask over all ticks)."""
+    ms = run.ms[common]
+    on = np.flatnonzero(common)
+    iterations = [run.solutions[k].iterations for k in on if run.solutions[k].iterations >= 0]
+    zmp_dev = [np.abs(run.solutions[k].zmp - reference.solutions[k].zmp).max() for k in on]
+    jerk_dev = [np.abs(run.solutions[k].jerk - reference.solutions[k].jerk).max() for k in on]
+    return {
+        "formulation": run.formulation,
+        "failures": int((~run.solved).sum()),
         "p50_ms": _median(ms),
-        "p95_ms": float(np.percentile(ms, 95)),
-        "max_ms": float(ms.max()),
-        "active_ticks": int(active.sum()),
-        "active_p50_ms": _median(ms[active]),
-        "build_ms": build_ms,
+        "p95_ms": float(np.percentile(ms, 95)) if ms.size else None,
+        "max_ms": float(ms.max()) if ms.size else None,
+        "constrained_p50_ms": _median(ms[constrained]),
         "iterations_p50": _median(iterations),
-        "failures": failures,
-        "zmp_dev_max_m": zmp_dev,
-        "jerk0_dev_max": jerk_dev,
+        "zmp_dev_max_m": float(max(zmp_dev, default=0.0)),
+        "jerk0_dev_max": float(max(jerk_dev, default=0.0)),
+        "build_ms": run.build_ms,
     }
-    return figures, ms, solutions
+
+
+def compare(runs: list[BackendRun]) -> dict[str, Any]:
+    """Figures of every run on the same ticks; the first run is the reference (the fast path).
+
+    Returns:
+        ``ticks`` (all), ``ticks_compared`` (those every completed run solved), ``constrained_share``
+        (of the compared ticks), ``backends`` (figures of completed runs), ``stopped`` (name -> ticks
+        attempted and mean time) and ``speedup_vs_ipopt`` (ratio of the medians, when IPOPT completed).
+    """
+    reference = runs[0]
+    done = [r for r in runs if not r.stopped]
+    common = np.logical_and.reduce([r.solved for r in done])
+    constrained_all = np.array([s.status != UNCONSTRAINED for s in reference.solutions], dtype=bool)
+    constrained = constrained_all[common]
+    figures = {r.name: _run_figures(r, common, constrained, reference) for r in done}
+    ipopt = figures.get("ipopt", {}).get("p50_ms")
+    speedup = {name: ipopt / f["p50_ms"] for name, f in figures.items() if ipopt and f["p50_ms"]}
+    return {
+        "ticks": len(reference.solutions),
+        "ticks_compared": int(common.sum()),
+        "constrained_share": float(constrained.mean()) if constrained.size else 0.0,
+        "backends": figures,
+        "stopped": {r.name: {"formulation": r.formulation, "ticks_attempted": len(r.solutions),
+                             "mean_ms": float(r.ms.mean())} for r in runs if r.stopped},
+        "speedup_vs_ipopt": speedup,
+    }
+
+
+TABLE_HEADER = ["backend", "formulation", "fails", "p50 ms", "p95 ms", "max ms", "p50 ms (constrained)",
+                "iters p50", "ZMP dev [m]", "x IPOPT"]
+
+
+def _table(result: dict[str, Any]) -> list[list[Any]]:
+    """The table of :func:`compare`'s result: completed backends, then the stopped ones."""
+    rows: list[list[Any]] = [TABLE_HEADER]
+    for name, f in result["backends"].items():
+        rows.append([name, f["formulation"], f["failures"], f["p50_ms"], f["p95_ms"], f["max_ms"],
+                     f["constrained_p50_ms"], f["iterations_p50"], f["zmp_dev_max_m"],
+                     result["speedup_vs_ipopt"].get(name)])
+    for name, f in result["stopped"].items():
+        rows.append([name, f["formulation"], "-", f"stopped: {f['mean_ms']:.0f} ms/tick"]
+                    + ["-"] * (len(TABLE_HEADER) - 4))
+    return rows
 
 
 def bench_mpc(
-    horizon_samples: int = 100,
-    seconds: float = 12.0,
+    seconds: float = 8.0,
+    *,
+    zmp_weights: tuple[float, ...] | None = None,
     backends: list[str] | None = None,
-    budget_s: float = 4.0,
+    max_ticks: int | None = None,
+    tick_limit_s: float = TICK_LIMIT_S,
+    horizon_samples: int = 100,
+    log: Callable[[str], None] | None = None,
 ) -> dict[str, Any]:
     """Time every backend on the same walking problem (see the module docstring).
 
     Args:
-        horizon_samples: N, preview samples (the paper's 100 = 1 s).
-        seconds: Length of the benchmark walk [s] (one tick per 10 ms).
+        seconds: Length of the benchmark walk [s] (one tick per 10 ms), at least 4.5.
+        zmp_weights: ZMP weights to run at (default: the shipped one, then the paper-era 500).
         backends: Names to time (default: every available backend; the fast path always runs first).
-        budget_s: Wall time each backend may spend on ticks [s].
+        max_ticks: Only the first ticks of the walk (default: all of them).
+        tick_limit_s: Mean time per tick [s] above which a backend is stopped.
+        horizon_samples: N, preview samples (the paper's 100 = 1 s).
+        log: Called with one line as each backend finishes.
 
     Returns:
-        ``problem`` and ``backends`` figures, ``speedup_vs_ipopt`` per backend, ``target`` and a ``table``.
+        ``problem``, then one entry per weight (``zmp_weight_<w>``, see :func:`compare`, plus ``target``)
+        and ``tables`` (title -> rows, one per weight).
     """
-    plan, robot, params = benchmark_walk(seconds)
-    params = dataclasses.replace(params, horizon_samples=horizon_samples)
-    problem = MpcProblem.from_params(params, DT)
-    ticks = _ticks(plan, robot, params, problem)
+    plan, robot, shipped = benchmark_walk(seconds)
+    weights = zmp_weights or (shipped.zmp_weight, PAPER_ZMP_WEIGHT)
     names = backends or available_backends()
     names = [REFERENCE] + [n for n in names if n != REFERENCE]
-    figures: dict[str, dict[str, Any]] = {}
-    times: dict[str, np.ndarray] = {}
-    reference = None
-    for name in names:
-        figures[name], times[name], solutions = _run_backend(name, problem, ticks, budget_s, reference)
-        if reference is None:
-            reference = solutions
-    speedup = {}
-    if "ipopt" in times:
-        for name, ms in times.items():
-            m = min(len(ms), len(times["ipopt"]))
-            speedup[name] = float(np.median(times["ipopt"][:m]) / np.median(ms[:m]))
-    fast = figures[REFERENCE]
-    active = sum(1 for s in (reference or []) if s.status != UNCONSTRAINED) / max(len(ticks), 1)
-    table: list[list[Any]] = [["backend", "ticks", "p50 ms", "p95 ms", "max ms", "p50 ms (active)", "iters p50",
-                               "fails", "ZMP dev [m]", "x IPOPT"]]
-    for name in names:
-        f = figures[name]
-        table.append([name, f["ticks"], f["p50_ms"], f["p95_ms"], f["max_ms"], f["active_p50_ms"],
-                      f["iterations_p50"], f["failures"], f["zmp_dev_max_m"], speedup.get(name)])
-    return {
+    results: dict[str, Any] = {
         "problem": {
             "walk_s": seconds,
-            "ticks": len(ticks),
+            "steps": sum(1 for f in plan.footholds if f.impact_time > 0),
             "horizon_samples": horizon_samples,
-            "ticks_with_active_constraints": active,
             "condensed_variables": 3 * horizon_samples,
             "multiple_shooting_variables": 10 * horizon_samples + 7,
-            "budget_s": budget_s,
+            "tick_limit_s": tick_limit_s,
         },
-        "backends": figures,
-        "speedup_vs_ipopt": speedup,
-        "target": {
+    }
+    tables: dict[str, list[list[Any]]] = {}
+    for weight in weights:
+        params = dataclasses.replace(shipped, zmp_weight=weight, horizon_samples=horizon_samples)
+        problem = MpcProblem.from_params(params, DT)
+        ticks = _ticks(plan, robot, params, problem)[:max_ticks]
+        runs = []
+        for name in names:
+            runs.append(run_backend(name, problem, ticks, tick_limit_s if runs else math.inf))  # the reference runs all
+            if log is not None:
+                log(f"ZMP weight {weight:g}: {name} {len(runs[-1].ms)} ticks in {runs[-1].ms.sum() / 1e3:.1f} s")
+        result = compare(runs)
+        fast = result["backends"].get(REFERENCE, {})
+        result["target"] = {
             "p50_ms": TARGET_P50_MS,
             "speedup": TARGET_SPEEDUP,
-            "p50_met": fast["p50_ms"] <= TARGET_P50_MS,
-            "speedup_met": speedup.get(REFERENCE, 0.0) >= TARGET_SPEEDUP if speedup else None,
-        },
-        "table": table,
-    }
+            "p50_met": fast.get("p50_ms") is not None and fast["p50_ms"] <= TARGET_P50_MS,
+            "speedup_met": (result["speedup_vs_ipopt"][REFERENCE] >= TARGET_SPEEDUP
+                            if REFERENCE in result["speedup_vs_ipopt"] else None),
+        }
+        label = "shipped" if weight == shipped.zmp_weight else "paper-era" if weight == PAPER_ZMP_WEIGHT else "custom"
+        results[f"zmp_weight_{weight:g}"] = result
+        tables[f"ZMP weight {weight:g} ({label}): {result['ticks_compared']} of {result['ticks']} ticks "
+               f"(those every listed backend solved), {result['constrained_share']:.0%} constrained"] = _table(result)
+    results["tables"] = tables
+    return results
 
 
-__all__ = ["REFERENCE", "TARGET_P50_MS", "TARGET_SPEEDUP", "bench_mpc", "benchmark_walk"]
+__all__ = ["PAPER_ZMP_WEIGHT", "REFERENCE", "TARGET_P50_MS", "TARGET_SPEEDUP", "TICK_LIMIT_S", "BackendRun",
+           "bench_mpc", "benchmark_walk", "compare", "formulation", "run_backend"]

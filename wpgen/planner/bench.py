@@ -1,20 +1,21 @@
 """Benchmark of the footstep planner (`wpgen bench planner`): a long joystick walk, planned end to end.
 
 Target (issue 3): a 120 s joystick scenario plans (footholds and interpolation) in under 0.5 s
-on the project's 2-core machine.
+on the project's 2-core machine. The same walk (:func:`bench_scenario`) is the one the IK and
+end-to-end benchmarks run.
 """
 
 from __future__ import annotations
 
+import json
 import time
 from typing import Any
 
 import numpy as np
 
-from wpgen.params import DT, PlannerParams, build_params
-from wpgen.planner.receding import plan_walk
+from wpgen.params import DT
 from wpgen.robot import read_robot_yaml
-from wpgen.scenario import JoystickKeyframe, JoystickReference
+from wpgen.scenario import Scenario, parse_scenario, stage_params
 from wpgen.timing import Timings
 
 PROFILE = (
@@ -32,12 +33,18 @@ PROFILE = (
 )
 """Joystick keyframes (share of the duration, x, y): full press, turns both ways, a stop, backwards, slow."""
 
+PROFILE_MIN_DURATION = 20.0
+"""Shortest walk [s] the stop-and-go profile is stretched over; a shorter one is a full press straight
+ahead, the only profile that steps at all before the final stand (two steps in 5 s)."""
 
-def bench_reference(duration: float) -> JoystickReference:
-    """The benchmark's joystick profile stretched over `duration` [s]."""
-    return JoystickReference(
-        kind="joystick", keyframes=[JoystickKeyframe(t=share * duration, x=x, y=y) for share, x, y in PROFILE]
-    )
+
+def bench_scenario(duration: float) -> Scenario:
+    """The benchmark joystick walk of `duration` [s] on iCub, validated like a scenario file."""
+    profile = PROFILE if duration >= PROFILE_MIN_DURATION else ((0.0, 1.0, 0.0),)
+    keyframes = [{"t": round(share * duration, 3), "x": x, "y": y} for share, x, y in profile]
+    text = json.dumps({"name": "bench", "robot": "icub", "duration": duration,
+                       "reference": {"kind": "joystick", "keyframes": keyframes}})
+    return parse_scenario(text, "<bench>")
 
 
 def bench_planner(duration: float = 120.0, repeats: int = 3) -> dict[str, Any]:
@@ -47,13 +54,15 @@ def bench_planner(duration: float = 120.0, repeats: int = 3) -> dict[str, Any]:
         ``wall_s`` (best of the repeats) and ``wall_s_median`` [s], ``duration`` [s], ``steps``,
         ``replans``, ``per_replan_ms`` (median and max over the replans of the best run) and ``target_s``.
     """
-    params = build_params(PlannerParams, read_robot_yaml("icub").get("planner", {}), where="planner")
-    reference = bench_reference(duration)
+    from wpgen.planner.receding import plan_walk
+
+    scenario = bench_scenario(duration)
+    params = stage_params(scenario, read_robot_yaml(scenario.robot))["planner"]
     walls, plans, timings = [], [], []
     for _ in range(max(1, repeats)):
         timings.append(Timings())
         started = time.perf_counter()
-        plans.append(plan_walk(reference, duration, params, dt=DT, timings=timings[-1]))
+        plans.append(plan_walk(scenario.reference, duration, params, dt=DT, timings=timings[-1]))
         walls.append(time.perf_counter() - started)
     best = int(np.argmin(walls))
     plan = plans[best]
@@ -69,4 +78,4 @@ def bench_planner(duration: float = 120.0, repeats: int = 3) -> dict[str, Any]:
     }
 
 
-__all__ = ["PROFILE", "bench_planner", "bench_reference"]
+__all__ = ["PROFILE", "PROFILE_MIN_DURATION", "bench_planner", "bench_scenario"]

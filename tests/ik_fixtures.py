@@ -1,4 +1,4 @@
-"""A synthetic walk (feet and CoM) to test and benchmark the IK alone.
+"""A synthetic walk (feet and CoM) built by hand for the IK tests (independent of the planner and the MPC).
 
 No planner and no MPC: fixed-timing steps along a unicycle arc, smooth swing
 arcs, and a CoM that follows a Gaussian-smoothed ZMP-like reference (stance
