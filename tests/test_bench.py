@@ -121,6 +121,12 @@ def test_the_ik_benchmark_runs_on_a_real_plan() -> None:
     assert figures["residual_max"]["com"] < 1e-5
 
 
+def test_the_end_to_end_benchmark_runs_in_a_fresh_process_at_the_shortest_duration() -> None:
+    figures = bench.run("plan", duration=bench.MIN_DURATION)["plan"]
+    assert figures["samples"] == 501 and figures["steps"] >= 2 and "warning" not in figures
+    assert {"planner", "mpc", "ik"} <= set(figures["stages_ms"]) and figures["peak_rss_mb"] > 0
+
+
 def _fake(log: list, name: str, steps: int = 3):
     def benchmark(duration: float, say) -> dict:
         log.append((name, duration))

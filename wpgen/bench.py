@@ -32,7 +32,10 @@ NOTHING_MEASURED = "the walk took no step: nothing meaningful was measured"
 
 
 def bench_plan(duration: float = 120.0) -> dict[str, Any]:
-    """End-to-end `wpgen plan` (planner, MPC, IK) of the benchmark joystick walk of `duration` [s]."""
+    """End-to-end `wpgen plan` (planner, MPC, IK) of the benchmark joystick walk of `duration` [s].
+
+    ``peak_rss_mb`` is the peak of the whole process so far (``wpgen bench`` runs this in a fresh one).
+    """
     from wpgen.pipeline import plan_scenario
     from wpgen.planner.bench import bench_scenario
 
@@ -70,11 +73,19 @@ def _bench_ik(duration: float, log: Callable[[str], None]) -> dict[str, Any]:
     return bench_ik(duration)
 
 
+def _bench_plan(duration: float, log: Callable[[str], None]) -> dict[str, Any]:
+    """:func:`bench_plan` in a fresh interpreter: its peak RSS is that of a `wpgen plan`, not of the benchmarks before."""
+    import multiprocessing
+
+    with multiprocessing.get_context("spawn").Pool(1) as pool:
+        return pool.apply(bench_plan, (duration,))
+
+
 BENCHMARKS: dict[str, Callable[[float, Callable[[str], None]], dict[str, Any]]] = {
     "planner": _bench_planner,
     "mpc": _bench_mpc,
     "ik": _bench_ik,
-    "plan": lambda duration, log: bench_plan(duration),
+    "plan": _bench_plan,
 }
 """Benchmark name -> function of (walk duration [s], log line callback) returning its figures."""
 
