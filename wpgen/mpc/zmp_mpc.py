@@ -9,15 +9,16 @@ but never makes the CoM jump.
 
 Solvers (chosen by measurement, ``wpgen bench mpc``; see :mod:`wpgen.mpc.backends`):
 the default ``auto`` is the condensed QP with precomputed factorisation and a
-warm-started dual active set (:mod:`~wpgen.mpc.backends.condensed`). On a
-walk most ticks need no active edge, so the precomputed unconstrained optimum
-is the answer (0.017 ms). On the benchmark walk (N = 100, this 2-core machine,
-two thirds of the ticks constrained) it takes 0.14 ms per tick at the median,
-against 4.5 ms for PIQP, 5.1 ms for HPIPM, 12.5 ms for Clarabel and 22.6 ms for
-IPOPT (the paper's solver) on the multiple-shooting form of the same QPs. If
-it fails, the multiple-shooting QP goes to HPIPM, then Clarabel; each
-fallback is counted in the stats. ``mpc.backend`` selects any registered
-backend first.
+warm-started dual active set (:mod:`~wpgen.mpc.backends.condensed`). When no
+support edge is active the precomputed unconstrained optimum is the answer:
+on the benchmark walk (N = 100, 800 ticks, this 2-core machine, shared) at the
+shipped ZMP weight no tick is constrained and a tick takes 0.018 ms at the
+median, against 3.9 ms for HPIPM and 17.9 ms for IPOPT (the paper's solver) on
+the multiple-shooting form of the same QPs; at the paper-era weight 500, with
+55 % of the ticks constrained, 0.12 ms against 4.9 ms for HPIPM, 8.2 ms for
+PIQP, 14.0 ms for Clarabel and 47 ms for IPOPT. If it fails, the
+multiple-shooting QP goes to HPIPM, then Clarabel; each fallback is counted in
+the stats. ``mpc.backend`` selects any registered backend first.
 
 The ZMP stays in the polygon between samples too: edges are sampled at the
 output rate, a foot counts only where it is in contact over both intervals
