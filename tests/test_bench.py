@@ -15,7 +15,6 @@ from wpgen.ik.bench import bench_ik
 from wpgen.mpc import bench as mpc_bench
 from wpgen.mpc.backends import make_backend
 from wpgen.mpc.backends.base import Backend, QpSolution
-from wpgen.mpc.backends.condensed import UNCONSTRAINED
 from wpgen.planner import plan_walk
 from wpgen.planner.bench import bench_scenario
 from wpgen.robot import load_robot
@@ -25,10 +24,11 @@ runner = CliRunner()
 ROBOT = load_robot("icub")
 
 
-def _run(name: str, ms: list[float], solved: list[bool], status: str = "active", stopped: bool = False) -> mpc_bench.BackendRun:
-    solutions = [QpSolution(ok, np.zeros(2), np.zeros((3, 2)), np.zeros(3), status if i % 2 else UNCONSTRAINED, 1)
-                 for i, ok in enumerate(solved)]
-    return mpc_bench.BackendRun(name, "test", 0.0, np.asarray(ms), solutions, stopped)
+def _run(name: str, ms: list[float], solved: list[bool], stopped: bool = False) -> mpc_bench.BackendRun:
+    """A pass whose odd ticks are constrained."""
+    k = np.arange(len(ms))
+    return mpc_bench.BackendRun(name, "test", 0.0, np.asarray(ms), np.asarray(solved), k % 2 == 1,
+                                np.ones(len(ms), int), np.zeros(len(ms)), np.zeros(len(ms)), stopped)
 
 
 def test_compare_takes_every_figure_on_the_ticks_every_completed_backend_solved() -> None:

@@ -27,12 +27,12 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 import numpy as np
 
 from wpgen.mpc.backends import available_backends, make_backend
-from wpgen.mpc.backends.base import Backend, MpcProblem, QpSolution, TickData
+from wpgen.mpc.backends.base import Backend, MpcProblem, TickData
 from wpgen.mpc.backends.condensed import UNCONSTRAINED, CondensedBackend
 from wpgen.mpc.horizon import PreviewWindows
 from wpgen.mpc.zmp_mpc import track_zmp
@@ -83,12 +83,22 @@ reference: {{kind: steps, count: {count}, length: 0.14, duration: {STEP_DURATION
     return plan, robot, params["mpc"]
 
 
-def _ticks(plan: WalkPlan, robot: Robot, params: MpcParams, problem: MpcProblem) -> list[TickData]:
-    """The QP data of every tick of the fast path's receding-horizon run."""
-    com = track_zmp(plan, dataclasses.replace(params, backend=REFERENCE), robot.soles)
-    states = np.stack([com.com[:, :2], com.com_vel[:, :2], com.com_acc[:, :2]], axis=1)
-    windows = PreviewWindows(plan, robot.soles, params.zmp_margin, problem.horizon, problem.dt)
-    return [windows.tick(states[k], float(t)) for k, t in enumerate(plan.schedule.t[:-1])]
+class Ticks:
+    """The QP data of every tick of the fast path's receding-horizon run, built anew at each pass
+    (a long walk has too many ticks to keep their previews)."""
+
+    def __init__(self, plan: WalkPlan, robot: Robot, params: MpcParams, problem: MpcProblem,
+                 max_ticks: int | None = None) -> None:
+        com = track_zmp(plan, dataclasses.replace(params, backend=REFERENCE), robot.soles)
+        self._states = np.stack([com.com[:, :2], com.com_vel[:, :2], com.com_acc[:, :2]], axis=1)
+        self._times = plan.schedule.t[:-1][:max_ticks]
+        self._windows = PreviewWindows(plan, robot.soles, params.zmp_margin, problem.horizon, problem.dt)
+
+    def __len__(self) -> int:
+        return len(self._times)
+
+    def __iter__(self) -> Iterator[TickData]:
+        return (self._windows.tick(self._states[k], float(t)) for k, t in enumerate(self._times))
 
 
 def formulation(backend: Backend) -> str:
@@ -101,14 +111,19 @@ def formulation(backend: Backend) -> str:
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class BackendRun:
-    """One backend's pass over the ticks.
+    """One backend's pass over the ticks; arrays have one entry per tick attempted (fewer than the
+    ticks when stopped).
 
     Attributes:
         name: Backend name.
         formulation: See :func:`formulation`.
         build_ms: Time to build the backend [ms].
-        ms: (k,) time of each tick attempted [ms]; k < len(ticks) when stopped.
-        solutions: The k solutions.
+        ms: Solve time of each tick [ms].
+        solved: The backend reported success.
+        constrained: An active polygon edge in the solution (the fast path's statuses say so).
+        iterations: Solver iterations, -1 where the solver does not report them.
+        zmp_dev: Largest deviation of the predicted ZMP from the reference's [m] (NaN unless both solved).
+        jerk_dev: Deviation of the first jerk from the reference's [m/s^3] (NaN unless both solved).
         stopped: Stopped for exceeding the mean time per tick.
     """
 
@@ -116,28 +131,43 @@ class BackendRun:
     formulation: str
     build_ms: float
     ms: np.ndarray
-    solutions: list[QpSolution]
+    solved: np.ndarray
+    constrained: np.ndarray
+    iterations: np.ndarray
+    zmp_dev: np.ndarray
+    jerk_dev: np.ndarray
     stopped: bool
 
-    @property
-    def solved(self) -> np.ndarray:
-        return np.array([s.solved for s in self.solutions], dtype=bool)
 
+def run_backend(name: str, problem: MpcProblem, ticks: Ticks, tick_limit_s: float = TICK_LIMIT_S,
+                reference: str | None = REFERENCE) -> BackendRun:
+    """Solve the ticks in order; stop once the mean time per tick exceeds `tick_limit_s` [s].
 
-def run_backend(name: str, problem: MpcProblem, ticks: list[TickData], tick_limit_s: float = TICK_LIMIT_S) -> BackendRun:
-    """Solve the ticks in order; stop once the mean time per tick exceeds `tick_limit_s` [s]."""
+    A second, untimed instance of the `reference` backend solves the same ticks alongside, for the deviations.
+    """
     start = time.perf_counter()
     backend = make_backend(name, problem)
     build_ms = (time.perf_counter() - start) * 1e3
-    seconds, solutions = [], []
+    twin = make_backend(reference, problem) if reference is not None else None
+    seconds: list[float] = []
+    rows: list[tuple[bool, bool, int, float, float]] = []
     for tick in ticks:
         t0 = time.perf_counter()
-        solutions.append(backend.solve(tick))
+        solution = backend.solve(tick)
         seconds.append(time.perf_counter() - t0)
-        if len(solutions) < len(ticks) and sum(seconds) > tick_limit_s * len(seconds):
+        zmp_dev = jerk_dev = 0.0
+        if twin is not None:
+            other = twin.solve(tick)
+            both = solution.solved and other.solved
+            zmp_dev = float(np.abs(solution.zmp - other.zmp).max()) if both else math.nan
+            jerk_dev = float(np.abs(solution.jerk - other.jerk).max()) if both else math.nan
+        rows.append((solution.solved, solution.status != UNCONSTRAINED, solution.iterations, zmp_dev, jerk_dev))
+        if len(rows) < len(ticks) and sum(seconds) > tick_limit_s * len(seconds):
             break
-    return BackendRun(name, formulation(backend), build_ms, np.asarray(seconds) * 1e3, solutions,
-                      stopped=len(solutions) < len(ticks))
+    solved, constrained, iterations, zmp_dev, jerk_dev = (np.array(column) for column in zip(*rows))
+    return BackendRun(name, formulation(backend), build_ms, np.asarray(seconds) * 1e3, solved.astype(bool),
+                      constrained.astype(bool), iterations.astype(int), zmp_dev.astype(float), jerk_dev.astype(float),
+                      stopped=len(rows) < len(ticks))
 
 
 def _median(values: Any) -> float | None:
@@ -145,13 +175,9 @@ def _median(values: Any) -> float | None:
     return float(np.median(values)) if len(values) else None
 
 
-def _run_figures(run: BackendRun, common: np.ndarray, constrained: np.ndarray, reference: BackendRun) -> dict[str, Any]:
+def _run_figures(run: BackendRun, common: np.ndarray, constrained: np.ndarray) -> dict[str, Any]:
     """Figures of a completed run on the `common` ticks (boolean mask over all ticks)."""
-    ms = run.ms[common]
-    on = np.flatnonzero(common)
-    iterations = [run.solutions[k].iterations for k in on if run.solutions[k].iterations >= 0]
-    zmp_dev = [np.abs(run.solutions[k].zmp - reference.solutions[k].zmp).max() for k in on]
-    jerk_dev = [np.abs(run.solutions[k].jerk - reference.solutions[k].jerk).max() for k in on]
+    ms, iterations = run.ms[common], run.iterations[common]
     return {
         "formulation": run.formulation,
         "failures": int((~run.solved).sum()),
@@ -159,9 +185,9 @@ def _run_figures(run: BackendRun, common: np.ndarray, constrained: np.ndarray, r
         "p95_ms": float(np.percentile(ms, 95)) if ms.size else None,
         "max_ms": float(ms.max()) if ms.size else None,
         "constrained_p50_ms": _median(ms[constrained]),
-        "iterations_p50": _median(iterations),
-        "zmp_dev_max_m": float(max(zmp_dev, default=0.0)),
-        "jerk0_dev_max": float(max(jerk_dev, default=0.0)),
+        "iterations_p50": _median(iterations[iterations >= 0]),
+        "zmp_dev_max_m": float(run.zmp_dev[common].max(initial=0.0)),
+        "jerk0_dev_max": float(run.jerk_dev[common].max(initial=0.0)),
         "build_ms": run.build_ms,
     }
 
@@ -174,20 +200,18 @@ def compare(runs: list[BackendRun]) -> dict[str, Any]:
         (of the compared ticks), ``backends`` (figures of completed runs), ``stopped`` (name -> ticks
         attempted and mean time) and ``speedup_vs_ipopt`` (ratio of the medians, when IPOPT completed).
     """
-    reference = runs[0]
     done = [r for r in runs if not r.stopped]
     common = np.logical_and.reduce([r.solved for r in done])
-    constrained_all = np.array([s.status != UNCONSTRAINED for s in reference.solutions], dtype=bool)
-    constrained = constrained_all[common]
-    figures = {r.name: _run_figures(r, common, constrained, reference) for r in done}
+    constrained = runs[0].constrained[common]
+    figures = {r.name: _run_figures(r, common, constrained) for r in done}
     ipopt = figures.get("ipopt", {}).get("p50_ms")
     speedup = {name: ipopt / f["p50_ms"] for name, f in figures.items() if ipopt and f["p50_ms"]}
     return {
-        "ticks": len(reference.solutions),
+        "ticks": len(runs[0].ms),
         "ticks_compared": int(common.sum()),
         "constrained_share": float(constrained.mean()) if constrained.size else 0.0,
         "backends": figures,
-        "stopped": {r.name: {"formulation": r.formulation, "ticks_attempted": len(r.solutions),
+        "stopped": {r.name: {"formulation": r.formulation, "ticks_attempted": len(r.ms),
                              "mean_ms": float(r.ms.mean())} for r in runs if r.stopped},
         "speedup_vs_ipopt": speedup,
     }
@@ -253,10 +277,11 @@ def bench_mpc(
     for weight in weights:
         params = dataclasses.replace(shipped, zmp_weight=weight, horizon_samples=horizon_samples)
         problem = MpcProblem.from_params(params, DT)
-        ticks = _ticks(plan, robot, params, problem)[:max_ticks]
-        runs = []
-        for name in names:
-            runs.append(run_backend(name, problem, ticks, tick_limit_s if runs else math.inf))  # the reference runs all
+        ticks = Ticks(plan, robot, params, problem, max_ticks)
+        runs: list[BackendRun] = []
+        for name in names:  # the reference first, over all ticks
+            runs.append(run_backend(name, problem, ticks, tick_limit_s, reference=REFERENCE) if runs
+                        else run_backend(name, problem, ticks, math.inf, reference=None))
             if log is not None:
                 log(f"ZMP weight {weight:g}: {name} {len(runs[-1].ms)} ticks in {runs[-1].ms.sum() / 1e3:.1f} s")
         result = compare(runs)
@@ -277,4 +302,4 @@ def bench_mpc(
 
 
 __all__ = ["PAPER_ZMP_WEIGHT", "REFERENCE", "TARGET_P50_MS", "TARGET_SPEEDUP", "TICK_LIMIT_S", "BackendRun",
-           "bench_mpc", "benchmark_walk", "compare", "formulation", "run_backend"]
+           "Ticks", "bench_mpc", "benchmark_walk", "compare", "formulation", "run_backend"]
