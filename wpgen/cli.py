@@ -1,15 +1,20 @@
 """The `wpgen` command line: thin Typer commands that parse, call and print.
 
 Exit codes: 0 success, 1 a computation failed (or a stage is not built yet),
-2 bad input (scenario, arguments, run folder). Errors are one line on stderr,
-never a traceback (set WPGEN_DEBUG=1 to see one for an internal error).
+2 bad input (scenario, arguments, run folder), 130 interrupted (SIGINT,
+Ctrl-C), 143 terminated (SIGTERM). Errors are one line on stderr, never a
+traceback (set WPGEN_DEBUG=1 to see one for an internal error). A signal
+unwinds like an error: files are written atomically, so nothing half-written
+is left behind.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import signal
 import sys
+import threading
 import time
 from contextlib import contextmanager
 from enum import Enum
@@ -19,22 +24,70 @@ from typing import Iterator, Optional
 import typer
 from rich.console import Console
 from rich.markup import escape
+from typer.core import TyperGroup
 
-from wpgen.errors import NotImplementedStageError, WpgenError
+from wpgen.errors import InputError, NotImplementedStageError, Terminated, WpgenError
+
+
+class _Group(TyperGroup):
+    """Lists commands with their whole first sentence, wrapped to the width, never cut with "..."."""
+
+    def format_commands(self, ctx, formatter) -> None:  # type: ignore[no-untyped-def]
+        rows = []
+        for name in self.list_commands(ctx):
+            command = self.get_command(ctx, name)
+            if command is not None and not command.hidden:
+                rows.append((name, command.get_short_help_str(limit=10_000)))
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
 
 app = typer.Typer(
     name="wpgen",
+    cls=_Group,
     help="Walking-pattern generation for humanoid robots (Dafarra et al. 2018): plan, simulate, report.",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
 )
-models_app = typer.Typer(help="Robot models: build the MuJoCo files from the URDF.", no_args_is_help=True)
+models_app = typer.Typer(cls=_Group, help="Robot models: build the MuJoCo files from the URDF.", no_args_is_help=True)
 app.add_typer(models_app, name="models")
 
 err = Console(stderr=True, highlight=False)
 out = Console(highlight=False)
+
+
+def _raise_terminated(signum: int, frame: object) -> None:
+    raise Terminated()
+
+
+def _ignore_further_signals() -> None:
+    """Once a signal is being handled, a second one (or one held back and re-raised) must not kill the exit path."""
+    if threading.current_thread() is threading.main_thread():
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, signal.SIG_IGN)
+
+
+def _show_version(value: bool) -> None:
+    if value:
+        from wpgen.provenance import version_text
+
+        typer.echo(version_text())
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _main(
+    ctx: typer.Context,
+    version: bool = typer.Option(False, "--version", is_eager=True, callback=_show_version, help="Print the version and exit."),
+) -> None:
+    """Install the SIGTERM handler: SIGTERM unwinds like Ctrl-C and exits 143 (restored when the command ends)."""
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _raise_terminated)
+        if previous is not None:
+            ctx.call_on_close(lambda: signal.signal(signal.SIGTERM, previous))
 
 
 @contextmanager
@@ -46,8 +99,13 @@ def _errors() -> Iterator[None]:
         err.print(f"[bold red]error:[/] {escape(str(exc))}", markup=True, soft_wrap=True)
         raise typer.Exit(exc.exit_code) from None
     except KeyboardInterrupt:
-        err.print("interrupted; nothing was written")
+        _ignore_further_signals()
+        err.print("interrupted (SIGINT); nothing half-written was left", soft_wrap=True)
         raise typer.Exit(130) from None
+    except Terminated:
+        _ignore_further_signals()
+        err.print("terminated (SIGTERM); nothing half-written was left", soft_wrap=True)
+        raise typer.Exit(Terminated.exit_code) from None
     except (typer.Exit, typer.Abort, typer.BadParameter):
         raise
     except Exception as exc:  # an internal error: say so plainly, keep the traceback behind a switch
@@ -59,10 +117,10 @@ def _errors() -> Iterator[None]:
 
 
 class StageProgress:
-    """A rich progress bar on stderr, shown only once work has lasted more than `delay` seconds."""
+    """A rich progress bar on stderr, shown only when stderr is a terminal, once work has lasted `delay` seconds."""
 
     def __init__(self, quiet: bool, delay: float = 1.0) -> None:
-        self.quiet = quiet
+        self.quiet = quiet or not err.is_terminal
         self.delay = delay
         self.start = time.perf_counter()
         self._progress = None
@@ -92,34 +150,44 @@ class StageProgress:
 
 @app.command()
 def plan(
-    scenario: Path = typer.Argument(..., help="Scenario YAML file (see `wpgen validate --schema`)."),
+    scenario: Path = typer.Argument(..., metavar="SCENARIO", help="Scenario YAML file (see `wpgen validate --schema`)."),
     out_dir: Optional[Path] = typer.Option(None, "--out", help="Run folder to write (default runs/<name>/)."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    force: bool = typer.Option(False, "--force", help="Replace a run folder holding another scenario's plan."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no summary."),
 ) -> None:
-    """Plan footsteps, CoM (ZMP MPC) and joints (IK); write the run folder atomically."""
+    """Plan footsteps, CoM and joints into a run folder.
+
+    The planner, the ZMP MPC and the IK; the run folder (default runs/<name>/)
+    is written atomically. It replaces a previous run folder of the same
+    scenario (wpgen's own files in it, simulation outputs included, belong to
+    the old plan and go), another scenario's only with --force, and never a
+    folder holding files wpgen did not write.
+    """
     with _errors():
-        from wpgen.io import check_replaceable
-        from wpgen.pipeline import plan_to_folder
+        from wpgen.io import check_replaceable, write_run
+        from wpgen.pipeline import plan_scenario, run_files
         from wpgen.scenario import load_scenario
 
         spec = load_scenario(scenario)
         target = out_dir if out_dir is not None else Path("runs") / spec.name
-        check_replaceable(target)  # before any work: a bad --out is bad input
+        check_replaceable(target, spec.name, force=force)  # before any work: a bad --out is bad input
         progress = StageProgress(quiet)
         started = time.perf_counter()
         try:
-            folder, result = plan_to_folder(spec, target, on_progress=progress)
+            result = plan_scenario(spec, on_progress=progress)
         finally:
             progress.close()
+        folder = write_run(target, run_files(result), force=force)
         wall = time.perf_counter() - started
         if not quiet:
             steps = sum(1 for f in result.plan.footholds if f.impact_time > 0)
             stats = result.com.stats.get("slack", {}) if isinstance(result.com.stats, dict) else {}
             err.print(
-                f"{folder}: {steps} steps, {len(result.plan.schedule)} samples, planned in {wall:.2f} s "
-                f"(max ZMP slack {1000 * float(stats.get('max', 0.0)):.1f} mm)"
+                f"{escape(str(folder))}: {steps} steps, {len(result.plan.schedule)} samples, planned in {wall:.2f} s "
+                f"(max ZMP slack {1000 * float(stats.get('max', 0.0)):.1f} mm)",
+                soft_wrap=True,
             )
-        out.print(str(folder))
+        typer.echo(str(folder))
 
 
 class SimMode(str, Enum):
@@ -132,15 +200,116 @@ def _not_built(command: str, what: str) -> None:
         raise NotImplementedStageError(f"`wpgen {command}`: {what} is not built yet in this version; nothing was written")
 
 
+class Feedback(str, Enum):
+    none = "none"
+    ik = "ik"
+    mpc_blend = "mpc-blend"
+
+
+def _parse_times(text: str | None) -> list[float]:
+    if not text:
+        return []
+    try:
+        times = [float(item) for item in text.split(",") if item.strip()]
+    except ValueError:
+        raise typer.BadParameter(f"--snapshots: expected times in seconds separated by commas, got {text!r}") from None
+    if any(t < 0 for t in times):
+        raise typer.BadParameter("--snapshots: times must be >= 0 s")
+    return times
+
+
 @app.command()
 def simulate(
-    target: Path = typer.Argument(..., help="Scenario YAML or run folder."),
-    mode: SimMode = typer.Option(..., "--mode", help="position | torque"),
-    out_dir: Optional[Path] = typer.Option(None, "--out", help="Run folder to write into."),
-    quiet: bool = typer.Option(False, "--quiet", "-q"),
+    target: Path = typer.Argument(..., help="Scenario YAML (planned first, or its up-to-date run folder reused) or run folder."),
+    mode: SimMode = typer.Option(SimMode.position, "--mode", help="position (IK + servos) | torque (torque QP)."),
+    out_dir: Optional[Path] = typer.Option(None, "--out", help="Run folder (default runs/<name>/ for a scenario)."),
+    feedback: Optional[Feedback] = typer.Option(None, "--feedback",
+                                                help="Position-mode CoM loop: none | ik | mpc-blend (default controller.feedback)."),
+    video: Optional[Path] = typer.Option(None, "--video", help="Also render an MP4 of the walk (30 fps, tracking camera)."),
+    snapshots: Optional[str] = typer.Option(None, "--snapshots", help="Also write PNG stills at these times [s], e.g. 0,1,2,3."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
 ) -> None:
-    """Play a plan back in MuJoCo under joint-position control or the torque QP."""
-    _not_built("simulate", f"MuJoCo playback in {mode.value} mode")
+    """Walk the scenario in MuJoCo, planner, MPC and controller in the loop; write sim_<mode>.*."""
+    with _errors():
+        import signal
+
+        from wpgen.sim.session import prepare_run, simulate_into
+
+        if video is not None and video.suffix.lower() != ".mp4":
+            raise typer.BadParameter("--video: the file must end in .mp4")
+        times = _parse_times(snapshots)
+        scenario, folder, reused = prepare_run(target, out_dir, quiet=quiet, progress=StageProgress(quiet))
+        received: list[int] = []
+        previous = {sig: signal.signal(sig, lambda signum, _frame: received.append(signum))
+                    for sig in (signal.SIGINT, signal.SIGTERM)}
+        progress = SimProgress(quiet, scenario.duration)
+        try:
+            info = simulate_into(scenario, folder, mode.value, feedback=feedback.value if feedback else None,
+                                 on_progress=progress, should_stop=lambda: bool(received),
+                                 video=video, snapshots=times)
+        finally:
+            progress.close()
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
+        metrics = info["metrics"]
+        state = "fell at t={:.2f} s ({})".format(info["t_fall"], info["fall_reason"]) if info["fell"] else (
+            "completed" if info["completed"] else "stopped early")
+        com = metrics.get("com_rms")
+        landing = metrics.get("foot_landing_error_max")
+        err.print(f"{folder}: {mode.value} ({info['feedback']}), {state}; {info['simulated_time']:.2f} s at "
+                  f"{info['real_time_factor']:.1f}x real time; CoM RMS {1e3 * com:.2f} mm"
+                  + (f", landing max {1e3 * landing:.1f} mm" if landing is not None else ""), soft_wrap=True)
+        out.print(str(folder / f"sim_{mode.value}.json"))
+        if received:
+            signum = received[0]
+            err.print(f"{'interrupted' if signum == signal.SIGINT else 'terminated'}: wrote the "
+                      f"{info['simulated_time']:.2f} s simulated so far (completed: false)")
+            raise typer.Exit(130 if signum == signal.SIGINT else 143)
+        if info["fell"]:
+            raise typer.Exit(1)
+
+
+class SimProgress:
+    """Simulated time and real-time factor on stderr (rich), after one second of work."""
+
+    def __init__(self, quiet: bool, duration: float, delay: float = 1.0) -> None:
+        self.quiet = quiet
+        self.duration = duration
+        self.delay = delay
+        self.start = time.perf_counter()
+        self._progress = None
+        self._task = None
+
+    def __call__(self, t: float, rtf: float) -> None:
+        if self.quiet:
+            return
+        if self._progress is None:
+            if time.perf_counter() - self.start < self.delay:
+                return
+            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+            self._progress = Progress(TextColumn("simulate"), BarColumn(), TextColumn("{task.fields[t]:>7.2f} s"),
+                                      TextColumn("{task.fields[rtf]:>5.1f}x real time"), TimeElapsedColumn(),
+                                      console=err, transient=False)
+            self._progress.start()
+            self._task = self._progress.add_task("simulate", total=self.duration, t=0.0, rtf=0.0)
+        self._progress.update(self._task, completed=t, t=t, rtf=rtf)
+
+    def close(self) -> None:
+        if self._progress is not None:
+            self._progress.stop()
+
+
+@app.command()
+def view(
+    run: Path = typer.Argument(..., help="Run folder with a simulation (sim_position.parquet or sim_torque.parquet)."),
+    mode: SimMode = typer.Option(SimMode.position, "--mode", help="Which simulation to show."),
+) -> None:
+    """Replay a simulated walk in MuJoCo's interactive viewer (needs a display)."""
+    with _errors():
+        from wpgen.sim.session import view_run
+
+        view_run(run, mode.value)
 
 
 @app.command()
@@ -196,31 +365,73 @@ def bench(
             out.print_json(json.dumps(results))
 
 
+def _scenario_files(paths: list[Path]) -> list[Path]:
+    """The files to validate: each file given, and the *.yaml / *.yml files of each folder given."""
+    files: list[Path] = []
+    for path in paths:
+        if path.is_dir():
+            found = sorted(p for p in path.iterdir() if p.suffix in {".yaml", ".yml"} and not p.name.startswith("."))
+            if not found:
+                raise InputError(f"{path}: no scenario files (*.yaml, *.yml) in this folder")
+            files.extend(found)
+        else:
+            files.append(path)
+    return files
+
+
+def _write_schema(path: Path, force: bool) -> None:
+    """Write the scenario JSON Schema to `path` atomically; refuse to replace a file without `force`."""
+    from wpgen.io import describe_os_error, write_file_atomically
+    from wpgen.scenario import scenario_json_schema
+
+    if path.is_dir():
+        raise InputError(f"{path}: is a folder; give the schema file to write")
+    if path.exists() and not force:
+        raise InputError(f"{path}: exists; use --force to replace it")
+    if not path.parent.is_dir():
+        raise InputError(f"{path}: no such folder {path.parent}")
+    try:
+        write_file_atomically(path, (json.dumps(scenario_json_schema(), indent=2) + "\n").encode())
+    except OSError as exc:
+        raise InputError(f"{path}: cannot be written ({describe_os_error(exc)})") from None
+
+
 @app.command()
 def validate(
-    files: list[Path] = typer.Argument(None, help="Scenario files to check."),
-    schema: bool = typer.Option(False, "--schema", help="Print the JSON Schema of scenario files and exit."),
+    paths: list[Path] = typer.Argument(None, metavar="PATH", help="Scenario files, or folders whose *.yaml files to check; with --schema, the file to write."),
+    schema: bool = typer.Option(False, "--schema", help="Print the JSON Schema of scenario files (or write it to the file given) and exit."),
+    force: bool = typer.Option(False, "--force", help="With --schema FILE: replace FILE if it exists."),
 ) -> None:
-    """Check scenario files against the format; exit 2 naming the first problem of each bad file."""
+    """Check scenario files (or folders of them) against the format.
+
+    Exit 2 naming the file, field and line of the first problem of each bad
+    file. `--schema` prints the scenario JSON Schema; `--schema FILE` writes
+    it to FILE atomically (an existing FILE only with --force).
+    """
     with _errors():
         from wpgen.errors import ScenarioError
         from wpgen.scenario import load_scenario, scenario_json_schema
 
         if schema:
-            out.print_json(json.dumps(scenario_json_schema()))
+            if not paths:
+                out.print_json(json.dumps(scenario_json_schema()))
+            elif len(paths) == 1:
+                _write_schema(paths[0], force)
+                typer.echo(str(paths[0]))
+            else:
+                raise InputError("--schema writes one file; give at most one path")
             return
-        if not files:
-            err.print("error: give scenario files to check, or --schema")
-            raise typer.Exit(2)
+        if not paths:
+            raise InputError("give scenario files or folders to check, or --schema")
         bad = 0
-        for path in files:
+        for path in _scenario_files(paths):
             try:
                 spec = load_scenario(path)
             except ScenarioError as exc:
                 bad += 1
                 err.print(f"[bold red]invalid:[/] {escape(str(exc))}", markup=True, soft_wrap=True)
             else:
-                out.print(f"ok  {path} ({spec.reference.kind}, {spec.duration:g} s)")
+                typer.echo(f"ok  {path} ({spec.reference.kind}, {spec.duration:g} s)")
         if bad:
             raise typer.Exit(2)
 
@@ -236,7 +447,7 @@ def models_build(
         from wpgen.sim.mujoco_model import build_mjcf
 
         for path in build_mjcf(load_robot(robot), out_dir):
-            out.print(str(path))
+            typer.echo(str(path))
 
 
 if __name__ == "__main__":  # pragma: no cover
