@@ -30,7 +30,7 @@ takes 0.03-0.05 ms and meets the linearised hard tasks exactly; the same QP
 written with Pinocchio Jacobians and clarabel (interior point, 7 iterations)
 takes 0.40 ms, for no gain in accuracy. On the 120 s benchmark walk, planned
 and balanced (12 001 samples, ``wpgen bench ik``), the IK takes 1.2 s: 1.0 QP
-per sample, 0.09 ms p50 / 0.14 ms p95 per sample; on the test walks an
+per sample, 0.08 ms p50 / 0.13 ms p95 per sample; on the test walks an
 independent forward kinematics of the output is within 1e-6 m of the planned
 CoM and soles and 3e-6 rad of their yaw.
 """

@@ -11,14 +11,15 @@ Solvers (chosen by measurement, ``wpgen bench mpc``; see :mod:`wpgen.mpc.backend
 the default ``auto`` is the condensed QP with precomputed factorisation and a
 warm-started dual active set (:mod:`~wpgen.mpc.backends.condensed`). When no
 support edge is active the precomputed unconstrained optimum is the answer:
-on the benchmark walk (N = 100, 800 ticks, this 2-core machine, shared) at the
-shipped ZMP weight no tick is constrained and a tick takes 0.015 ms at the
-median, against 3.9 ms for HPIPM and 17.7 ms for IPOPT (the paper's solver) on
-the multiple-shooting form of the same QPs; at the paper-era weight 500, with
-55 % of the ticks constrained, 0.12 ms against 4.3 ms for PIQP, 4.6 ms for
-HPIPM, 12.3 ms for Clarabel and 23.4 ms for IPOPT. If it fails, the
-multiple-shooting QP goes to HPIPM, then Clarabel; each fallback is counted in
-the stats. ``mpc.backend`` selects any registered backend first.
+on the benchmark walk (N = 100, 800 ticks, this 2-core machine, shared and
+loaded) at the shipped ZMP weight no tick is constrained and a tick takes
+0.015 ms at the median, against 3.7 ms for HPIPM and 42.6 ms for IPOPT (the
+paper's solver) on the multiple-shooting form of the same QPs; at the
+paper-era weight 500, with 55 % of the ticks constrained, 0.13 ms against
+8.1 ms for HPIPM, 8.6 ms for PIQP, 20.5 ms for Clarabel and 54 ms for IPOPT.
+If it fails, the multiple-shooting QP goes to HPIPM, then Clarabel; each
+fallback is counted in the stats. ``mpc.backend`` selects any registered
+backend first.
 
 The ZMP stays in the polygon between samples too: edges are sampled at the
 output rate, a foot counts only where it is in contact over both intervals
