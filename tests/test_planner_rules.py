@@ -15,7 +15,7 @@ from wpgen.planner.footsteps import candidate_poses
 from wpgen.planner.references import joystick_axes
 from wpgen.planner.timeline import SolePose
 from wpgen.planner.unicycle import joystick_reach, velocity_limits
-from wpgen.scenario import StepsReference, parse_scenario
+from wpgen.scenario import parse_scenario
 
 PARAMS = icub_params()
 

@@ -29,13 +29,11 @@ class FootContact:
         force: (3,) total force [N].
         torque: (3,) total moment about the sole frame origin [N m].
         cop: (2,) centre of pressure on the floor [m] (NaN when the foot carries nothing).
-        points: Number of contact points.
     """
 
     force: np.ndarray
     torque: np.ndarray
     cop: np.ndarray
-    points: int
 
     @property
     def fz(self) -> float:
@@ -111,7 +109,9 @@ class Sensors:
         self.data = data
         self.index = index
         self._jac_com = np.zeros((3, model.nv))
-        self._elliptic = model.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+        self._foot_bodies = {foot: int(model.geom_bodyid[index.foot_geoms[foot]]) for foot in ("left", "right")}
+        self._root = int(model.body_rootid[index.base_body])
+        self._floor_z = float(model.geom_pos[index.floor_geom, 2]) if index.floor_geom >= 0 else 0.0
 
     def _floor_contacts(self) -> tuple[Any, np.ndarray, np.ndarray]:
         """(``data.contact``, indices of its floor contacts, the other geom of each)."""
@@ -127,51 +127,38 @@ class Sensors:
         return contact, rows, others
 
     def foot_contacts(self) -> dict[str, FootContact]:
-        """Per-foot contact force, moment about the sole origin and CoP from the floor contacts.
+        """Per-foot contact force, moment about the sole origin and CoP on the floor.
 
-        Contact forces in the contact frame are ``mj_contactForce``'s; with the model's elliptic cone
-        they are the normal and friction rows of ``efc_force`` at each contact's address, read
-        for all contacts at once.
+        The floor's wrench on each foot body is MuJoCo's ``cfrc_ext`` (``mj_rnePostConstraint``: the
+        contact forces of the last step about the root subtree's CoM, world axes), less any external
+        force applied to that body; it equals the sum of ``mj_contactForce`` over the foot's contacts
+        (tested). The CoP is the point of the floor plane where the wrench's horizontal moment vanishes.
         """
-        m, d = self.model, self.data
-        contact, rows, others = self._floor_contacts()
-        empty = FootContact(np.zeros(3), np.zeros(3), np.full(2, np.nan), 0)
-        if rows.size == 0:
-            return {"left": empty, "right": empty}
-        local = np.zeros((rows.size, 3))
-        if self._elliptic:
-            address = contact.efc_address[rows]
-            sliding = contact.dim[rows] >= 3
-            local[:, 0] = d.efc_force[address]
-            local[sliding, 1] = d.efc_force[address[sliding] + 1]
-            local[sliding, 2] = d.efc_force[address[sliding] + 2]
-        else:
-            wrench = np.zeros(6)
-            for j, i in enumerate(rows):
-                mujoco.mj_contactForce(m, d, int(i), wrench)
-                local[j] = wrench[:3]
-        frames = contact.frame[rows].reshape(-1, 3, 3)  # rows: normal, tangent 1, tangent 2 (world)
-        forces = np.einsum("kji,kj->ki", frames, local)  # the force of geom1 on geom2, world
-        forces[contact.geom[rows, 0] != self.index.floor_geom] *= -1.0  # the floor's action on the foot
-        points = contact.pos[rows]
+        m, d, ix = self.model, self.data, self.index
+        mujoco.mj_rnePostConstraint(m, d)
         out = {}
-        for foot in ("left", "right"):
-            mine = others == self.index.foot_geoms[foot]
-            if not mine.any():
-                out[foot] = empty
-                continue
-            f, p = forces[mine], points[mine]
-            lever = p - d.site_xpos[self.index.sole_sites[foot]]
-            torque = np.array([  # sum of lever x force, written out (np.cross costs 60 us here)
-                lever[:, 1] @ f[:, 2] - lever[:, 2] @ f[:, 1],
-                lever[:, 2] @ f[:, 0] - lever[:, 0] @ f[:, 2],
-                lever[:, 0] @ f[:, 1] - lever[:, 1] @ f[:, 0],
-            ])
-            weights = np.maximum(f[:, 2], 0.0)
-            total = weights.sum()
-            cop = (weights @ p[:, :2]) / total if total > 1e-9 else np.full(2, np.nan)
-            out[foot] = FootContact(force=f.sum(axis=0), torque=torque, cop=cop, points=int(mine.sum()))
+        for foot, body in self._foot_bodies.items():
+            wrench = d.cfrc_ext[body]
+            ref = d.subtree_com[self._root]
+            tx, ty, tz, fx, fy, fz = wrench
+            if self._pushed(body):  # xfrc_applied acts at the body's CoM: remove it, it is no contact
+                ax, ay, az, px, py, pz = d.xfrc_applied[body][[3, 4, 5, 0, 1, 2]]
+                lx, ly, lz = d.xipos[body] - ref
+                fx, fy, fz = fx - px, fy - py, fz - pz
+                tx, ty, tz = tx - ax - (ly * pz - lz * py), ty - ay - (lz * px - lx * pz), tz - az - (lx * py - ly * px)
+            sx, sy, sz = d.site_xpos[ix.sole_sites[foot]]
+            rx, ry, rz = ref[0] - sx, ref[1] - sy, ref[2] - sz  # moment about the sole origin: + (ref - sole) x f
+            torque = np.array([tx + ry * fz - rz * fy, ty + rz * fx - rx * fz, tz + rx * fy - ry * fx])
+            if fz > 1e-9:
+                h = self._floor_z - sz
+                cop = np.array([sx + (h * fx - torque[1]) / fz, sy + (torque[0] + h * fy) / fz])
+            else:
+                cop = np.full(2, np.nan)
+            out[foot] = FootContact(force=np.array([fx, fy, fz]), torque=torque, cop=cop)
         return out
+
+    def _pushed(self, body: int) -> bool:
+        return bool(self.data.xfrc_applied[body].any())
 
     def read(self) -> Measurement:
         """The current state; recomputes kinematics and the CoM of the current ``qpos`` first."""
