@@ -314,11 +314,72 @@ def view(
 
 @app.command()
 def report(
-    runs: list[Path] = typer.Argument(None, help="Run folders (default: every folder under runs/)."),
-    out_dir: Optional[Path] = typer.Option(None, "--out", help="Report folder (default reports/<name>/)."),
+    targets: list[Path] = typer.Argument(None, metavar="[SCENARIOS|RUNS]...",
+                                         help="Scenario files or run folders (default: the paper set)."),
+    out_dir: Optional[Path] = typer.Option(None, "--out", help="Report folder (default reports/paper/, reports/<run>/ "
+                                           "for one target, reports/<a>_vs_<b>/ for several)."),
+    runs_dir: Path = typer.Option(Path("runs"), "--runs", help="Where scenario files are planned and simulated."),
+    modes: str = typer.Option(",".join(("position", "open-loop", "torque")), "--modes",
+                              help="Simulations of each target, among position, open-loop, torque."),
+    video_seconds: float = typer.Option(6.0, "--video-seconds", help="Length of each video [s]; 0: no videos."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress, no summary."),
 ) -> None:
-    """Build the HTML report and the figures that reproduce the paper's."""
-    _not_built("report", "the report stage")
+    """Build the HTML report and the figures that reproduce the paper's (plans and simulates what is missing)."""
+    with _errors():
+        from wpgen.report.build import build_report, default_out
+        from wpgen.report.paper import paper_targets
+        from wpgen.report.runs import MODES
+        from wpgen.provenance import SOURCE_ROOT
+
+        chosen = tuple(m.strip() for m in modes.split(",") if m.strip())
+        unknown = [m for m in chosen if m not in MODES]
+        if unknown:
+            raise typer.BadParameter(f"--modes: {', '.join(unknown)} not among {', '.join(MODES)}")
+        paper_set = not targets
+        jobs = paper_targets(SOURCE_ROOT) if paper_set else [(t, chosen) for t in targets]
+        out_path = out_dir if out_dir is not None else default_out(jobs, paper_set)
+        progress = ReportProgress(quiet)
+        started = time.perf_counter()
+        try:
+            folder = build_report(jobs, out_path, runs_dir=runs_dir, paper_set=paper_set,
+                                  video_seconds=video_seconds, progress=progress)
+        finally:
+            progress.close()
+        if not quiet:
+            files = [p for p in folder.iterdir() if p.is_file()]
+            size = sum(p.stat().st_size for p in files)
+            err.print(f"{escape(str(folder))}: {len(files)} files, {size / 1e6:.1f} MB, in "
+                      f"{time.perf_counter() - started:.1f} s", soft_wrap=True)
+        typer.echo(str(folder / "index.html"))
+
+
+class ReportProgress:
+    """Each step of ``wpgen report`` on stderr: a rich spinner on a terminal, one line per step otherwise."""
+
+    def __init__(self, quiet: bool) -> None:
+        self.quiet = quiet
+        self.start = time.perf_counter()
+        self._progress = None
+        self._task = None
+
+    def __call__(self, line: str) -> None:
+        if self.quiet:
+            return
+        if not err.is_terminal:
+            err.print(f"[{time.perf_counter() - self.start:6.1f} s] {escape(line)}", soft_wrap=True)
+            return
+        if self._progress is None:
+            from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+            self._progress = Progress(SpinnerColumn(), TextColumn("report"), TextColumn("{task.description}"),
+                                      TimeElapsedColumn(), console=err, transient=True)
+            self._progress.start()
+            self._task = self._progress.add_task(line, total=None)
+        self._progress.update(self._task, description=escape(line))
+
+    def close(self) -> None:
+        if self._progress is not None:
+            self._progress.stop()
 
 
 @app.command()

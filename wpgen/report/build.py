@@ -1,0 +1,186 @@
+"""``wpgen report``: gather the runs, draw every figure, write the tables and index.html into the report folder.
+
+The folder is built in a temporary sibling and swapped in when complete, so a failed or interrupted report
+leaves the previous one as it was. It replaces only a previous report (a folder holding index.html) or an
+empty folder.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+from typing import Callable
+
+from wpgen.errors import InputError
+from wpgen.report.figures_tracking import com_figure, left_foot_figure, timing_figure
+from wpgen.report.figures_walk import footsteps_figure, steps_figure, zmp_figure
+from wpgen.report.html import Group, Section, render_index
+from wpgen.report.paper import paper_claims
+from wpgen.report.runs import MODES, Progress, Run, gather_run
+from wpgen.report.snapshots import VIDEO_SECONDS, stills, video
+from wpgen.report.tables import Table, comparison_table, differences_table, steps_table, timing_table
+
+Target = tuple[Path, tuple[str, ...]]
+"""A scenario file or run folder, and the simulations it needs (names of runs.MODES)."""
+
+
+def _check_out(out: Path) -> None:
+    if out.is_symlink() or out.is_file():
+        raise InputError(f"--out {out}: not a folder")
+    if out.is_dir() and any(out.iterdir()) and not (out / "index.html").is_file():
+        raise InputError(f"--out {out}: the folder holds files and is not a previous report (no index.html); "
+                         "choose another folder or empty it")
+
+
+def _swap_in(tmp: Path, out: Path) -> None:
+    old = out.with_name(f".{out.name}.old-{os.getpid()}")
+    if out.exists():
+        os.replace(out, old)
+    os.replace(tmp, out)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+def _pictures(runs: list[Run], folder: Path, video_seconds: float, progress: Progress) -> Section:
+    groups = []
+    for run in runs:
+        figures, notes = [], []
+        for mode in ("position", "torque"):
+            sim = run.sims.get(mode)
+            if sim is None:
+                if mode in run.missing:
+                    notes.append(run.missing[mode])
+                continue
+            if mode == "position":
+                progress(f"render stills {run.label}")
+                figures += stills(run, sim, folder)
+            if video_seconds > 0:
+                progress(f"render video {run.label} ({mode})")
+                figures.append(video(run, sim, folder, seconds=video_seconds))
+        if figures or notes:
+            groups.append(Group(run.label, tuple(figures), tuple(notes)))
+    return Section("snapshots", "Snapshots (paper Fig. 3 and Fig. 5)",
+                   "MuJoCo renders of the simulated walk one second apart from the first step (fig3_*, walking "
+                   "straight) or from the first turning step (fig5_*, turning right), and a short video.", tuple(groups))
+
+
+def _per_run(runs: list[Run], draw: Callable[[Run], list], progress: Progress, what: str) -> tuple[Group, ...]:
+    groups = []
+    for run in runs:
+        progress(f"{what} {run.label}")
+        figures = draw(run)
+        if figures:
+            groups.append(Group(run.label, tuple(figures)))
+    return tuple(groups)
+
+
+def _torque_notes(runs: list[Run]) -> tuple[str, ...]:
+    return tuple(f"{run.label}: {run.missing['torque']}" for run in runs if "torque" in run.missing)
+
+
+def build_sections(runs: list[Run], folder: Path, *, paper_set: bool, video_seconds: float,
+                   progress: Progress) -> list[Section]:
+    """Every section of the report, drawing its figures into `folder`."""
+    sims = lambda run, modes: [run.sims[m] for m in modes if m in run.sims]  # noqa: E731
+    sections = [
+        Section("paper", "The paper's figures beside ours",
+                "Each row compares a figure stated in Dafarra et al. 2018 with what these runs measured.",
+                tables=(paper_claims(runs, every_claim=paper_set),)),
+        _pictures(runs, folder, video_seconds, progress),
+        Section("footsteps", "Footsteps from above",
+                "Planned footholds, the unicycle they are placed around (eq. 14), the double-support polygons, the "
+                "planned ZMP and CoM, and the measured CoP of every simulation.",
+                _per_run(runs, lambda r: [footsteps_figure(r, folder)], progress, "footsteps")),
+        Section("zmp", "ZMP and CoP in the support polygon",
+                "Over time: the planned ZMP and the measured CoP against the extent of the support polygon in x and "
+                "y, and their distance to its nearest edge.",
+                _per_run(runs, lambda r: [zmp_figure(r, folder)], progress, "zmp")),
+        Section("steps", "Variable step timing",
+                "The unicycle planner chooses when each foot lands (eq. 15-17): durations and lengths follow the "
+                "joystick press within the limits.",
+                _per_run(runs, lambda r: [steps_figure(r, folder)], progress, "steps"), tables=(steps_table(runs),)),
+        Section("com", "CoM tracking (paper Fig. 7)",
+                "Desired CoM (the MPC's output) and measured CoM in the inertial frame; fig7_* is torque control.",
+                _per_run(runs, lambda r: [com_figure(r, s, folder) for s in sims(r, ("torque", "position", "open-loop"))],
+                         progress, "com"), notes=_torque_notes(runs)),
+        Section("foot", "Left foot tracking (paper Fig. 8)",
+                "Desired and measured left sole position; in torque control the desired footholds are replanned "
+                "from the measured feet after each step (fig8_*).",
+                _per_run(runs, lambda r: [left_foot_figure(r, s, folder) for s in sims(r, ("torque", "position"))],
+                         progress, "foot"), notes=_torque_notes(runs)),
+        Section("comparison", "Position vs torque vs open loop",
+                "The same walks simulated in each control mode.", tables=(comparison_table(runs),),
+                notes=_torque_notes(runs)),
+    ]
+    timed_sims = [(f"{run.label} {mode}", sim) for run in runs for mode, sim in run.sims.items()]
+    if timed_sims:
+        progress("timing")
+        sections.append(Section("timing", "Computation time",
+                                "Time per call of each module of the loop against the paper's \"less than 8 ms per "
+                                "control loop\" (iCub's i7 at 1.7 GHz, C++; here Python on a shared 2-core machine).",
+                                (Group("all simulations", (timing_figure(timed_sims, folder),)),),
+                                tables=(timing_table(runs),)))
+    differences = differences_table(runs)
+    sections.append(Section("runs", "Runs", "The run folders this report was made from.",
+                            tables=((runs_table(runs),) + ((differences,) if differences else ()))))
+    return sections
+
+
+def runs_table(runs: list[Run]) -> Table:
+    """The run folders of the report: scenario, description, simulations present and missing."""
+    rows = tuple((run.label, run.name, str(run.scenario.description or "").strip(), str(run.folder),
+                  ", ".join(run.sims) or "none", "; ".join(run.missing.values()) or "—") for run in runs)
+    return Table("Run folders", "Plans and simulations are reused while they are up to date with their scenario.",
+                 ("run", "scenario", "description", "folder", "simulations", "missing"), rows)
+
+
+def default_out(targets: list[Target], paper_set: bool) -> Path:
+    """reports/paper/ for the paper set, reports/<run>/ for one target, reports/<a>_vs_<b>/ for several."""
+    if paper_set:
+        return Path("reports") / "paper"
+    names = []
+    for path, _ in targets:
+        path = Path(path)
+        if path.is_dir() or not path.exists():
+            names.append(path.name)
+        else:
+            from wpgen.scenario import load_scenario
+
+            names.append(load_scenario(path).name)
+    return Path("reports") / "_vs_".join(names)
+
+
+def build_report(targets: list[Target], out: Path, *, runs_dir: Path = Path("runs"), paper_set: bool = False,
+                 video_seconds: float = VIDEO_SECONDS, progress: Progress = lambda _line: None) -> Path:
+    """Gather `targets` (planning and simulating what is missing) and write the report folder `out`.
+
+    Raises:
+        InputError: A bad target, or `out` is not a report folder.
+    """
+    from wpgen.provenance import version_text
+
+    out = Path(out)
+    _check_out(out)
+    runs = [gather_run(path, runs_dir, modes, progress) for path, modes in targets]
+    labels = [run.label for run in runs]
+    if len(set(labels)) != len(labels):
+        raise InputError(f"two targets have the same run name ({', '.join(labels)}); give run folders with distinct names")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.with_name(f".{out.name}.tmp-{os.getpid()}")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir()
+    try:
+        sections = build_sections(runs, tmp, paper_set=paper_set, video_seconds=video_seconds, progress=progress)
+        title = "wpgen: reproducing Dafarra et al. 2018" if paper_set else f"wpgen report: {', '.join(labels)}"
+        summary = {"line": f"{version_text()}; runs: {', '.join(labels)}; simulations: "
+                           f"{sum(len(r.sims) for r in runs)} of {sum(len(m) for _, m in targets)} requested."}
+        progress("index.html")
+        (tmp / "index.html").write_text(render_index(title, summary, sections), encoding="utf-8")
+        _swap_in(tmp, out)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out
+
+
+__all__ = ["MODES", "Target", "build_report", "default_out", "build_sections", "runs_table"]

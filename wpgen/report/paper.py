@@ -1,0 +1,146 @@
+"""The paper set (``wpgen report`` with no arguments) and the paper's figures set beside ours.
+
+Each claim of Dafarra et al. 2018 is checked against the runs of the report, never against stored
+results: **matched** when ours meets the paper's figure (within TOLERANCES), **beaten** when ours is
+better by BEATEN_FACTOR or more where better is defined (computation time), **short** when ours misses it
+or the data needed is missing (then the row says which).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Iterable
+
+import numpy as np
+
+from wpgen.report.figures_tracking import PAPER_LOOP_MS, loop_ms
+from wpgen.report.runs import Run
+from wpgen.report.steps import step_table, timed
+from wpgen.report.tables import Table
+
+PAPER_SET: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("scenarios/straight.yaml", ("position", "open-loop")),
+    ("scenarios/turn_right.yaml", ("position",)),
+    ("scenarios/joystick_ramp.yaml", ()),
+    ("scenarios/straight_torque.yaml", ("position", "open-loop", "torque")),
+)
+"""Scenario files of the paper set and the simulations each needs (Fig. 3; Fig. 5; variable timing; Fig. 7-8)."""
+
+TOLERANCES = {"length": 0.005, "time": 0.011}
+"""How close to the paper's step length [m] and times [s] counts as matched (one control period for times)."""
+
+BEATEN_FACTOR = 2.0
+"""Ours beats an upper bound of the paper when it is this many times smaller."""
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One row of the paper-vs-ours table."""
+
+    figure: str
+    paper: str
+    ours: str
+    status: str
+    data: bool = True
+
+
+def _sim_state(run: Run, mode: str) -> tuple[bool, str]:
+    sim = run.sims.get(mode)
+    if sim is None:
+        return False, run.missing.get(mode, f"no {mode} simulation")
+    if sim.fell:
+        return False, f"{mode} simulation fell at {sim.info['t_fall']:.2f} s"
+    return bool(sim.info.get("completed")), f"{mode} simulation walked to the end without falling"
+
+
+def _straight(runs: list[Run]) -> Claim:
+    paper = "14 cm steps in 1.25 s, 0.65 s of double support, position control (IV-A, Fig. 3)"
+    run = next((r for r in runs if r.name == "straight"), None)
+    if run is None:
+        return Claim("Fig. 3", paper, "no straight run in this report", "short", data=False)
+    steps = timed(step_table(run.footsteps, run.scenario, float(run.meta["planner"]["t_max"])))
+    walking = steps[steps["advance"] > TOLERANCES["length"]]
+    if not len(walking):
+        return Claim("Fig. 3", paper, "no timed steps", "short")
+    advance, duration, ds = (walking[c].to_numpy() for c in ("advance", "duration", "double_support"))
+    fits = (np.abs(advance - 0.14).max() <= TOLERANCES["length"] and np.abs(duration - 1.25).max() <= TOLERANCES["time"]
+            and np.abs(ds - 0.65).max() <= TOLERANCES["time"])
+    walked, state = _sim_state(run, "position")
+    ours = (f"{len(walking)} steps of {advance.mean() * 100:.1f} cm in {duration.mean():.2f} s with "
+            f"{ds.mean():.2f} s of double support; {state}")
+    return Claim("Fig. 3", paper, ours, "matched" if fits and walked else "short")
+
+
+def _variable_timing(runs: list[Run]) -> Claim:
+    paper = "steps of 1.3-5.0 s, landing within 0.175 m of the stance foot, from a joystick (IV-B, Fig. 5)"
+    chosen = [r for r in runs if getattr(r.scenario.reference, "kind", None) == "joystick"
+              and abs(float(r.meta["planner"]["t_min"]) - 1.3) < 1e-9 and abs(float(r.meta["planner"]["d_max"]) - 0.175) < 1e-9]
+    if not chosen:
+        return Claim("Fig. 5", paper, "no joystick run with the paper's limits in this report", "short", data=False)
+    durations, distances, labels, falls = [], [], [], []
+    for run in chosen:
+        steps = step_table(run.footsteps, run.scenario, float(run.meta["planner"]["t_max"]))
+        durations += list(timed(steps)["duration"])
+        distances += list(steps["distance_from_stance"])
+        labels.append(run.label)
+        falls += [f"{run.label} {m}" for m, s in run.sims.items() if s.fell]
+    within = min(durations) >= 1.3 - 1e-9 and max(durations) <= 5.0 + 1e-9 and max(distances) <= 0.175 + 1e-6
+    ours = (f"{len(durations)} steps of {min(durations):.2f}-{max(durations):.2f} s, landing at most "
+            f"{max(distances):.3f} m from the stance foot ({', '.join(labels)})"
+            + (f"; fell: {', '.join(falls)}" if falls else ""))
+    return Claim("Fig. 5", paper, ours, "matched" if within and not falls else "short")
+
+
+def _torque(runs: list[Run]) -> Claim:
+    paper = "torque control walks with steps >= 3 s (t_min raised to 3 s, t_max 5 s) (IV-C, Fig. 7-8)"
+    run = next((r for r in runs if "torque" in r.sims or "torque" in r.missing), None)
+    if run is None:
+        return Claim("Fig. 7-8", paper, "no torque simulation requested in this report", "short", data=False)
+    walked, state = _sim_state(run, "torque")
+    steps = timed(step_table(run.footsteps, run.scenario, float(run.meta["planner"]["t_max"])))
+    shortest = float(steps["duration"].min()) if len(steps) else float("nan")
+    ours = f"{run.label}: shortest step {shortest:.2f} s; {state}"
+    return Claim("Fig. 7-8", paper, ours, "matched" if walked and shortest >= 3.0 - 1e-9 else "short")
+
+
+def _loop(runs: list[Run], mode: str) -> Claim | None:
+    sims = [(r.label, s) for r in runs for m, s in r.sims.items() if m == mode and loop_ms(s) is not None]
+    if not sims:
+        return None
+    worst_label, worst = max(((label, loop_ms(s)) for label, s in sims), key=lambda item: item[1])
+    status = "beaten" if worst * BEATEN_FACTOR <= PAPER_LOOP_MS else ("matched" if worst < PAPER_LOOP_MS else "short")
+    what = "planner + MPC + IK" if mode != "torque" else "planner + MPC + IK + torque QP"
+    return Claim("IV-A", f"less than 8 ms per control loop on average ({what})",
+                 f"{worst:.2f} ms on average in {mode} control (slowest run: {worst_label}), this 2-core machine, Python",
+                 status)
+
+
+CLAIMS: tuple[Callable[[list[Run]], Claim | None], ...] = (
+    _straight, _variable_timing, _torque, lambda runs: _loop(runs, "position"), lambda runs: _loop(runs, "torque"),
+)
+"""Every claim checked, in the order of the table."""
+
+
+def paper_claims(runs: Iterable[Run], *, every_claim: bool = True) -> Table:
+    """The paper's figures beside ours, each row matched / beaten / short.
+
+    Args:
+        runs: The runs of the report.
+        every_claim: Keep the claims no run of the report speaks to (as short); False drops them.
+    """
+    runs = list(runs)
+    claims = [c for c in (check(runs) for check in CLAIMS) if c is not None and (every_claim or c.data)]
+    rows = tuple((c.figure, c.paper, c.ours, c.status) for c in claims)
+    return Table("The paper's figures beside ours",
+                 "Computed from the runs below: matched = ours meets the paper's figure; beaten = at least "
+                 f"{BEATEN_FACTOR:g}x better; short = missed, or the data is missing (the row says why).",
+                 ("paper", "the paper says", "ours", "verdict"), rows, status_column=3)
+
+
+def paper_targets(root: Path) -> list[tuple[Path, tuple[str, ...]]]:
+    """The paper set's scenario files under the source tree `root`, with the simulations each needs."""
+    return [(Path(root) / path, modes) for path, modes in PAPER_SET]
+
+
+__all__ = ["BEATEN_FACTOR", "CLAIMS", "Claim", "PAPER_SET", "TOLERANCES", "paper_claims", "paper_targets"]
