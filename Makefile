@@ -21,6 +21,9 @@ test: $(STAMP)
 demo: $(STAMP)
 	$(WPGEN) validate scenarios/*.yaml
 	$(WPGEN) plan scenarios/turn_right.yaml
+	MUJOCO_GL=$${MUJOCO_GL:-egl} $(WPGEN) simulate runs/turn_right --mode position
+	MUJOCO_GL=$${MUJOCO_GL:-egl} $(WPGEN) simulate runs/turn_right --mode torque
+	MUJOCO_GL=$${MUJOCO_GL:-egl} $(WPGEN) report runs/turn_right --modes position,torque
 
 models: $(STAMP)
 	$(WPGEN) models build

@@ -106,7 +106,8 @@ def build_sections(runs: list[Run], folder: Path, *, paper_set: bool, video_seco
         Section("foot", "Left foot tracking (paper Fig. 8)",
                 "Desired and measured left sole position; in torque control the desired footholds are replanned "
                 "from the measured feet after each step (fig8_*).",
-                _per_run(runs, lambda r: [left_foot_figure(r, s, folder) for s in sims(r, ("torque", "position"))],
+                _per_run(runs, lambda r: [left_foot_figure(r, s, folder) for s in sims(r, ("torque",) if "torque" in r.sims
+                                                                                 else ("position",))],
                          progress, "foot"), notes=_torque_notes(runs)),
         Section("comparison", "Position vs torque vs open loop",
                 "The same walks simulated in each control mode.", tables=(comparison_table(runs),),

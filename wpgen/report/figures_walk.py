@@ -52,7 +52,7 @@ def footsteps_figure(run: Run, folder: Path) -> Figure:
     ax.plot(run.trajectory["com_x"], run.trajectory["com_y"], ":", color=COLORS["planned"], lw=1.0, zorder=4, label="planned CoM")
     for mode, sim in run.sims.items():
         ax.plot(sim.frame["cop_x"], sim.frame["cop_y"], color=COLORS[mode], lw=0.5, alpha=0.7, zorder=5,
-                label=f"measured CoP ({mode})")
+                label=f"measured CoP ({mode})", rasterized=True)
     ax.set_aspect("equal", adjustable="datalim")
     ax.autoscale_view()
     ax.set_xlabel("x, world [m]")
@@ -71,10 +71,11 @@ def zmp_figure(run: Run, folder: Path) -> Figure:
     t = run.trajectory["t"].to_numpy()
     fig, axes = new_figure(3, 2.0)
     for ax, axis, lo, hi in ((axes[0, 0], "x", support.x_min, support.x_max), (axes[1, 0], "y", support.y_min, support.y_max)):
-        ax.fill_between(t, lo, hi, color=COLORS["polygon"], alpha=0.5, lw=0, label="planned support polygon (extent)")
+        ax.fill_between(t, lo, hi, color=COLORS["polygon"], alpha=0.5, lw=0, label="planned support polygon (extent)",
+                        rasterized=True)
         ax.plot(t, run.trajectory[f"zmp_{axis}"], color=COLORS["planned"], lw=1.0, label="planned ZMP")
         for mode, sim in run.sims.items():
-            ax.plot(sim.frame["t"], sim.frame[f"cop_{axis}"], color=COLORS[mode], lw=0.4, alpha=0.6, label=f"measured CoP ({mode})")
+            ax.plot(sim.frame["t"], sim.frame[f"cop_{axis}"], color=COLORS[mode], lw=0.4, alpha=0.6, label=f"measured CoP ({mode})", rasterized=True)
         ax.set_ylabel(f"{axis}, world [m]")
     ax = axes[2, 0]
     ax.plot(t, 1e3 * support.margin_zmp, color=COLORS["planned"], lw=1.0, label="planned ZMP in the planned polygon")
@@ -82,7 +83,7 @@ def zmp_figure(run: Run, folder: Path) -> Figure:
     for mode, sim in run.sims.items():
         margin = cop_margins(sim.frame, robot)
         ax.plot(sim.frame["t"], 1e3 * margin, color=COLORS[mode], lw=0.4, alpha=0.6,
-                label=f"measured CoP in the measured polygon ({mode})")
+                label=f"measured CoP in the measured polygon ({mode})", rasterized=True)
         if np.isfinite(margin).any():
             worst.append(float(np.nanmin(margin)))
     ax.axhline(0.0, color="black", lw=0.8)

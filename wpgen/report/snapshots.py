@@ -38,6 +38,15 @@ def snapshot_start(run: Run) -> tuple[float, bool]:
     return (first_lift if first_lift is not None else 0.0), False
 
 
+def _to_palette(path: Path) -> None:
+    """Rewrite a still as a 256-colour PNG (a third of the size, no visible loss on these renders)."""
+    from PIL import Image
+
+    with Image.open(path) as image:
+        small = image.convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+    small.save(path, format="PNG", optimize=True)
+
+
 def stills(run: Run, sim: Simulation, folder: Path) -> list[Figure]:
     """Four stills at t0, t0 + 1, t0 + 2, t0 + 3 s (clipped to the walk) named ``fig3_*`` or ``fig5_*``."""
     from wpgen.robot import load_robot
@@ -49,6 +58,8 @@ def stills(run: Run, sim: Simulation, folder: Path) -> list[Figure]:
     times = [round(t0 + k, 2) for k in range(4)]
     prefix = f"{'fig5' if turning else 'fig3'}_{run.label}_{sim.mode}"
     paths = render_stills(load_robot(run.scenario.robot), sim.frame, times, folder, prefix, size=STILL_SIZE)
+    for path in paths:
+        _to_palette(path)
     what = "turning right" if turning else "walking straight"
     return [Figure(p.stem, f"t = {t:g} s", f"{run.label}, {sim.mode} control, {what}: t0 + {k} s.", kind="still")
             for k, (t, p) in enumerate(zip(times, paths))]
