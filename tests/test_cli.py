@@ -63,7 +63,7 @@ def test_plan_missing_file_exit_2(tmp_path: Path) -> None:
     assert "no such file" in result.output
 
 
-@pytest.mark.parametrize("command", [["report"], ["regress"]])
+@pytest.mark.parametrize("command", [["regress"]])
 def test_unbuilt_stages_exit_1_without_output(command: list[str], tmp_path: Path) -> None:
     result = runner.invoke(app, command)
     assert result.exit_code == 1, result.output
