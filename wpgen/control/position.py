@@ -4,11 +4,13 @@ Every tick the IK (:class:`~wpgen.ik.WholeBodyIk`, warm-started from its previou
 the next sample's CoM target and sole poses into joint set-points for the position servos. The
 CoM target is the MPC's, corrected by :class:`~wpgen.control.feedback.ComFeedback`. When the
 corrected target is out of the IK's reach (joint position or speed limits) the IK retries the
-MPC's own CoM, then holds the last command; both are counted.
+MPC's own CoM, then holds the last command; both are counted. Closed loop, the feet standing on the
+ground are targeted where they are measured (:meth:`PositionController.feet_targets`).
 """
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from typing import Any
 
@@ -20,6 +22,10 @@ from wpgen.control.feedback import ComFeedback
 from wpgen.ik.whole_body import TaskErrors, UnreachableTargetError, WholeBodyIk
 from wpgen.params import DT, IkParams
 from wpgen.robot import Robot
+from wpgen.planner.angles import yaw_difference
+
+STANCE_OFFSET_DECAY = 0.1
+"""Time constant [s] with which a lifted foot's offset to its plan fades during the swing."""
 
 
 class PositionController:
@@ -41,6 +47,8 @@ class PositionController:
         self._last: PositionCommand | None = None
         self.errors: list[TaskErrors] = []
         self.first_fallback_t: float | None = None
+        self._stance_offset = {"left": np.zeros(3), "right": np.zeros(3)}
+        self._offset_decay = math.exp(-dt / STANCE_OFFSET_DECAY)
 
     def _command(self, com_target: np.ndarray, status: str) -> PositionCommand:
         base_position, base_quat_wxyz, q = self.ik.configuration()
@@ -53,19 +61,46 @@ class PositionController:
         self._last = self._command(refs.com, "ok")
         return self._last
 
+    def feet_targets(self, refs_next: BodyReferences, measured: Any) -> tuple[np.ndarray, np.ndarray]:
+        """Sole targets of the IK: the planned poses, or, closed loop, the measured poses of the feet that stand.
+
+        The IK's world is then the robot's (a foot on the ground is where it is, not where it was planned
+        to land), so the swing foot's planned landing is reached in the world and a per-step shortfall does
+        not accumulate into drift. A foot lifting off starts from its measured pose: its offset to the plan
+        fades out during the swing (time constant STANCE_OFFSET_DECAY).
+        """
+        targets = []
+        for foot, planned, contact in (("left", refs_next.lfoot, refs_next.lfoot_contact),
+                                       ("right", refs_next.rfoot, refs_next.rfoot_contact)):
+            planned = np.asarray(planned, float)
+            if measured is None or self.feedback.kind == "none":
+                targets.append(planned)
+                continue
+            pose = measured.lfoot if foot == "left" else measured.rfoot
+            if contact and measured.contacts[foot].loaded:
+                offset = np.array([pose[0] - planned[0], pose[1] - planned[1], yaw_difference(pose[3], planned[3])])
+                self._stance_offset[foot] = offset
+            else:
+                offset = self._stance_offset[foot] * self._offset_decay
+                self._stance_offset[foot] = offset
+            target = planned.copy()
+            target[[0, 1, 3]] += offset
+            targets.append(target)
+        return targets[0], targets[1]
+
     def command(self, refs_next: BodyReferences, refs_now: BodyReferences, measured: Any) -> PositionCommand:
         """Joint set-points for sample refs_next.k given the state measured at refs_now.t."""
         if measured is None:
             target = refs_next.com
         else:
             target = self.feedback.ik_target(refs_next.com, refs_now.com, refs_now.com_vel, measured.com, measured.com_vel)
+        lfoot, rfoot = self.feet_targets(refs_next, measured)
         attempts = [(target, "ok")]
         if measured is not None and self.feedback.kind == "ik":
             attempts.append((refs_next.com, "uncorrected"))
         for com_target, status in attempts:
             try:
-                self.errors.append(self.ik.solve(refs_next.lfoot, refs_next.rfoot, com_target, refs_next.t,
-                                                 diagnose=False))
+                self.errors.append(self.ik.solve(lfoot, rfoot, com_target, refs_next.t, diagnose=False))
             except UnreachableTargetError:
                 continue
             self._counts[status] += 1

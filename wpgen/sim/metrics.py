@@ -17,16 +17,12 @@ import numpy as np
 import pandas as pd
 
 from wpgen.mpc.polygon import convex_hull, polygon_halfplanes
+from wpgen.planner.angles import yaw_difference
 from wpgen.robot import Robot
 from wpgen.sim.measure import CONTACT_FORCE_MIN
 
 LANDING_DELAY = 0.1
 """Time after a planned impact at which the landed sole is compared with its foothold [s]."""
-
-
-def wrap_angle(angle: np.ndarray | float) -> np.ndarray | float:
-    """Angle(s) wrapped to [-pi, pi) [rad]."""
-    return (np.asarray(angle) + math.pi) % (2.0 * math.pi) - math.pi
 
 
 def landing_errors(frame: pd.DataFrame, footholds: Any) -> tuple[list[float], list[float]]:
@@ -41,7 +37,7 @@ def landing_errors(frame: pd.DataFrame, footholds: Any) -> tuple[list[float], li
         k = min(int(np.searchsorted(t, f.impact_time + LANDING_DELAY - 1e-9)), len(t) - 1)
         prefix = "lfoot" if f.foot == "left" else "rfoot"
         positions.append(math.hypot(frame[f"{prefix}_x"].iat[k] - f.x, frame[f"{prefix}_y"].iat[k] - f.y))
-        yaws.append(abs(float(wrap_angle(frame[f"{prefix}_yaw"].iat[k] - f.yaw))))
+        yaws.append(abs(yaw_difference(float(frame[f"{prefix}_yaw"].iat[k]), f.yaw)))
     return positions, yaws
 
 
@@ -84,4 +80,4 @@ def sim_metrics(frame: pd.DataFrame, plan: Any, robot: Robot) -> dict[str, Any]:
     }
 
 
-__all__ = ["LANDING_DELAY", "cop_margins", "landing_errors", "sim_metrics", "wrap_angle"]
+__all__ = ["LANDING_DELAY", "cop_margins", "landing_errors", "sim_metrics"]
