@@ -63,13 +63,6 @@ def test_plan_missing_file_exit_2(tmp_path: Path) -> None:
     assert "no such file" in result.output
 
 
-@pytest.mark.parametrize("command", [["report"]])
-def test_unbuilt_stages_exit_1_without_output(command: list[str], tmp_path: Path) -> None:
-    result = runner.invoke(app, command)
-    assert result.exit_code == 1, result.output
-    assert "not built yet" in result.output
-
-
 def test_simulate_rejects_unknown_mode() -> None:
     result = runner.invoke(app, ["simulate", "scenarios/straight.yaml", "--mode", "velocity"])
     assert result.exit_code == 2

@@ -253,7 +253,7 @@ def simulate(
                 signal.signal(sig, handler)
         metrics = info["metrics"]
         state = "fell at t={:.2f} s ({})".format(info["t_fall"], info["fall_reason"]) if info["fell"] else (
-            "completed" if info["completed"] else "stopped early")
+            f"stopped: {info['failure']}" if info.get("failure") else "completed" if info["completed"] else "stopped early")
         com = metrics.get("com_rms")
         landing = metrics.get("foot_landing_error_max")
         err.print(f"{folder}: {mode.value} ({info['feedback']}), {state}; {info['simulated_time']:.2f} s at "
@@ -265,7 +265,7 @@ def simulate(
             err.print(f"{'interrupted' if signum == signal.SIGINT else 'terminated'}: wrote the "
                       f"{info['simulated_time']:.2f} s simulated so far (completed: false)")
             raise typer.Exit(130 if signum == signal.SIGINT else 143)
-        if info["fell"]:
+        if info["fell"] or info.get("failure"):
             raise typer.Exit(1)
 
 
@@ -273,7 +273,7 @@ class SimProgress:
     """Simulated time and real-time factor on stderr (rich), after one second of work."""
 
     def __init__(self, quiet: bool, duration: float, delay: float = 1.0) -> None:
-        self.quiet = quiet
+        self.quiet = quiet or not err.is_terminal
         self.duration = duration
         self.delay = delay
         self.start = time.perf_counter()
@@ -314,11 +314,72 @@ def view(
 
 @app.command()
 def report(
-    runs: list[Path] = typer.Argument(None, help="Run folders (default: every folder under runs/)."),
-    out_dir: Optional[Path] = typer.Option(None, "--out", help="Report folder (default reports/<name>/)."),
+    targets: list[Path] = typer.Argument(None, metavar="[SCENARIOS|RUNS]...",
+                                         help="Scenario files or run folders (default: the paper set)."),
+    out_dir: Optional[Path] = typer.Option(None, "--out", help="Report folder (default reports/paper/, reports/<run>/ "
+                                           "for one target, reports/<a>_vs_<b>/ for several)."),
+    runs_dir: Path = typer.Option(Path("runs"), "--runs", help="Where scenario files are planned and simulated."),
+    modes: str = typer.Option(",".join(("position", "open-loop", "torque")), "--modes",
+                              help="Simulations of each target, among position, open-loop, torque."),
+    video_seconds: float = typer.Option(6.0, "--video-seconds", help="Length of each video [s]; 0: no videos."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress, no summary."),
 ) -> None:
-    """Build the HTML report and the figures that reproduce the paper's."""
-    _not_built("report", "the report stage")
+    """Build the HTML report and the figures that reproduce the paper's (plans and simulates what is missing)."""
+    with _errors():
+        from wpgen.report.build import build_report, default_out
+        from wpgen.report.paper import paper_targets
+        from wpgen.report.runs import MODES
+        from wpgen.provenance import SOURCE_ROOT
+
+        chosen = tuple(m.strip() for m in modes.split(",") if m.strip())
+        unknown = [m for m in chosen if m not in MODES]
+        if unknown:
+            raise typer.BadParameter(f"--modes: {', '.join(unknown)} not among {', '.join(MODES)}")
+        paper_set = not targets
+        jobs = paper_targets(SOURCE_ROOT) if paper_set else [(t, chosen) for t in targets]
+        out_path = out_dir if out_dir is not None else default_out(jobs, paper_set)
+        progress = ReportProgress(quiet)
+        started = time.perf_counter()
+        try:
+            folder = build_report(jobs, out_path, runs_dir=runs_dir, paper_set=paper_set,
+                                  video_seconds=video_seconds, progress=progress)
+        finally:
+            progress.close()
+        if not quiet:
+            files = [p for p in folder.iterdir() if p.is_file()]
+            size = sum(p.stat().st_size for p in files)
+            err.print(f"{escape(str(folder))}: {len(files)} files, {size / 1e6:.1f} MB, in "
+                      f"{time.perf_counter() - started:.1f} s", soft_wrap=True)
+        typer.echo(str(folder / "index.html"))
+
+
+class ReportProgress:
+    """Each step of ``wpgen report`` on stderr: a rich spinner on a terminal, one line per step otherwise."""
+
+    def __init__(self, quiet: bool) -> None:
+        self.quiet = quiet
+        self.start = time.perf_counter()
+        self._progress = None
+        self._task = None
+
+    def __call__(self, line: str) -> None:
+        if self.quiet:
+            return
+        if not err.is_terminal:
+            err.print(f"[{time.perf_counter() - self.start:6.1f} s] {escape(line)}", soft_wrap=True)
+            return
+        if self._progress is None:
+            from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+            self._progress = Progress(SpinnerColumn(), TextColumn("report"), TextColumn("{task.description}"),
+                                      TimeElapsedColumn(), console=err, transient=True)
+            self._progress.start()
+            self._task = self._progress.add_task(line, total=None)
+        self._progress.update(self._task, description=escape(line))
+
+    def close(self) -> None:
+        if self._progress is not None:
+            self._progress.stop()
 
 
 class RegressStage(str, Enum):
@@ -378,20 +439,29 @@ class BenchTarget(str, Enum):
 @app.command()
 def bench(
     target: BenchTarget = typer.Argument(BenchTarget.all, help="planner | mpc | ik | plan (end to end) | all"),
-    as_json: bool = typer.Option(False, "--json", help="Print the figures as JSON."),
-    duration: float = typer.Option(120.0, "--duration", help="Length of the benchmark walk [s]."),
+    as_json: bool = typer.Option(False, "--json", help="Print the figures as one JSON document at the end."),
+    duration: Optional[float] = typer.Option(
+        None, "--duration", min=5.0, max=3600.0,
+        help="Length of every benchmark walk [s], 5 to 3600 (default 120; 8 for mpc, where every QP backend "
+             "solves every tick, at two ZMP weights).",
+    ),
 ) -> None:
-    """Benchmarks (speed and memory), printed as tables or JSON; not tests."""
+    """Benchmarks (speed and memory), each printed as a table when it ends, or as JSON; not tests."""
     with _errors():
         from wpgen import bench as benchmarks
 
-        if not 1.0 <= duration <= 3600.0:
-            raise typer.BadParameter("--duration must be within [1, 3600] s")
-        results = benchmarks.run(target.value, duration=duration, progress=None if as_json else err)
+        tables = Console(highlight=False, width=max(out.width, 150))
+
+        def show(name: str, figures: dict) -> None:
+            if not as_json:
+                benchmarks.print_tables({name: figures}, tables)
+            if "warning" in figures:
+                err.print(f"warning: bench {name}: {figures['warning']}")
+
+        log = None if as_json else err.print
+        results = benchmarks.run(target.value, duration=duration, log=log, on_result=show)
         if as_json:
             out.print_json(json.dumps(results))
-        else:
-            benchmarks.print_tables(results, Console(highlight=False, width=max(out.width, 150)))
 
 
 def _scenario_files(paths: list[Path]) -> list[Path]:
