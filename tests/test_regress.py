@@ -86,7 +86,9 @@ def test_a_perturbed_baseline_fails_naming_the_scenario_and_the_metric(recorded:
     assert "plan.replans" not in result.output  # only what moved
     assert "1 of 1 scenarios FAILED" in result.output
     # an improvement beyond the tolerance is reported, and does not fail the run
-    assert "better than the baseline: position.com_max" in result.output
+    improved = [line for line in result.output.splitlines() if "position.com_max" in line]
+    assert len(improved) == 1 and "improved" in improved[0], result.output
+    assert "better than the baseline beyond the tolerance: 1 metric(s)" in result.output
     assert "FAIL short_walk: regression position.com_max" not in result.output
 
 

@@ -193,8 +193,6 @@ def _judge(report: ScenarioReport, baseline: Baseline | None, stages: tuple[str,
         for check in checks:
             if check.verdict in ("regressed", "missing") and check.metric not in ("fell", "completed"):
                 report.problems.append(f"regression {check.describe()}")
-            elif check.verdict == "improved":
-                report.notes.append(f"better than the baseline: {check.describe()}")
 
 
 def _updated_baseline(report: ScenarioReport, name: str, path: Path, old: Baseline | None,

@@ -109,6 +109,10 @@ def print_report(report: RegressionReport, out: Console, err: Console, *, show_a
         table = checks_table(report, show_all)
         if table is not None:
             out.print(table)
+    better = sum(len(s.improvements()) for s in report.scenarios)
+    if better:
+        out.print(f"note: better than the baseline beyond the tolerance: {better} metric(s) (verdict improved); "
+                  "record with `wpgen regress --update`", soft_wrap=True)
     for s in report.scenarios:
         for note in s.notes:
             out.print(f"note: {escape(s.name)}: {escape(note)}", soft_wrap=True)
