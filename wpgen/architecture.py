@@ -73,15 +73,17 @@ class PlanningLoop:
         params: Stage parameters {"planner": PlannerParams, "mpc": MpcParams, ...}.
         timings: Receives "planner" and "mpc" durations.
         dt: Control period [s].
+        zmp_shift: (L, 2) predicted whole-body minus table-cart ZMP [m] per absolute sample, for the
+            MPC's momentum correction (:class:`~wpgen.mpc.zmp_mpc.ZmpMpc`); None: plain table-cart.
     """
 
     def __init__(self, scenario: Any, robot: Robot, params: dict[str, Any], *, timings: Timings | None = None,
-                 dt: float = DT) -> None:
+                 dt: float = DT, zmp_shift: np.ndarray | None = None) -> None:
         self.robot = robot
         self.dt = dt
         self.n = round(scenario.duration / dt) + 1
         self.planner = RecedingPlanner(scenario.reference, scenario.duration, params["planner"], dt=dt, timings=timings)
-        self.mpc = ZmpMpc(params["mpc"], robot.soles, dt=dt, timings=timings)
+        self.mpc = ZmpMpc(params["mpc"], robot.soles, dt=dt, timings=timings, zmp_shift=zmp_shift)
         self.com_height = params["mpc"].com_height
         first = self.planner.segment.schedule
         self.mpc.start(0.0, first.zmp_ref[0])

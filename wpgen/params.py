@@ -120,6 +120,13 @@ class MpcParams:
                                 "zmp_weight)", bounds=(0.0, 1e12, False))
     slack_linear_weight: float = param(2.0e5, "1/m", "w_l, linear penalty of the polygon slack, exact penalty (wpgen, "
                                        "measured: the largest edge multiplier sum is 5.9e4)", bounds=(0.0, 1e12, True))
+    momentum_correction: bool = param(True, "-", "dynamics filter: the whole-body ZMP's shift from the table-cart ZMP "
+                                      "(the links' angular momentum) measured on one planning pass is fed to the MPC "
+                                      "of the next (wpgen; false: the paper's plain table-cart MPC)")
+    momentum_passes: int = param(4, "-", "most planning passes with momentum_correction (wpgen, measured: the public "
+                                 "scenarios need 1, 0.25 m/s steps 2, 0.30 m/s steps 4)", bounds=(1, 20, True))
+    momentum_margin: float = param(0.005, "m", "the passes stop once the whole-body ZMP is this far inside the soles "
+                                   "(wpgen)", bounds=(-0.05, 0.05, True))
 
 
 @dataclass(frozen=True)
@@ -235,6 +242,10 @@ def field_problems(params: Any, where: str) -> list[tuple[str, str]]:
             continue
         kind = field_kind(f)
         unit = "" if meta["unit"] == "-" else f" [{meta['unit']}]"
+        if kind is bool:
+            if not isinstance(value, bool):
+                problems.append((name, f"expected true or false, got {value!r}"))
+            continue
         if kind is str:
             if not isinstance(value, str) or (meta["choices"] and value not in meta["choices"]):
                 choices = f"one of {', '.join(meta['choices'])}" if meta["choices"] else "a string"
@@ -259,14 +270,16 @@ def parameter_table(cls: type, stage: str) -> str:
     rows = [f"| `{stage}.` | default | unit | admissible | what (source) |", "|---|---|---|---|---|"]
     for f in dataclasses.fields(cls):
         meta = f.metadata
-        if meta["choices"]:
+        if isinstance(f.default, bool):
+            admissible = "true / false"
+        elif meta["choices"]:
             admissible = " / ".join(meta["choices"])
         elif meta["bounds"]:
             low, high, inclusive = meta["bounds"]
             admissible = f"{'[' if inclusive else '('}{low:g}, {high:g}]"
         else:
             admissible = ""
-        default = "derived" if f.default is None else f"{f.default:g}" if isinstance(f.default, float) else str(f.default)
+        default = "derived" if f.default is None else str(f.default).lower() if isinstance(f.default, bool) else f"{f.default:g}" if isinstance(f.default, float) else str(f.default)
         rows.append(f"| `{f.name}` | {default} | {meta['unit']} | {admissible} | {meta['description']} |")
     return "\n".join(rows)
 

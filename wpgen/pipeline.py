@@ -21,6 +21,7 @@ import numpy as np
 import pandas as pd
 
 import wpgen
+from wpgen.errors import WpgenError
 from wpgen.io import FORMAT_VERSION, RunFiles, write_run
 from wpgen.params import DT, to_dict
 from wpgen.robot import Robot, load_robot
@@ -35,7 +36,7 @@ STAGES = ("planner", "mpc", "ik")
 
 @dataclass(frozen=True, eq=False)
 class PlanResult:
-    """Everything `wpgen plan` computed for one scenario."""
+    """Everything `wpgen plan` computed for one scenario (the last planning pass)."""
 
     scenario: Scenario
     robot: Robot
@@ -44,6 +45,8 @@ class PlanResult:
     com: Any  # ComTrajectory
     joints: Any  # JointTrajectory
     timings: Timings
+    multibody: Any = None  # wpgen.dynamics.correction.MultibodyZmp of the pass kept
+    multibody_stats: dict[str, Any] | None = None  # meta.json solver.multibody_zmp
 
 
 def plan_scenario(scenario: Scenario, *, on_progress: ProgressCallback | None = None) -> PlanResult:
@@ -51,16 +54,52 @@ def plan_scenario(scenario: Scenario, *, on_progress: ProgressCallback | None = 
 
     The loop of :class:`~wpgen.architecture.PlanningLoop` (planner at merge points, MPC every tick)
     feeds the whole-body IK sample by sample, exactly as ``wpgen simulate`` does with MuJoCo measuring.
+    With ``mpc.momentum_correction`` the loop runs again, up to ``mpc.momentum_passes`` times, with
+    the MPC given the previous pass's whole-body ZMP shift (:mod:`wpgen.dynamics.correction`),
+    until the whole-body ZMP is ``mpc.momentum_margin`` inside the soles; the pass with the
+    largest margin is kept (also when a later pass fails: its error is reported in meta.json).
     """
-    from wpgen.architecture import PlanningLoop
-    from wpgen.ik import WholeBodyIk
-    from wpgen.ik.trajectory import joint_trajectory
+    from wpgen.dynamics.correction import multibody_zmp, passes_summary
 
     report = on_progress or (lambda stage, fraction: None)
     robot = load_robot(scenario.robot)
     params = stage_params(scenario, robot.defaults)
+    mpc = params["mpc"]
     timings = Timings()
-    loop = PlanningLoop(scenario, robot, params, timings=timings)
+    passes = mpc.momentum_passes if mpc.momentum_correction else 1
+    shift, kept, margins = None, None, []
+    failed = None
+    for index in range(passes):
+        try:
+            plan, com, joints = plan_pass(scenario, robot, params, timings, shift,
+                                          lambda fraction: report("plan", (index + fraction) / passes))
+        except WpgenError as exc:
+            if kept is None:
+                raise
+            failed = {"pass": index + 1, "error": str(exc)}  # keep the best pass so far
+            break
+        with timings.measure("multibody_zmp"):
+            wbzmp = multibody_zmp(robot, plan, com, joints)
+        margins.append(wbzmp.margin_min)
+        if kept is None or wbzmp.margin_min > kept[3].margin_min:
+            kept = (plan, com, joints, wbzmp)
+        if wbzmp.margin_min >= mpc.momentum_margin:
+            break
+        shift = wbzmp.shift
+    report("plan", 1.0)
+    plan, com, joints, wbzmp = kept
+    stats = passes_summary(wbzmp, margins, mpc.momentum_correction, mpc.momentum_margin, failed)
+    return PlanResult(scenario, robot, params, plan, com, joints, timings, wbzmp, stats)
+
+
+def plan_pass(scenario: Scenario, robot: Robot, params: dict[str, Any], timings: Timings,
+              zmp_shift: np.ndarray | None, report: Callable[[float], None]) -> tuple[Any, Any, Any]:
+    """One planning pass: (WalkPlan, ComTrajectory, JointTrajectory), the MPC given `zmp_shift` (N, 2) [m] or None."""
+    from wpgen.architecture import PlanningLoop
+    from wpgen.ik import WholeBodyIk
+    from wpgen.ik.trajectory import joint_trajectory
+
+    loop = PlanningLoop(scenario, robot, params, timings=timings, zmp_shift=zmp_shift)
     ik = WholeBodyIk(robot, params["ik"], dt=DT)
     n = loop.n
     states = np.empty((n, ik.wrapper.model.nq))
@@ -74,11 +113,10 @@ def plan_scenario(scenario: Scenario, *, on_progress: ProgressCallback | None = 
         errors.append(ik.solve(refs.lfoot, refs.rfoot, refs.com, refs.t, settle=k == 0))
         states[k] = ik.wrapper.state.q
         timings.add("ik", time.perf_counter() - started)
-        if k % 100 == 0 or k == n - 1:
-            report("plan", (k + 1) / n)
+        if k % 100 == 0:
+            report((k + 1) / n)
     plan, com = loop.result()
-    joints = joint_trajectory(ik, plan.schedule.t, states, errors)
-    return PlanResult(scenario, robot, params, plan, com, joints, timings)
+    return plan, com, joint_trajectory(ik, plan.schedule.t, states, errors)
 
 
 def footsteps_frame(plan: Any) -> pd.DataFrame:
@@ -114,6 +152,10 @@ def trajectory_frame(result: PlanResult) -> pd.DataFrame:
     columns["left_load"] = s.left_load
     columns.update({"com_vx": c.com_vel[:, 0], "com_vy": c.com_vel[:, 1], "com_ax": c.com_acc[:, 0], "com_ay": c.com_acc[:, 1]})
     columns["zmp_slack"] = c.slack
+    if result.multibody is not None:
+        columns["mbzmp_x"], columns["mbzmp_y"] = result.multibody.zmp[:, 0], result.multibody.zmp[:, 1]
+        shift = c.zmp_shift if c.zmp_shift is not None else np.zeros((len(s.t), 2))
+        columns["zmp_shift_x"], columns["zmp_shift_y"] = shift[:, 0], shift[:, 1]
     for i, axis in enumerate(("x", "y", "z")):
         columns[f"base_{axis}"] = j.base_position[:, i]
     for i, axis in enumerate(("qw", "qx", "qy", "qz")):
@@ -149,7 +191,7 @@ def meta_dict(result: PlanResult) -> dict[str, Any]:
         "planner_lag": plan.lag,
         "planner_stats": plan.stats,
         "timings": result.timings.summary(),
-        "solver": {"mpc": result.com.stats, "ik": result.joints.stats},
+        "solver": {"mpc": result.com.stats, "ik": result.joints.stats, "multibody_zmp": result.multibody_stats},
         "wpgen_version": wpgen.__version__,
         "git_commit": source_commit(),
         "scenario_spec": scenario_spec(result.scenario),
@@ -166,4 +208,4 @@ def plan_to_folder(scenario: Scenario, out_dir: Path, *, on_progress: ProgressCa
     return write_run(out_dir, run_files(result)), result
 
 
-__all__ = ["STAGES", "PlanResult", "meta_dict", "plan_scenario", "plan_to_folder", "run_files", "trajectory_frame"]
+__all__ = ["STAGES", "PlanResult", "meta_dict", "plan_pass", "plan_scenario", "plan_to_folder", "run_files", "trajectory_frame"]

@@ -48,6 +48,15 @@ class SupportPolygons:
         """The polygons of the samples `index` (an integer array)."""
         return SupportPolygons(self.normals[index], self.offsets[index])
 
+    def holding_shifted(self, shift: np.ndarray) -> "SupportPolygons":
+        """The polygons of the points p such that p and p + shift (L, 2) [m] both lie inside.
+
+        Both polygons of a sample share their normals, so their intersection keeps them with
+        the offsets min(b, b - n . shift): no extra rows (padding rows, n = 0, stay inert).
+        """
+        pushed = np.einsum("kri,ki->kr", self.normals, shift)
+        return SupportPolygons(self.normals, self.offsets - np.maximum(pushed, 0.0))
+
     def margin(self, zmp: np.ndarray) -> np.ndarray:
         """(L,) signed distance of each (L, 2) point to its polygon's nearest edge line, >0 inside [m]."""
         return np.min(self.offsets - np.einsum("kri,ki->kr", self.normals, zmp), axis=1)

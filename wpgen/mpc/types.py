@@ -22,6 +22,8 @@ class ComTrajectory:
         stats: Solver statuses, iterations, slack summary for meta.json ``solver``.
         jerk: (N, 2) CoM jerk applied from each sample to the next, the input of eq. 9 [m/s^3]
             (the last row is zero); with the state it gives the exact motion between samples.
+        zmp_shift: (N, 2) whole-body minus table-cart ZMP the MPC was given at each sample [m]
+            (None: the plain table-cart MPC).
     """
 
     t: np.ndarray
@@ -32,3 +34,4 @@ class ComTrajectory:
     slack: np.ndarray
     stats: dict[str, Any] = field(default_factory=dict)
     jerk: np.ndarray | None = None
+    zmp_shift: np.ndarray | None = None

@@ -155,15 +155,21 @@ def slack_summary(t: np.ndarray, slack: np.ndarray) -> dict[str, Any]:
     }
 
 
+def physical_margins(plan: WalkPlan, zmp: np.ndarray, soles: dict[str, SoleRectangle]) -> np.ndarray:
+    """(N,) distance of each ZMP (N, 2) [m] to the physical sole hull of the contacts of its sample, >0 inside [m]."""
+    s, n = plan.schedule, len(zmp)  # a closed loop that stopped early has fewer samples than its plan
+    physical = support_polygons(s.t[:n], s.lfoot[:n], s.rfoot[:n], s.lfoot_contact[:n], s.rfoot_contact[:n], soles, 0.0)
+    return physical.margin(zmp)
+
+
 def support_margin_summary(plan: WalkPlan, zmp: np.ndarray, soles: dict[str, SoleRectangle]) -> dict[str, Any]:
     """Distance of the output ZMP to the physical sole hull of the contacts of each sample (no margin).
 
     Returns:
         min [m] (negative: outside), samples_outside, first_outside_t [s].
     """
-    s, n = plan.schedule, len(zmp)  # a closed loop that stopped early has fewer samples than its plan
-    physical = support_polygons(s.t[:n], s.lfoot[:n], s.rfoot[:n], s.lfoot_contact[:n], s.rfoot_contact[:n], soles, 0.0)
-    margin = physical.margin(zmp)
+    s = plan.schedule
+    margin = physical_margins(plan, zmp, soles)
     outside = np.flatnonzero(margin < 0.0)
     return {
         "min": float(margin.min()),
@@ -217,19 +223,29 @@ class ZmpMpc:
     applied: chi_{k+1} = A chi_k + B u_0 (eq. 8-10). By default the state is the MPC's own
     prediction; a closed loop may pass another state (e.g. blended with the measured CoM).
 
+    With a ZMP shift s (the whole-body ZMP minus the table-cart ZMP, predicted per absolute
+    sample, e.g. by the previous planning pass: wpgen.dynamics.correction), the QP keeps both
+    the table-cart ZMP z and the whole-body ZMP z + s inside the support polygon
+    (:meth:`SupportPolygons.holding_shifted`) and still tracks the planner's reference
+    (measured: tracking zmp_ref - s follows the shift's 10-20 ms spikes, from IK velocity
+    kinks, with the CoM, and drove a turning walk's IK out of reach).
+
     Args:
         params: MPC parameters (``kind`` "mpc" for eq. 19, "preview" for Kajita's LQ preview).
         soles: Physical sole rectangle per foot, in the sole frame [m].
         dt: Control period [s].
         timings: Receives one "mpc" duration per tick (window set-up, solve, integration).
+        zmp_shift: (L, 2) ZMP shift [m] of the absolute samples 0..L-1 (held after the last),
+            or None (the paper's plain table-cart MPC).
 
     Raises:
         InputError: Bad parameters.
     """
 
     def __init__(self, params: MpcParams, soles: dict[str, SoleRectangle], *, dt: float = DT,
-                 timings: Timings | None = None) -> None:
+                 timings: Timings | None = None, zmp_shift: np.ndarray | None = None) -> None:
         check_mpc_params(params, dt)
+        self.zmp_shift = None if zmp_shift is None else np.asarray(zmp_shift, float).reshape(-1, 2)
         self.params = params
         self.dt = dt
         self.timings = timings
@@ -267,6 +283,8 @@ class ZmpMpc:
         start = time.perf_counter()
         chi = self.state if state is None else np.asarray(state, float)
         tick = self.windows.tick(chi, t, segment)
+        if self.zmp_shift is not None:
+            tick = self._shifted(tick, t)
         jerk, slack = self.controller.control(tick, t)
         self.state = self.model.step(chi, jerk)
         self._jerk.append(jerk)
@@ -277,6 +295,12 @@ class ZmpMpc:
         if self.timings is not None:
             self.timings.add("mpc", time.perf_counter() - start)
         return self.state
+
+    def _shifted(self, tick: TickData, t: float) -> TickData:
+        """The tick's QP with polygons that hold both z and z + shift."""
+        index = np.minimum(round(t / self.dt) + 1 + np.arange(len(tick.zmp_ref)), len(self.zmp_shift) - 1)
+        shift = self.zmp_shift[index]
+        return TickData(tick.chi0, tick.zmp_ref, tick.polygons.holding_shifted(shift))
 
     def result(self, plan: WalkPlan, soles: dict[str, SoleRectangle]) -> ComTrajectory:
         """The CoM trajectory of every tick so far (one row per sample from ``start``), with solver stats."""
@@ -293,6 +317,9 @@ class ZmpMpc:
         stats["support_margin"] = support_margin_summary(plan, zmp, soles)
         stats["warnings"] = _warnings(stats)
         height = np.full((n, 1), self.params.com_height)
+        shift = None
+        if self.zmp_shift is not None:
+            shift = self.zmp_shift[np.minimum(np.arange(n), len(self.zmp_shift) - 1)].copy()
         return ComTrajectory(
             t=times,
             com=np.hstack([states[:, 0], height]),
@@ -302,6 +329,7 @@ class ZmpMpc:
             slack=slack,
             stats=stats,
             jerk=jerk,
+            zmp_shift=shift,
         )
 
 
@@ -356,6 +384,7 @@ __all__ = [
     "ZmpController",
     "ZmpMpc",
     "check_mpc_params",
+    "physical_margins",
     "slack_summary",
     "support_margin_summary",
     "track_zmp",
