@@ -3,7 +3,6 @@ step timing and length against the joystick press."""
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
