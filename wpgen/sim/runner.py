@@ -94,6 +94,7 @@ def simulate(
     mode: str = "position",
     *,
     feedback: str | None = None,
+    zmp_shift: np.ndarray | None = None,
     on_progress: ProgressCallback | None = None,
     should_stop: Callable[[], bool] | None = None,
 ) -> SimResult:
@@ -103,6 +104,9 @@ def simulate(
         scenario: The scenario (its ``controller`` overrides and ``pushes`` apply).
         mode: "position" (IK + position servos) or "torque" (torque QP + motors).
         feedback: Position mode CoM loop, one of FEEDBACK_KINDS (default ``controller.feedback``).
+        zmp_shift: (N, 2) whole-body minus table-cart ZMP [m] per sample predicted by the offline plan, for the
+            MPC's momentum correction (issue 13). None: with ``mpc.momentum_correction`` the scenario is planned
+            offline first and its shift used (zero when its first pass already kept the whole-body ZMP inside).
         on_progress: Called every 0.5 s of simulated time.
         should_stop: Polled every tick; True ends the run early (``completed: false``).
 
@@ -125,19 +129,27 @@ def simulate(
     plant = MujocoPlant(robot, mode, cparams)
     for push in scenario.pushes:
         plant.add_push(push.t, push.body, push.force, push.duration)
-    loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=mode == "torque")
+    if zmp_shift is None and params["mpc"].momentum_correction:
+        from wpgen.pipeline import plan_scenario
+
+        zmp_shift = plan_scenario(scenario).com.zmp_shift
+    if zmp_shift is not None and not np.any(zmp_shift):
+        zmp_shift = None
+    loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=mode == "torque", zmp_shift=zmp_shift)
     if mode == "position":
         controller: Any = PositionController(robot, params["ik"], com_feedback)
     else:
         from wpgen.control.torque import TorqueController
 
         controller = TorqueController(robot, cparams, params["ik"], plant.model)
-    return _run(scenario, robot, params, loop, plant, controller, com_feedback, timings, on_progress, should_stop)
+    return _run(scenario, robot, params, loop, plant, controller, com_feedback, timings, on_progress, should_stop,
+                zmp_shift is not None)
 
 
 def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: PlanningLoop, plant: MujocoPlant,
          controller: Any, com_feedback: ComFeedback, timings: Timings,
-         on_progress: ProgressCallback | None, should_stop: Callable[[], bool] | None) -> SimResult:
+         on_progress: ProgressCallback | None, should_stop: Callable[[], bool] | None,
+         shifted: bool = False) -> SimResult:
     """The loop of both modes. Position: the IK's set-points for sample k+1, interpolated over the period.
     Torque: the QP's torques from the references and the state of sample k, held over the period; the
     planner replans at merge points from the measured feet (paper III-A end, Fig. 8)."""
@@ -202,6 +214,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         "mode": plant.mode,
         "scenario": scenario.name,
         "feedback": com_feedback.kind,
+        "momentum_correction": shifted,
         "completed": completed,
         "interrupted": interrupted,
         "fell": fell_reason is not None,

@@ -84,7 +84,8 @@ def simulate_into(scenario: Any, folder: Path, mode: str, *, feedback: str | Non
     from wpgen.sim.outputs import write_sim
     from wpgen.sim.runner import simulate
 
-    result = simulate(scenario, mode, feedback=feedback, on_progress=on_progress, should_stop=should_stop)
+    result = simulate(scenario, mode, feedback=feedback, zmp_shift=planned_zmp_shift(folder), on_progress=on_progress,
+                      should_stop=should_stop)
     info = result.info
     robot = load_robot(scenario.robot)
     if snapshots:
@@ -100,6 +101,17 @@ def simulate_into(scenario: Any, folder: Path, mode: str, *, feedback: str | Non
 
         render_video(robot, result.frame, video)
     return info
+
+
+def planned_zmp_shift(folder: Path):
+    """The whole-body ZMP shift (N, 2) [m] the run's offline plan gave its MPC (zeros when none was needed)."""
+    import pandas as pd
+
+    try:
+        frame = pd.read_parquet(Path(folder) / "trajectory.parquet", columns=["zmp_shift_x", "zmp_shift_y"])
+    except (OSError, ValueError, KeyError):
+        return None
+    return frame.to_numpy()
 
 
 def view_run(folder: Path, mode: str) -> None:
