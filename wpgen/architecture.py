@@ -93,16 +93,18 @@ class PlanningLoop:
         timings: Receives "planner" and "mpc" durations.
         dt: Control period [s].
         foot_motion: Also give the soles' planned velocities and accelerations (the torque QP's feedforward).
+        zmp_shift: (L, 2) predicted whole-body minus table-cart ZMP [m] per absolute sample, for the
+            MPC's momentum correction (:class:`~wpgen.mpc.zmp_mpc.ZmpMpc`); None: plain table-cart.
     """
 
     def __init__(self, scenario: Any, robot: Robot, params: dict[str, Any], *, timings: Timings | None = None,
-                 dt: float = DT, foot_motion: bool = False) -> None:
+                 dt: float = DT, foot_motion: bool = False, zmp_shift: np.ndarray | None = None) -> None:
         self.robot = robot
         self.foot_motion = foot_motion
         self.dt = dt
         self.n = round(scenario.duration / dt) + 1
         self.planner = RecedingPlanner(scenario.reference, scenario.duration, params["planner"], dt=dt, timings=timings)
-        self.mpc = ZmpMpc(params["mpc"], robot.soles, dt=dt, timings=timings)
+        self.mpc = ZmpMpc(params["mpc"], robot.soles, dt=dt, timings=timings, zmp_shift=zmp_shift)
         self.com_height = params["mpc"].com_height
         first = self.planner.segment.schedule
         self.mpc.start(0.0, first.zmp_ref[0])
