@@ -163,3 +163,11 @@ def test_sigterm_writes_a_valid_partial_output(tmp_path: Path) -> None:
     assert info["completed"] is False and info["interrupted"] is True
     frame = pd.read_parquet(run / "sim_position.parquet")
     assert 1 <= len(frame) < 6001 and math.isclose(frame["t"].iloc[-1], info["simulated_time"])
+
+
+def test_cli_push_bisects_the_force(tmp_path: Path) -> None:
+    scenario = tmp_path / "short_steps.yaml"
+    scenario.write_text(WALK)
+    result = CliRunner().invoke(app, ["push", str(scenario), "--phase", "single", "--high", "400", "--tolerance", "100"])
+    assert result.exit_code == 0, result.output
+    assert "position (ik), single support" in result.output and "survives 0.0 N, falls at 100.0 N; 3 simulations" in result.output

@@ -312,6 +312,36 @@ def view(
         view_run(run, mode.value)
 
 
+class PushPhase(str, Enum):
+    double = "double"
+    single = "single"
+
+
+@app.command()
+def push(
+    scenario: Path = typer.Argument(..., help="Scenario YAML (its own pushes are replaced)."),
+    mode: SimMode = typer.Option(SimMode.position, "--mode", help="position | torque."),
+    phase: PushPhase = typer.Option(PushPhase.double, "--phase", help="Push mid double support or mid single support."),
+    direction: int = typer.Option(1, "--direction", help="+1: towards +y (the robot's left at the start), -1: -y."),
+    feedback: Optional[Feedback] = typer.Option(None, "--feedback", help="Position-mode CoM loop (default controller.feedback)."),
+    high: float = typer.Option(200.0, "--high", min=1.0, max=2000.0, help="Largest force tried [N]."),
+    tolerance: float = typer.Option(5.0, "--tolerance", min=0.5, max=100.0, help="Bisection stops within this [N]."),
+) -> None:
+    """Largest lateral chest push (0.1 s) the walk survives, by bisection over the force."""
+    with _errors():
+        from wpgen.scenario import load_scenario
+        from wpgen.sim.pushes import largest_push
+
+        if direction not in (1, -1):
+            raise typer.BadParameter("--direction must be 1 or -1")
+        result = largest_push(load_scenario(scenario), mode.value, phase.value, direction,
+                              feedback=feedback.value if feedback else None, high=high, tolerance=tolerance)
+        fell = f", falls at {result.fell:.1f} N" if result.fell is not None else " (the most tried)"
+        out.print(f"{result.mode} ({result.feedback}), {result.phase} support at t={result.t_push:.2f} s, "
+                  f"{'+' if direction > 0 else '-'}y: survives {result.survived:.1f} N{fell}; {result.trials} simulations",
+                  soft_wrap=True)
+
+
 @app.command()
 def report(
     targets: list[Path] = typer.Argument(None, metavar="[SCENARIOS|RUNS]...",

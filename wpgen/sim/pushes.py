@@ -69,11 +69,17 @@ def largest_push(scenario: Any, mode: str, phase: str, direction: int, *, feedba
                  high: float = 300.0, tolerance: float = 5.0) -> PushResult:
     """Bisection of the largest lateral push survived in `phase`, `direction` (+1: +y, -1: -y) [N]."""
     from wpgen.pipeline import plan_scenario
+    from wpgen.robot import load_robot
+    from wpgen.scenario import stage_params
 
     t_push = push_time(plan_scenario(scenario).plan, phase)
+    if mode == "torque":
+        feedback = "none"
+    elif feedback is None:
+        feedback = stage_params(scenario, load_robot(scenario.robot).defaults)["controller"].feedback
     low, fell, trials = 0.0, None, 0
     if survives(scenario, mode, feedback, t_push, direction * high):
-        return PushResult(mode, feedback or "-", phase, direction, t_push, high, None, 1)
+        return PushResult(mode, feedback, phase, direction, t_push, high, None, 1)
     top = high
     trials = 1
     while top - low > tolerance:
@@ -83,7 +89,7 @@ def largest_push(scenario: Any, mode: str, phase: str, direction: int, *, feedba
             low = mid
         else:
             top = fell = mid
-    return PushResult(mode, feedback or "-", phase, direction, t_push, low, fell if fell is not None else top, trials)
+    return PushResult(mode, feedback, phase, direction, t_push, low, fell if fell is not None else top, trials)
 
 
 __all__ = ["PHASES", "PushResult", "largest_push", "push_time", "survives"]
