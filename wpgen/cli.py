@@ -1,6 +1,6 @@
 """The `wpgen` command line: thin Typer commands that parse, call and print.
 
-Exit codes: 0 success, 1 a computation failed (or a stage is not built yet),
+Exit codes: 0 success, 1 a computation failed (or the simulated robot fell),
 2 bad input (scenario, arguments, run folder), 130 interrupted (SIGINT,
 Ctrl-C), 143 terminated (SIGTERM). Errors are one line on stderr, never a
 traceback (set WPGEN_DEBUG=1 to see one for an internal error). A signal
@@ -26,7 +26,7 @@ from rich.console import Console
 from rich.markup import escape
 from typer.core import TyperGroup
 
-from wpgen.errors import InputError, NotImplementedStageError, Terminated, WpgenError
+from wpgen.errors import InputError, Terminated, WpgenError
 
 
 class _Group(TyperGroup):
@@ -193,11 +193,6 @@ def plan(
 class SimMode(str, Enum):
     position = "position"
     torque = "torque"
-
-
-def _not_built(command: str, what: str) -> None:
-    with _errors():
-        raise NotImplementedStageError(f"`wpgen {command}`: {what} is not built yet in this version; nothing was written")
 
 
 class Feedback(str, Enum):
