@@ -116,7 +116,7 @@ def _errors() -> Iterator[None]:
         raise typer.Exit(1) from None
 
 
-class StageProgress:
+class LateProgress:
     """A rich progress bar on stderr, shown only when stderr is a terminal, once work has lasted `delay` seconds."""
 
     def __init__(self, quiet: bool, delay: float = 1.0) -> None:
@@ -124,28 +124,53 @@ class StageProgress:
         self.delay = delay
         self.start = time.perf_counter()
         self._progress = None
-        self._tasks: dict[str, int] = {}
 
-    def __call__(self, stage: str, fraction: float) -> None:
+    def columns(self) -> tuple:
+        """The bar's rich columns."""
+        raise NotImplementedError
+
+    def bar(self):
+        """The started rich Progress, or None while quiet or before `delay`."""
         if self.quiet:
-            return
+            return None
         if self._progress is None:
             if time.perf_counter() - self.start < self.delay:
-                return
-            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+                return None
+            from rich.progress import Progress
 
-            self._progress = Progress(
-                TextColumn("{task.description:>8}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
-                TimeElapsedColumn(), console=err, transient=False,
-            )
+            self._progress = Progress(*self.columns(), console=err, transient=False)
             self._progress.start()
-        if stage not in self._tasks:
-            self._tasks[stage] = self._progress.add_task(stage, total=1.0)
-        self._progress.update(self._tasks[stage], completed=fraction)
+            self.started(self._progress)
+        return self._progress
+
+    def started(self, progress) -> None:
+        """Add the bar's tasks once it is shown."""
 
     def close(self) -> None:
         if self._progress is not None:
             self._progress.stop()
+
+
+class StageProgress(LateProgress):
+    """One bar per stage, each with its fraction done."""
+
+    def __init__(self, quiet: bool, delay: float = 1.0) -> None:
+        super().__init__(quiet, delay)
+        self._tasks: dict[str, int] = {}
+
+    def columns(self) -> tuple:
+        from rich.progress import BarColumn, TextColumn, TimeElapsedColumn
+
+        return (TextColumn("{task.description:>8}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+                TimeElapsedColumn())
+
+    def __call__(self, stage: str, fraction: float) -> None:
+        progress = self.bar()
+        if progress is None:
+            return
+        if stage not in self._tasks:
+            self._tasks[stage] = progress.add_task(stage, total=1.0)
+        progress.update(self._tasks[stage], completed=fraction)
 
 
 @app.command()
@@ -264,35 +289,27 @@ def simulate(
             raise typer.Exit(1)
 
 
-class SimProgress:
-    """Simulated time and real-time factor on stderr (rich), after one second of work."""
+class SimProgress(LateProgress):
+    """Simulated time and real-time factor of ``wpgen simulate``."""
 
     def __init__(self, quiet: bool, duration: float, delay: float = 1.0) -> None:
-        self.quiet = quiet or not err.is_terminal
+        super().__init__(quiet, delay)
         self.duration = duration
-        self.delay = delay
-        self.start = time.perf_counter()
-        self._progress = None
         self._task = None
 
+    def columns(self) -> tuple:
+        from rich.progress import BarColumn, TextColumn, TimeElapsedColumn
+
+        return (TextColumn("simulate"), BarColumn(), TextColumn("{task.fields[t]:>7.2f} s"),
+                TextColumn("{task.fields[rtf]:>5.1f}x real time"), TimeElapsedColumn())
+
+    def started(self, progress) -> None:
+        self._task = progress.add_task("simulate", total=self.duration, t=0.0, rtf=0.0)
+
     def __call__(self, t: float, rtf: float) -> None:
-        if self.quiet:
-            return
-        if self._progress is None:
-            if time.perf_counter() - self.start < self.delay:
-                return
-            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-
-            self._progress = Progress(TextColumn("simulate"), BarColumn(), TextColumn("{task.fields[t]:>7.2f} s"),
-                                      TextColumn("{task.fields[rtf]:>5.1f}x real time"), TimeElapsedColumn(),
-                                      console=err, transient=False)
-            self._progress.start()
-            self._task = self._progress.add_task("simulate", total=self.duration, t=0.0, rtf=0.0)
-        self._progress.update(self._task, completed=t, t=t, rtf=rtf)
-
-    def close(self) -> None:
-        if self._progress is not None:
-            self._progress.stop()
+        progress = self.bar()
+        if progress is not None:
+            progress.update(self._task, completed=t, t=t, rtf=rtf)
 
 
 @app.command()
