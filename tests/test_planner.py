@@ -11,7 +11,8 @@ import pytest
 
 from test_planner_checks import icub_params, joystick, plan_problems, step_violations, zmp_still
 from wpgen.errors import InputError
-from wpgen.planner import WalkPlan, bench_planner, initial_state, merge_state, plan_walk, replan
+from wpgen.bench.planner import bench_planner
+from wpgen.planner import WalkPlan, initial_state, merge_state, plan_walk, replan
 from wpgen.planner.unicycle import velocity_limits
 from wpgen.scenario import StepsReference, Waypoint, WaypointsReference, load_scenario
 

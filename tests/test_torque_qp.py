@@ -9,7 +9,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from wpgen.control.bench_torque import play_run
+from wpgen.bench.torque import play_run
 from wpgen.control.contacts import contact_rows
 from wpgen.control.dynamics import FEET
 from wpgen.control.mujoco_state import StateMap

@@ -4,7 +4,6 @@
 and ``merge_state`` are its steps, for a closed loop that corrects the feet with measurements.
 """
 
-from wpgen.planner.bench import bench_planner
 from wpgen.planner.receding import check_planner_params, merge_state, plan_walk
 from wpgen.planner.segment import MergeState, Replan, initial_state, replan
 from wpgen.planner.types import PHASES, ContactSchedule, Foothold, PlanSegment, WalkPlan
@@ -17,7 +16,6 @@ __all__ = [
     "PlanSegment",
     "Replan",
     "WalkPlan",
-    "bench_planner",
     "check_planner_params",
     "initial_state",
     "merge_state",

@@ -37,8 +37,10 @@ from wpgen.mpc.backends.condensed import UNCONSTRAINED, CondensedBackend
 from wpgen.mpc.horizon import PreviewWindows
 from wpgen.mpc.zmp_mpc import track_zmp
 from wpgen.params import DT, MpcParams
+from wpgen.planner import plan_walk
 from wpgen.planner.types import WalkPlan
 from wpgen.robot import Robot, load_robot
+from wpgen.scenario import parse_scenario, stage_params
 
 TARGET_P50_MS = 0.3
 """Target median solve time of the default backend [ms] (issue 4)."""
@@ -66,8 +68,6 @@ def benchmark_walk(seconds: float) -> tuple[WalkPlan, Robot, MpcParams]:
     Fixed 14 cm steps of 0.9 s (0.25 s double support) turning 0.1 rad each, as many as fit in
     `seconds` [s] (at least 4.5) with the lead-in, the closing step and the final stand.
     """
-    from wpgen.planner import plan_walk
-    from wpgen.scenario import parse_scenario, stage_params
 
     count = max(1, int((seconds - 4.0) / STEP_DURATION))
     text = f"""

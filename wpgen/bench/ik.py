@@ -1,6 +1,6 @@
 """Benchmark of the whole-body IK alone (behind ``wpgen bench ik``), on a real plan.
 
-The walk is the planner benchmark's joystick walk (:func:`wpgen.planner.bench.bench_scenario`),
+The walk is the planner benchmark's joystick walk (:func:`wpgen.bench.planner.bench_scenario`),
 planned and balanced by the footstep planner and the ZMP MPC; only the IK is timed.
 """
 
@@ -25,7 +25,7 @@ def bench_ik(duration: float = 120.0) -> dict[str, Any]:
     """
     from wpgen.mpc import track_zmp
     from wpgen.planner import plan_walk
-    from wpgen.planner.bench import bench_scenario
+    from wpgen.bench.planner import bench_scenario
 
     scenario = bench_scenario(duration)
     robot = load_robot(scenario.robot)

@@ -7,7 +7,7 @@ measured MuJoCo state, its torque held between QP ticks, physics at the MJCF's 1
 robot starts in the IK's configuration of t = 0. Nothing replans: this measures the
 controller alone (the simulation loop with planner and MPC is ``wpgen simulate``).
 
-    python -c "from wpgen.control.bench_torque import play_run; print(play_run('runs/straight'))"
+    python -c "from wpgen.bench.torque import play_run; print(play_run('runs/straight'))"
 """
 
 from __future__ import annotations

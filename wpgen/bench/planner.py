@@ -9,16 +9,16 @@ from __future__ import annotations
 
 import json
 import time
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from wpgen.params import DT
+from wpgen.planner.receding import plan_walk
 from wpgen.robot import read_robot_yaml
+from wpgen.scenario import Scenario, parse_scenario, stage_params
 from wpgen.timing import Timings
 
-if TYPE_CHECKING:
-    from wpgen.scenario import Scenario
 
 PROFILE = (
     (0.0, 0.0, 0.0),
@@ -42,7 +42,6 @@ ahead, the only profile that steps at all before the final stand (two steps in 5
 
 def bench_scenario(duration: float) -> "Scenario":
     """The benchmark joystick walk of `duration` [s] on iCub, validated like a scenario file."""
-    from wpgen.scenario import parse_scenario  # wpgen.scenario imports the planner's rules
 
     profile = PROFILE if duration >= PROFILE_MIN_DURATION else ((0.0, 1.0, 0.0),)
     keyframes = [{"t": round(share * duration, 3), "x": x, "y": y} for share, x, y in profile]
@@ -58,8 +57,6 @@ def bench_planner(duration: float = 120.0, repeats: int = 3) -> dict[str, Any]:
         ``wall_s`` (best of the repeats) and ``wall_s_median`` [s], ``duration`` [s], ``steps``,
         ``replans``, ``per_replan_ms`` (median and max over the replans of the best run) and ``target_s``.
     """
-    from wpgen.planner.receding import plan_walk
-    from wpgen.scenario import stage_params
 
     scenario = bench_scenario(duration)
     params = stage_params(scenario, read_robot_yaml(scenario.robot))["planner"]

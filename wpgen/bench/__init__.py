@@ -7,8 +7,8 @@ than IPOPT; IK p50 <= 1 ms per sample; a 120 s walk end to end <= 6 s with
 peak RSS < 1.5 GB.
 
 The planner, IK and end-to-end benchmarks run the same joystick walk
-(:func:`wpgen.planner.bench.bench_scenario`); the MPC benchmark a fixed-step
-walk that every QP backend solves tick by tick (:mod:`wpgen.mpc.bench`).
+(:func:`wpgen.bench.planner.bench_scenario`); the MPC benchmark a fixed-step
+walk that every QP backend solves tick by tick (:mod:`wpgen.bench.mpc`).
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ def bench_plan(duration: float = 120.0) -> dict[str, Any]:
     ``peak_rss_mb`` is the peak of the whole process so far (``wpgen bench`` runs this in a fresh one).
     """
     from wpgen.pipeline import plan_scenario
-    from wpgen.planner.bench import bench_scenario
+    from wpgen.bench.planner import bench_scenario
 
     scenario = bench_scenario(duration)
     start = time.perf_counter()
@@ -56,19 +56,19 @@ def bench_plan(duration: float = 120.0) -> dict[str, Any]:
 
 
 def _bench_planner(duration: float, log: Callable[[str], None]) -> dict[str, Any]:
-    from wpgen.planner.bench import bench_planner
+    from wpgen.bench.planner import bench_planner
 
     return bench_planner(duration=duration)
 
 
 def _bench_mpc(duration: float, log: Callable[[str], None]) -> dict[str, Any]:
-    from wpgen.mpc.bench import bench_mpc
+    from wpgen.bench.mpc import bench_mpc
 
     return bench_mpc(duration, log=log)
 
 
 def _bench_ik(duration: float, log: Callable[[str], None]) -> dict[str, Any]:
-    from wpgen.ik.bench import bench_ik
+    from wpgen.bench.ik import bench_ik
 
     return bench_ik(duration)
 
