@@ -55,3 +55,10 @@ def test_the_planner_replans_from_the_measured_feet(walk) -> None:
             assert np.linalg.norm(planned[:2] - measured[:2]) < 5e-3
     assert any(np.linalg.norm(np.array(c["planned"]["left"][:2]) - np.array(c["measured"]["left"][:2])) > 1e-6
                for c in corrections)
+
+
+def test_ik_feedback_is_refused_in_torque_mode() -> None:
+    from wpgen.errors import InputError
+
+    with pytest.raises(InputError, match="torque mode takes none .* or mpc-blend"):
+        simulate(parse_scenario(WALK, "<walk>"), "torque", feedback="ik")

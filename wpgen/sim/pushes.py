@@ -73,7 +73,7 @@ def largest_push(scenario: Any, mode: str, phase: str, direction: int, *, feedba
     from wpgen.scenario import stage_params
 
     t_push = push_time(plan_scenario(scenario).plan, phase)
-    if mode == "torque":
+    if feedback is None and mode == "torque":
         feedback = "none"
     elif feedback is None:
         feedback = stage_params(scenario, load_robot(scenario.robot).defaults)["controller"].feedback

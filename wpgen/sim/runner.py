@@ -103,7 +103,8 @@ def simulate(
     Args:
         scenario: The scenario (its ``controller`` overrides and ``pushes`` apply).
         mode: "position" (IK + position servos) or "torque" (torque QP + motors).
-        feedback: Position mode CoM loop, one of FEEDBACK_KINDS (default ``controller.feedback``).
+        feedback: CoM loop, one of FEEDBACK_KINDS: position mode default ``controller.feedback``; torque mode
+            "none" (default: the MPC on its own prediction, the QP tracks it) or "mpc-blend".
         zmp_shift: (N, 2) whole-body minus table-cart ZMP [m] per sample predicted by the offline plan, for the
             MPC's momentum correction (issue 13). None: with ``mpc.momentum_correction`` the scenario is planned
             offline first and its shift used (zero when its first pass already kept the whole-body ZMP inside).
@@ -122,7 +123,10 @@ def simulate(
     robot = load_robot(scenario.robot)
     params = stage_params(scenario, robot.defaults)
     cparams = params["controller"]
-    feedback_kind = (feedback or cparams.feedback) if mode == "position" else "none"
+    feedback_kind = (feedback or cparams.feedback) if mode == "position" else (feedback or "none")
+    if mode == "torque" and feedback_kind == "ik":
+        raise InputError("--feedback ik corrects the IK's CoM target, which torque mode does not use; "
+                         "torque mode takes none (default) or mpc-blend")
     com_feedback = ComFeedback(feedback_kind, cparams.feedback_kc, cparams.feedback_kd, cparams.feedback_ki,
                                cparams.feedback_max_correction, cparams.feedback_blend, DT)
     timings = Timings()
