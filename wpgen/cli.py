@@ -383,6 +383,73 @@ class ReportProgress:
 
 
 @app.command()
+def sweep(
+    spec: Path = typer.Argument(..., metavar="SPEC", help="Sweep YAML file (base scenario, parameters to vary, modes, metrics)."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Address of an existing Dask scheduler, "
+                                            "e.g. tcp://HOST:8786 (default: a LocalCluster on this machine)."),
+    workers: Optional[int] = typer.Option(None, "--workers", help="LocalCluster worker processes (default: the cores)."),
+    out_dir: Optional[Path] = typer.Option(None, "--out", help="Sweep folder (default sweeps/<name>/)."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no summary."),
+) -> None:
+    """Run every variant of a sweep file on Dask; resumable, one result file per variant, results.parquet.
+
+    A variant that fails or falls is a result; a rerun skips the variants
+    already in DIR/variants/. Exit 2 when the sweep file or any variant is
+    not valid (nothing runs).
+    """
+    with _errors():
+        from wpgen.sweep import run_sweep
+
+        if scheduler is not None and workers is not None:
+            raise InputError("--workers sizes the LocalCluster; an existing cluster (--scheduler) is used unchanged")
+        progress = SweepProgress(quiet)
+        try:
+            summary = run_sweep(spec, out_dir, scheduler=scheduler, workers=workers, progress=progress)
+        finally:
+            progress.close()
+        if not quiet:
+            statuses = ", ".join(f"{n} {s}" for s, n in sorted(summary.statuses.items())) or "nothing"
+            timing = ""
+            if summary.ran:
+                overhead = summary.overhead_per_variant
+                timing = (f"; {summary.ran} run on {summary.workers} worker{'s' if summary.workers != 1 else ''} in "
+                          f"{summary.wall_seconds:.1f} s (+{summary.startup_seconds:.1f} s start-up), "
+                          f"{summary.compute_seconds:.1f} s of variants"
+                          + (f", overhead {overhead:.2f} s per variant" if overhead is not None else ""))
+            err.print(f"{escape(str(summary.folder))}: {statuses}; {summary.skipped} already done{timing}",
+                      soft_wrap=True)
+        typer.echo(str(summary.folder))
+
+
+class SweepProgress:
+    """Variants done over variants expected, on stderr (rich), only on a terminal, after one second."""
+
+    def __init__(self, quiet: bool, delay: float = 1.0) -> None:
+        self.quiet = quiet or not err.is_terminal
+        self.delay = delay
+        self.start = time.perf_counter()
+        self._progress = None
+        self._task = None
+
+    def __call__(self, done: int, total: int, result: dict | None) -> None:
+        if self.quiet or (self._progress is None and time.perf_counter() - self.start < self.delay):
+            return
+        if self._progress is None:
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+            self._progress = Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[last]}"),
+                                      TimeElapsedColumn(), console=err, transient=False)
+            self._progress.start()
+            self._task = self._progress.add_task("sweep", total=total, last="")
+        last = f"{result['mode']} {result['status']}" if result else ""
+        self._progress.update(self._task, completed=done, total=max(total, done), last=last)
+
+    def close(self) -> None:
+        if self._progress is not None:
+            self._progress.stop()
+
+
+@app.command()
 def regress(
     scenarios: list[Path] = typer.Argument(None, help="Scenario files (default scenarios/*.yaml)."),
 ) -> None:

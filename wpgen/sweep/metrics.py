@@ -1,0 +1,71 @@
+"""What a sweep collects from each variant: the metrics of a plan and of a simulation, and the walking speed.
+
+``speed`` [m/s] is the base's horizontal displacement over the walking part (first lift-off to last touchdown of
+the planned contacts) divided by its duration, for every mode; a walk that fell is measured up to its fall.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+MODES = ("plan", "position", "torque")
+
+PLAN_METRICS = ("speed", "steps", "step_duration_min", "swing_length_max", "zmp_slack_max", "support_margin_min",
+                "wbzmp_margin_min", "plan_passes")
+SIM_METRICS = ("speed", "com_rms", "com_max", "com_rms_xy", "foot_landing_error_max", "foot_landing_error_mean",
+               "foot_landing_yaw_error_max", "zmp_margin_min", "zmp_margin_p05", "real_time_factor", "t_fall",
+               "simulated_time")
+METRICS = {"plan": PLAN_METRICS, "position": SIM_METRICS, "torque": SIM_METRICS}
+"""Metric names each mode can report (a metric a run does not produce is None, e.g. t_fall of a walk that stood)."""
+
+
+def walking_speed(frame: pd.DataFrame, left: str, right: str) -> float | None:
+    """Average horizontal base speed [m/s] between the first and last sample with a foot off the ground."""
+    if frame.empty or "base_x" not in frame:
+        return None
+    swing = ~(frame[left].to_numpy().astype(bool) & frame[right].to_numpy().astype(bool))
+    if not swing.any():
+        return 0.0
+    index = np.flatnonzero(swing)
+    k0, k1 = index[0], index[-1]
+    t = frame["t"].to_numpy()
+    if t[k1] <= t[k0]:
+        return None
+    xy = frame[["base_x", "base_y"]].to_numpy()
+    return float(np.linalg.norm(xy[k1] - xy[k0]) / (t[k1] - t[k0]))
+
+
+def plan_metrics(result: Any) -> dict[str, Any]:
+    """The plan metrics of a :class:`wpgen.pipeline.PlanResult`."""
+    from wpgen.pipeline import trajectory_frame
+
+    plan_stats = getattr(result.plan, "stats", {}) or {}
+    com = result.com.stats if isinstance(result.com.stats, dict) else {}
+    body = result.multibody_stats or {}
+    return {
+        "speed": walking_speed(trajectory_frame(result), "lfoot_contact", "rfoot_contact"),
+        "steps": plan_stats.get("steps"),
+        "step_duration_min": plan_stats.get("step_duration_min"),
+        "swing_length_max": plan_stats.get("swing_length_max"),
+        "zmp_slack_max": (com.get("slack") or {}).get("max"),
+        "support_margin_min": (com.get("support_margin") or {}).get("min"),
+        "wbzmp_margin_min": body.get("margin_min"),
+        "plan_passes": body.get("passes"),
+    }
+
+
+def sim_metrics(frame: pd.DataFrame, info: dict[str, Any]) -> dict[str, Any]:
+    """The simulation metrics of a :class:`wpgen.sim.runner.SimResult` (its table and JSON)."""
+    metrics = dict(info.get("metrics") or {})
+    values = {name: metrics.get(name) for name in SIM_METRICS}
+    values["speed"] = walking_speed(frame, "lfoot_contact_ref", "rfoot_contact_ref")
+    values["real_time_factor"] = info.get("real_time_factor")
+    values["t_fall"] = info.get("t_fall")
+    values["simulated_time"] = info.get("simulated_time")
+    return values
+
+
+__all__ = ["METRICS", "MODES", "PLAN_METRICS", "SIM_METRICS", "plan_metrics", "sim_metrics", "walking_speed"]

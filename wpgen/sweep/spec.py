@@ -1,0 +1,194 @@
+"""The sweep file (YAML): a base scenario, the parameters to vary, the modes, the metrics, an optional bisection.
+
+    name: speed_position            # [a-z0-9_-]+; default output folder sweeps/<name>/
+    base: ../brisk_straight.yaml    # a scenario file (relative to this file) or an inline scenario mapping
+    modes: [position]               # any of plan, position, torque; every variant runs in each
+    set: {planner.t_min: 0.5}       # overrides applied to every variant
+    vary:                           # the grid: every combination of these values
+      reference.duration: [0.6, 0.7]
+      reference.length: {start: 0.18, stop: 0.24, step: 0.03}   # or {start, stop, num}
+    metrics: [speed, com_rms]       # optional; default: every metric of the modes
+    require: {com_rms: {max: 0.01}} # optional: a variant "meets" when it ran, did not fall, and is within these
+    search: {kind: bisect, parameter: pushes[0].force[1], low: 0, high: 300, tolerance: 5}   # optional
+    stop_after_push: 2.5            # optional: simulate only until this long after the last push [s]
+
+Validated like a scenario: a file that breaks a rule is refused with :class:`~wpgen.errors.ScenarioError` naming
+the file, the field and its line (exit 2); :mod:`wpgen.sweep.variants` then checks that every variant is a valid
+scenario before anything runs.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from wpgen.errors import ScenarioError
+from wpgen.scenario.messages import describe
+from wpgen.scenario.yaml_lines import Lines, dotted, nearest_line, read_yaml
+from wpgen.sweep.metrics import METRICS, MODES
+from wpgen.sweep.paths import PathError, parse_path
+
+MAX_VARIANTS = 10_000
+"""A grid larger than this is refused (a typo in a range, most likely)."""
+
+Scalar = Union[float, int, bool, str]
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Range(_Model):
+    """Values from `start` to `stop` inclusive, every `step`, or `num` values evenly spaced."""
+
+    start: float = Field(allow_inf_nan=False)
+    stop: float = Field(allow_inf_nan=False)
+    step: float | None = Field(None, gt=0, allow_inf_nan=False)
+    num: int | None = Field(None, ge=1, le=MAX_VARIANTS)
+
+    @model_validator(mode="after")
+    def _one_of(self) -> "Range":
+        if (self.step is None) == (self.num is None):
+            raise ValueError("a range gives exactly one of step or num")
+        if self.stop < self.start:
+            raise ValueError(f"stop ({self.stop}) is below start ({self.start})")
+        if self.step is not None and (self.stop - self.start) / self.step > MAX_VARIANTS:
+            raise ValueError(f"more than {MAX_VARIANTS} values")
+        return self
+
+    def values(self) -> list[float]:
+        """The values, rounded to 10 decimals so that 0.1 + 0.2 is 0.3 (times must sit on the 10 ms grid)."""
+        if self.num is not None:
+            if self.num == 1:
+                return [self.start]
+            return [round(self.start + i * (self.stop - self.start) / (self.num - 1), 10) for i in range(self.num)]
+        count = math.floor((self.stop - self.start) / self.step + 1e-9) + 1
+        return [round(self.start + i * self.step, 10) for i in range(count)]
+
+
+class Bisect(_Model):
+    """Bisection of one parameter between `low` (expected to meet the requirements) and `high` (expected not to)."""
+
+    kind: Literal["bisect"]
+    parameter: str
+    low: float = Field(allow_inf_nan=False)
+    high: float = Field(allow_inf_nan=False)
+    tolerance: float = Field(gt=0, allow_inf_nan=False)
+
+    @field_validator("parameter")
+    @classmethod
+    def _path(cls, value: str) -> str:
+        parse_path(value)
+        return value
+
+    @model_validator(mode="after")
+    def _bracket(self) -> "Bisect":
+        if self.low == self.high:
+            raise ValueError("low and high must differ")
+        if abs(self.high - self.low) / self.tolerance > 2 ** 20:
+            raise ValueError("the tolerance is too small for the interval (more than 20 halvings)")
+        return self
+
+
+class Bound(_Model):
+    min: float | None = Field(None, allow_inf_nan=False)
+    max: float | None = Field(None, allow_inf_nan=False)
+
+
+class SweepSpec(_Model):
+    """A validated sweep file (see the module docstring)."""
+
+    name: str = Field(pattern=r"^[a-z0-9_-]+$", max_length=64)
+    description: str | None = None
+    base: Union[str, dict[str, Any]]
+    modes: list[Literal["plan", "position", "torque"]] = Field(min_length=1)
+    set: dict[str, Any] = Field(default_factory=dict)
+    vary: dict[str, Union[list[Any], Range]] = Field(default_factory=dict)
+    metrics: list[str] | None = None
+    require: dict[str, Bound] = Field(default_factory=dict)
+    search: Bisect | None = None
+    stop_after_push: float | None = Field(None, gt=0, le=3600, allow_inf_nan=False)
+
+    @field_validator("set", "vary")
+    @classmethod
+    def _paths(cls, value: dict[str, Any]) -> dict[str, Any]:
+        for path in value:
+            parse_path(path)
+        return value
+
+    @field_validator("vary")
+    @classmethod
+    def _lists(cls, value: dict[str, Any]) -> dict[str, Any]:
+        for path, values in value.items():
+            if isinstance(values, list) and not values:
+                raise ValueError(f"{path}: give at least one value")
+        return value
+
+    @field_validator("modes")
+    @classmethod
+    def _unique(cls, value: list[str]) -> list[str]:
+        if len(set(value)) != len(value):
+            raise ValueError("a mode is listed twice")
+        return value
+
+    @model_validator(mode="after")
+    def _consistent(self) -> "SweepSpec":
+        known = set().union(*(METRICS[m] for m in self.modes))
+        for name in list(self.metrics or []) + list(self.require):
+            if name not in known:
+                raise ValueError(f"unknown metric '{name}' for modes {', '.join(self.modes)}; "
+                                 f"known: {', '.join(sorted(known))}")
+        if self.search is not None and self.search.parameter in self.vary:
+            raise ValueError(f"{self.search.parameter} is both varied and bisected")
+        if self.stop_after_push is not None and self.modes == ["plan"]:
+            raise ValueError("stop_after_push needs a simulated mode (position or torque)")
+        if self.grid_size() > MAX_VARIANTS:
+            raise ValueError(f"the grid has {self.grid_size()} variants, more than {MAX_VARIANTS}")
+        return self
+
+    def axes(self) -> dict[str, list[Any]]:
+        """Each varied path and its values, in file order."""
+        return {path: v.values() if isinstance(v, Range) else list(v) for path, v in self.vary.items()}
+
+    def grid_size(self) -> int:
+        return math.prod(len(v) for v in self.axes().values()) if self.vary else 1
+
+
+def _field_of(error: dict[str, Any]) -> tuple[Any, ...]:
+    loc = tuple(p for p in error["loc"] if not (isinstance(p, str) and p in {"list[any]", "Range", "str", "dict[str,any]"}))
+    return loc
+
+
+def parse_sweep(text: str, source: str) -> tuple[SweepSpec, Lines]:
+    """The sweep and its YAML line map; :class:`ScenarioError` naming `source`, the field and line."""
+    data, lines = read_yaml(text, source)
+    if not isinstance(data, dict):
+        raise ScenarioError(source, "", "expected a mapping of sweep fields (name, base, modes, vary, ...)", 1)
+    try:
+        spec = SweepSpec.model_validate(data)
+    except ValidationError as exc:
+        errors = exc.errors(include_url=False)
+        first = errors[0]
+        path = _field_of(first)
+        cause = (first.get("ctx") or {}).get("error")
+        message = str(cause) if isinstance(cause, PathError) else describe(first)
+        raise ScenarioError(source, dotted(path), message, nearest_line(lines, path)) from None
+    return spec, lines
+
+
+def load_sweep(path: str | Path) -> tuple[SweepSpec, Lines]:
+    """Read and validate a sweep file (like :func:`wpgen.scenario.load_scenario`)."""
+    p = Path(path)
+    if not p.is_file():
+        raise ScenarioError(str(p), "", "no such file" if not p.exists() else "not a regular file")
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (UnicodeDecodeError, OSError) as exc:
+        raise ScenarioError(str(p), "", f"cannot be read: {exc}") from None
+    return parse_sweep(text, str(p))
+
+
+__all__ = ["MAX_VARIANTS", "Bisect", "Bound", "Range", "SweepSpec", "load_sweep", "parse_sweep"]

@@ -1,0 +1,77 @@
+"""One variant, run where Dask puts it: plan or simulate the scenario and return its result (never raises).
+
+The result is a JSON-ready dict: ``id``, ``mode``, ``values``, ``status`` (``ok``, ``fell`` or ``failed``),
+``error`` (the message of a failure), ``metrics``, ``seconds`` (wall time of the run on the worker), ``worker``
+(host and process), ``wpgen_version`` and ``scenario_spec``, the exact scenario run (every digit). A fall or a failure is a result
+like any other.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import time
+from typing import Any
+
+STATUSES = ("ok", "fell", "failed")
+
+
+def run_job(job: dict[str, Any]) -> dict[str, Any]:
+    """Run `job` (:meth:`wpgen.sweep.variants.Job.as_dict`) and return its result."""
+    import wpgen
+
+    started = time.perf_counter()
+    status, error, metrics = "failed", None, {}
+    try:
+        metrics, fell = _run(job)
+        status = "fell" if fell else "ok"
+    except Exception as exc:  # a variant that fails is recorded, not raised: the sweep goes on
+        error = f"{type(exc).__name__}: {exc}" if not _is_wpgen(exc) else str(exc)
+    return {
+        "id": job["id"], "mode": job["mode"], "values": job["values"], "status": status, "error": error,
+        "metrics": metrics, "seconds": time.perf_counter() - started,
+        "worker": f"{socket.gethostname()}:{os.getpid()}", "wpgen_version": wpgen.__version__,
+        "stop_after_push": job.get("stop_after_push"), "scenario_spec": job["scenario"],
+    }
+
+
+def _is_wpgen(exc: Exception) -> bool:
+    from wpgen.errors import WpgenError
+
+    return isinstance(exc, WpgenError)
+
+
+def _run(job: dict[str, Any]) -> tuple[dict[str, Any], bool]:
+    from wpgen.scenario import Scenario
+    from wpgen.sweep.metrics import plan_metrics, sim_metrics
+
+    scenario = Scenario.model_validate(job["scenario"])
+    if job["mode"] == "plan":
+        from wpgen.pipeline import plan_scenario
+
+        return plan_metrics(plan_scenario(scenario)), False
+    from wpgen.sim.runner import simulate
+
+    should_stop = None
+    if job.get("stop_after_push") is not None and scenario.pushes:
+        stop_tick = round((max(p.t + p.duration for p in scenario.pushes) + job["stop_after_push"]) / 0.01)
+        ticks = iter(range(10 ** 9))
+        should_stop = lambda: next(ticks) >= stop_tick  # noqa: E731
+    result = simulate(scenario, job["mode"], should_stop=should_stop)
+    info = result.info
+    if info.get("failure"):
+        from wpgen.errors import WpgenError
+
+        raise WpgenError(f"simulation stopped: {info['failure']}")
+    return sim_metrics(result.frame, info), bool(info.get("fell"))
+
+
+def warm_up() -> str:
+    """Import the heavy modules once per worker, before the clock of a sweep starts (``Client.run``)."""
+    import wpgen.pipeline  # noqa: F401
+    import wpgen.sim.runner  # noqa: F401
+
+    return f"{socket.gethostname()}:{os.getpid()}"
+
+
+__all__ = ["STATUSES", "run_job", "warm_up"]

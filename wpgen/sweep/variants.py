@@ -1,0 +1,144 @@
+"""Variants of a sweep: the base scenario with each combination of the varied values, each checked as a scenario.
+
+Every variant is a :class:`Job`: the exact scenario (its JSON form), the mode, and a stable id, the hash of both,
+so a rerun finds what is already done whatever the order of the grid. A variant that is not a valid scenario
+refuses the whole sweep before it starts (:class:`~wpgen.errors.ScenarioError` naming the sweep file and the line
+of the varied parameter).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from wpgen.errors import ScenarioError
+from wpgen.scenario import load_scenario, parse_scenario
+from wpgen.scenario.yaml_lines import Lines, nearest_line
+from wpgen.sweep.paths import PathError, apply_override, parse_path
+from wpgen.sweep.spec import SweepSpec
+
+
+@dataclass(frozen=True)
+class Job:
+    """One run of a sweep: `scenario` (JSON form, validated) in `mode`; `values` are the swept paths' values."""
+
+    id: str
+    mode: str
+    values: dict[str, Any]
+    scenario: dict[str, Any]
+    stop_after_push: float | None = None
+    group: str = ""
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"id": self.id, "mode": self.mode, "values": self.values, "scenario": self.scenario,
+                "stop_after_push": self.stop_after_push}
+
+
+def variant_id(scenario: dict[str, Any], mode: str, stop_after_push: float | None) -> str:
+    """16 hex digits of the SHA-256 of the scenario, the mode and the run options (canonical JSON)."""
+    text = json.dumps({"scenario": scenario, "mode": mode, "stop_after_push": stop_after_push},
+                      sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+class Variants:
+    """Builds and checks the jobs of a validated sweep read from `source` (its YAML `lines` for messages)."""
+
+    def __init__(self, spec: SweepSpec, source: str | Path, lines: Lines) -> None:
+        self.spec = spec
+        self.source = str(source)
+        self.lines = lines
+        self.base = self._base()
+        self.fixed = self._apply(self.base, spec.set, "set")
+
+    def _line(self, *path: Any) -> int | None:
+        return nearest_line(self.lines, path)
+
+    def _base(self) -> dict[str, Any]:
+        base = self.spec.base
+        if isinstance(base, str):
+            path = Path(base)
+            if not path.is_absolute():
+                path = Path(self.source).parent / path
+            if not path.is_file():
+                raise ScenarioError(self.source, "base", f"no scenario file {path}", self._line("base"))
+            return load_scenario(path).model_dump(mode="json", exclude_none=True)
+        try:
+            return parse_scenario(yaml.safe_dump(base, sort_keys=False), f"{self.source} (base)").model_dump(
+                mode="json", exclude_none=True)
+        except ScenarioError as exc:
+            inner = tuple(int(p) if p.isdigit() else p for p in exc.field.split(".")) if exc.field else ()
+            raise ScenarioError(self.source, ".".join(["base", exc.field]) if exc.field else "base", exc.message,
+                                self._line("base", *inner)) from None
+
+    def _apply(self, data: dict[str, Any], values: dict[str, Any], section: str) -> dict[str, Any]:
+        for path, value in values.items():
+            try:
+                data = apply_override(data, path, value)
+            except PathError as exc:
+                raise ScenarioError(self.source, f"{section}.{path}", str(exc), self._line(section, path)) from None
+        return data
+
+    def check(self, values: dict[str, Any], sections: dict[str, str]) -> dict[str, Any]:
+        """The scenario (JSON form) of the fixed overrides plus `values`, validated; refused naming the sweep file.
+
+        `sections` tells, for each path of `values`, the sweep field it comes from (``vary`` or ``search``).
+        """
+        data = self.fixed
+        for path, value in values.items():
+            try:
+                data = apply_override(data, path, value)
+            except PathError as exc:
+                raise ScenarioError(self.source, f"{sections[path]}.{path}", str(exc),
+                                    self._line(sections[path], path)) from None
+        shown = ", ".join(f"{p}={v}" for p, v in values.items()) or "the base with set"
+        try:
+            scenario = parse_scenario(yaml.safe_dump(data, sort_keys=False), "variant")
+        except ScenarioError as exc:
+            culprit = _culprit(exc.field, values, sections, self.spec.set)
+            section, path = culprit if culprit else ("base", "")
+            line = self._line(section, path) if path else self._line("base")
+            raise ScenarioError(self.source, f"{section}.{path}" if path else section,
+                                f"variant {shown} is not a valid scenario: {exc.field or 'the scenario'}: {exc.message}",
+                                line) from None
+        return scenario.model_dump(mode="json", exclude_none=True)
+
+    def job(self, values: dict[str, Any], mode: str, sections: dict[str, str], group: str = "") -> Job:
+        scenario = self.check(values, sections)
+        return Job(variant_id(scenario, mode, self.spec.stop_after_push), mode, dict(values), scenario,
+                   self.spec.stop_after_push, group)
+
+    def grid(self) -> list[dict[str, Any]]:
+        """Every combination of the varied values (file order, the last path varying fastest)."""
+        axes = self.spec.axes()
+        return [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
+
+    def grid_jobs(self) -> list[Job]:
+        sections = {path: "vary" for path in self.spec.vary}
+        return [self.job(values, mode, sections) for values in self.grid() for mode in self.spec.modes]
+
+
+def _culprit(field: str, values: dict[str, Any], sections: dict[str, str],
+             fixed: dict[str, Any]) -> tuple[str, str] | None:
+    """The sweep entry (section, path) whose path the scenario error names (or leads to), else the first varied."""
+    named = tuple(int(p) if p.isdigit() else p for p in field.split(".")) if field else ()
+    for path in values:
+        keys = parse_path(path)
+        if named[:len(keys)] == keys or keys[:len(named)] == named and named:
+            return sections[path], path
+    for path in fixed:
+        keys = parse_path(path)
+        if named[:len(keys)] == keys:
+            return "set", path
+    first = next(iter(values), None)
+    return (sections[first], first) if first else None
+
+
+__all__ = ["Job", "Variants", "variant_id"]
