@@ -204,7 +204,7 @@ def run_sweep(source: str | Path, out: Path | None = None, *, scheduler: str | N
         if todo:
             _run_on_dask(todo, plan, scheduler, workers, summary, accept, stored_or_submit)
     finally:
-        rows = [results[i] for i in order]
+        rows = [results[i] for i in order] if plan.groups else [results[j.id] for j in plan.grid if j.id in results]
         if plan.groups:
             rows.sort(key=lambda r: (next((k for k, g in enumerate(plan.groups) if _same(r, g)), 0),
                                      r["values"].get(spec.search.parameter, 0)))

@@ -37,6 +37,15 @@ MAX_VARIANTS = 10_000
 Scalar = Union[float, int, bool, str]
 
 
+class FieldProblem(ValueError):
+    """A rule across fields, pointed at `field` (dotted) of the sweep file."""
+
+    def __init__(self, field: str, message: str) -> None:
+        super().__init__(message)
+        self.field = field
+        self.message = message
+
+
 class _Model(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -137,16 +146,17 @@ class SweepSpec(_Model):
     @model_validator(mode="after")
     def _consistent(self) -> "SweepSpec":
         known = set().union(*(METRICS[m] for m in self.modes))
-        for name in list(self.metrics or []) + list(self.require):
-            if name not in known:
-                raise ValueError(f"unknown metric '{name}' for modes {', '.join(self.modes)}; "
-                                 f"known: {', '.join(sorted(known))}")
+        for section, names in (("metrics", self.metrics or []), ("require", list(self.require))):
+            for name in names:
+                if name not in known:
+                    raise FieldProblem(f"{section}.{name}" if section == "require" else section, f"unknown metric '{name}' for modes {', '.join(self.modes)}; "
+                                       f"known: {', '.join(sorted(known))}")
         if self.search is not None and self.search.parameter in self.vary:
-            raise ValueError(f"{self.search.parameter} is both varied and bisected")
+            raise FieldProblem("search.parameter", f"{self.search.parameter} is both varied and bisected")
         if self.stop_after_push is not None and self.modes == ["plan"]:
-            raise ValueError("stop_after_push needs a simulated mode (position or torque)")
+            raise FieldProblem("stop_after_push", "stop_after_push needs a simulated mode (position or torque)")
         if self.grid_size() > MAX_VARIANTS:
-            raise ValueError(f"the grid has {self.grid_size()} variants, more than {MAX_VARIANTS}")
+            raise FieldProblem("vary", f"the grid has {self.grid_size()} variants, more than {MAX_VARIANTS}")
         return self
 
     def axes(self) -> dict[str, list[Any]]:
@@ -157,9 +167,20 @@ class SweepSpec(_Model):
         return math.prod(len(v) for v in self.axes().values()) if self.vary else 1
 
 
+_TYPE_ERRORS = {"list_type", "dict_type", "string_type", "model_type", "model_attributes_type", "float_type",
+                "float_parsing", "int_type", "bool_type", "bool_parsing", "int_parsing"}
+_UNION_TAGS = {"list[any]", "Range", "str", "dict[str,any]", "float", "int", "bool"}
+
+
+def _chosen(errors: list[dict[str, Any]]) -> dict[str, Any]:
+    """The error to report: for a value that may take several forms, the one of the form it took (not "must be a list")."""
+    first = errors[0]
+    same = [e for e in errors if e["loc"][:2] == first["loc"][:2]]
+    return next((e for e in same if e["type"] not in _TYPE_ERRORS), first)
+
+
 def _field_of(error: dict[str, Any]) -> tuple[Any, ...]:
-    loc = tuple(p for p in error["loc"] if not (isinstance(p, str) and p in {"list[any]", "Range", "str", "dict[str,any]"}))
-    return loc
+    return tuple(p for p in error["loc"] if not (isinstance(p, str) and (p in _UNION_TAGS or p.startswith("function-"))))
 
 
 def parse_sweep(text: str, source: str) -> tuple[SweepSpec, Lines]:
@@ -171,10 +192,13 @@ def parse_sweep(text: str, source: str) -> tuple[SweepSpec, Lines]:
         spec = SweepSpec.model_validate(data)
     except ValidationError as exc:
         errors = exc.errors(include_url=False)
-        first = errors[0]
+        first = _chosen(errors)
         path = _field_of(first)
         cause = (first.get("ctx") or {}).get("error")
         message = str(cause) if isinstance(cause, PathError) else describe(first)
+        if isinstance(cause, FieldProblem):
+            path = tuple(cause.field.split("."))
+            message = cause.message
         raise ScenarioError(source, dotted(path), message, nearest_line(lines, path)) from None
     return spec, lines
 

@@ -102,7 +102,7 @@ class Variants:
         try:
             scenario = parse_scenario(yaml.safe_dump(data, sort_keys=False), "variant")
         except ScenarioError as exc:
-            culprit = _culprit(exc.field, values, sections, self.spec.set)
+            culprit = _culprit(exc.field, exc.message, values, sections, self.spec.set)
             section, path = culprit if culprit else ("base", "")
             line = self._line(section, path) if path else self._line("base")
             raise ScenarioError(self.source, f"{section}.{path}" if path else section,
@@ -125,9 +125,9 @@ class Variants:
         return [self.job(values, mode, sections) for values in self.grid() for mode in self.spec.modes]
 
 
-def _culprit(field: str, values: dict[str, Any], sections: dict[str, str],
+def _culprit(field: str, message: str, values: dict[str, Any], sections: dict[str, str],
              fixed: dict[str, Any]) -> tuple[str, str] | None:
-    """The sweep entry (section, path) whose path the scenario error names (or leads to), else the first varied."""
+    """The sweep entry (section, path) the scenario error names (its field, or in its message), else the first varied."""
     named = tuple(int(p) if p.isdigit() else p for p in field.split(".")) if field else ()
     for path in values:
         keys = parse_path(path)
@@ -136,6 +136,12 @@ def _culprit(field: str, values: dict[str, Any], sections: dict[str, str],
     for path in fixed:
         keys = parse_path(path)
         if named[:len(keys)] == keys:
+            return "set", path
+    for path in values:
+        if path in message:
+            return sections[path], path
+    for path in fixed:
+        if path in message:
             return "set", path
     first = next(iter(values), None)
     return (sections[first], first) if first else None
