@@ -159,3 +159,13 @@ def test_bisection_brackets_the_threshold() -> None:
     for value in strong.next_values():
         strong.record(value, True)
     assert strong.finished and strong.summary()["note"] == "high still meets the requirements"
+
+
+def test_report_of_a_sweep_folder(four: tuple[Path, Path], tmp_path: Path) -> None:
+    _, out = four
+    report = tmp_path / "report"
+    result = runner.invoke(app, ["report", str(out), "--out", str(report)])
+    assert result.exit_code == 0, result.output
+    html = (report / "index.html").read_text()
+    assert "four_plan_speed.png" in html and "Every variant" in html
+    assert (report / "four_plan_speed.png").is_file()

@@ -324,13 +324,26 @@ def report(
     video_seconds: float = typer.Option(6.0, "--video-seconds", help="Length of each video [s]; 0: no videos."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress, no summary."),
 ) -> None:
-    """Build the HTML report and the figures that reproduce the paper's (plans and simulates what is missing)."""
+    """Build the HTML report and the figures that reproduce the paper's (plans and simulates what is missing).
+
+    Given one sweep folder (written by `wpgen sweep`), draws the sweep instead: each metric over the varied
+    parameters (lines or heatmaps, falls marked) or the bisection's thresholds, and the table of variants
+    (default reports/<folder name>/).
+    """
     with _errors():
         from wpgen.report.build import build_report, default_out
         from wpgen.report.paper import paper_targets
         from wpgen.report.runs import MODES
         from wpgen.provenance import SOURCE_ROOT
 
+        from wpgen.sweep import is_sweep_folder
+
+        if targets and len(targets) == 1 and is_sweep_folder(targets[0]):
+            from wpgen.sweep.figures import build_sweep_report
+
+            folder = build_sweep_report(targets[0], out_dir if out_dir is not None else Path("reports") / targets[0].name)
+            typer.echo(str(folder / "index.html"))
+            return
         chosen = tuple(m.strip() for m in modes.split(",") if m.strip())
         unknown = [m for m in chosen if m not in MODES]
         if unknown:
