@@ -169,3 +169,20 @@ def test_report_of_a_sweep_folder(four: tuple[Path, Path], tmp_path: Path) -> No
     html = (report / "index.html").read_text()
     assert "four_plan_speed.png" in html and "Every variant" in html
     assert (report / "four_plan_speed.png").is_file()
+
+
+def test_existing_cluster_is_used_unchanged(tmp_path: Path) -> None:
+    from distributed import Client, LocalCluster
+
+    _write(tmp_path, "short.yaml", SHORT)
+    spec = _write(tmp_path, "one.yaml", FOUR.replace("[0.08, 0.1]", "[0.08]").replace("step: 0.1}", "step: 0.2}"))
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1",
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        before = set(client.scheduler_info()["workers"])
+        result = runner.invoke(app, ["sweep", str(spec), "--out", str(tmp_path / "out"), "--scheduler",
+                                     cluster.scheduler_address])
+        assert result.exit_code == 0, result.output
+        assert "1 ok" in result.output and "1 run on 1 worker" in result.output
+        assert set(client.scheduler_info()["workers"]) == before  # still running, same workers
+    refused = runner.invoke(app, ["sweep", str(spec), "--scheduler", "tcp://127.0.0.1:1", "--workers", "2"])
+    assert refused.exit_code == 2 and "--workers" in refused.output

@@ -10,7 +10,7 @@ set:
   planner.t_min: 0.5
   planner.d_max: 0.32
 vary:
-  reference.duration: [0.6, 0.7]
+  reference.duration: [0.5, 0.6, 0.7]
   reference.double_support: [0.15, 0.2]
   reference.length: [0.21, 0.24, 0.27]
 metrics: [speed, com_rms, com_max, foot_landing_error_max, zmp_margin_min, t_fall, real_time_factor]

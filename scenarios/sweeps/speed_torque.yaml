@@ -11,6 +11,6 @@ set:
   planner.d_max: 0.3
 vary:
   reference.duration: [0.5, 0.6, 0.7]
-  reference.length: [0.1, 0.15, 0.21]
+  reference.length: [0.1, 0.15, 0.21, 0.24]
 metrics: [speed, com_rms, com_max, foot_landing_error_max, zmp_margin_min, t_fall, real_time_factor]
 require: {com_rms: {max: 0.01}}
