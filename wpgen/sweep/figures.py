@@ -101,14 +101,20 @@ def _heatmaps(frame: pd.DataFrame, axes_names: list[str], metric: str, mode: str
                 f"{metric} over {y_name} and {x_name} in {mode} mode; red crosses: fell, grey squares: failed")
 
 
+def _label(values: dict[str, Any], sep: str = "\n") -> str:
+    """A grid point in short: the last key of each path and its value, one per line."""
+    return sep.join(f"{path.rsplit('.', 1)[-1]}={_fmt(v)}" for path, v in values.items()) or "all"
+
+
 def _thresholds(groups: list[dict[str, Any]], parameter: str, folder: Path, name: str) -> Figure:
-    fig, axes = new_figure(1, 3.0)
+    fig, axes = new_figure(1, 3.2)
     ax = axes[0, 0]
-    labels = sorted({", ".join(f"{k}={_fmt(v)}" for k, v in g["values"].items()) or "all" for g in groups})
-    width = 0.8 / max(1, len({g["mode"] for g in groups}))
-    for k, mode in enumerate(dict.fromkeys(g["mode"] for g in groups)):
+    labels = list(dict.fromkeys(_label(g["values"]) for g in groups))
+    modes = list(dict.fromkeys(g["mode"] for g in groups))
+    width = 0.8 / len(modes)
+    for k, mode in enumerate(modes):
         for g in (g for g in groups if g["mode"] == mode):
-            x = labels.index(", ".join(f"{a}={_fmt(v)}" for a, v in g["values"].items()) or "all") + (k - 0.5) * width
+            x = labels.index(_label(g["values"])) + (k - (len(modes) - 1) / 2) * width
             passed = abs(g["passed"]) if g["passed"] is not None else 0.0
             ax.bar(x, passed, width=width * 0.9, color=_mode_color(mode), label=mode)
             if g["failed"] is not None:

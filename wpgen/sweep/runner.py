@@ -144,7 +144,7 @@ def _client(scheduler: str | None, workers: int | None) -> tuple[Any, Any]:
     with warnings.catch_warnings():  # the dashboard is off; the scheduler's health endpoint may move off port 8787
         warnings.filterwarnings("ignore", message="Port .* is already in use")
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                               dashboard_address=None, silence_logs=logging.ERROR)
+                               dashboard_address=None, silence_logs=logging.CRITICAL)
     return Client(cluster), cluster
 
 
@@ -246,9 +246,14 @@ def _run_on_dask(todo: list[Job], plan: _Plan, scheduler: str | None, workers: i
                 submitted.append(future)
             return submitted
 
-        queue = as_completed(submit(todo), with_results=True)
-        for future, result in queue:
+        queue = as_completed(submit(todo))
+        for future in queue:
             job = futures.pop(future)
+            if future.status == "finished":
+                result = future.result()
+            else:  # the task itself never raises: its worker died (a crash, out of memory) or the cluster lost it
+                exc = future.exception()
+                result = _failed(job, f"the worker running it was lost: {type(exc).__name__}: {exc}")
             accept(job, result, True)
             if job.group:
                 for extra in submit(stored_or_submit(plan.next_jobs(plan.groups[int(job.group)]))):
