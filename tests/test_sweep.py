@@ -186,3 +186,28 @@ def test_existing_cluster_is_used_unchanged(tmp_path: Path) -> None:
         assert set(client.scheduler_info()["workers"]) == before  # still running, same workers
     refused = runner.invoke(app, ["sweep", str(spec), "--scheduler", "tcp://127.0.0.1:1", "--workers", "2"])
     assert refused.exit_code == 2 and "--workers" in refused.output
+
+
+def test_bisection_sweep_and_its_resume(tmp_path: Path) -> None:
+    _write(tmp_path, "short.yaml", SHORT)
+    spec = _write(tmp_path, "bis.yaml", """\
+name: bis
+base: short.yaml
+modes: [plan]
+set: {planner.d_max: 0.4}
+require: {support_margin_min: {min: 0.015}}
+search: {kind: bisect, parameter: reference.length, low: 0.05, high: 0.3, tolerance: 0.05}
+""")
+    out = tmp_path / "out"
+    result = runner.invoke(app, ["sweep", str(spec), "--out", str(out), "--workers", "1"])
+    assert result.exit_code == 0, result.output
+    (group,) = json.loads((out / "bisect.json").read_text())["groups"]
+    frame = pd.read_parquet(out / "results.parquet")
+    assert len(frame) == group["trials"] and group["finished"]
+    met = frame.set_index("reference.length")["meets"]
+    if group["passed"] is not None and group["failed"] is not None:
+        assert met[group["passed"]] and not met[group["failed"]]
+        assert abs(group["failed"] - group["passed"]) <= 0.05
+    again = runner.invoke(app, ["sweep", str(spec), "--out", str(out)])
+    assert again.exit_code == 0 and f"{group['trials']} already done" in again.output, again.output
+    assert json.loads((out / "bisect.json").read_text())["groups"] == [group]

@@ -110,15 +110,15 @@ class _Plan:
         return self.variants.job({**group.values, group.parameter: value}, group.mode, self.sections, group=str(index))
 
     def next_jobs(self, group: BisectGroup) -> list[Job]:
+        """The jobs of the values `group` needs next; a value that is not a valid scenario is a failed job."""
         jobs = []
         for value in group.next_values():
             try:
                 jobs.append(self._job(group, value))
             except ScenarioError as exc:
-                job = Job("", group.mode, {**group.values, group.parameter: value}, {}, group=str(self.groups.index(group)))
-                group.record(value, False)
-                jobs.append(Job(f"invalid-{abs(hash((value, job.group)))}", job.mode, job.values, {}, group=job.group,
-                                extra={"invalid": str(exc)}))
+                index = str(self.groups.index(group))
+                jobs.append(Job(f"invalid-{index}-{value}", group.mode, {**group.values, group.parameter: value}, {},
+                                group=index, extra={"invalid": str(exc)}))
         return jobs
 
 
@@ -233,8 +233,7 @@ def _run_on_dask(todo: list[Job], plan: _Plan, scheduler: str | None, workers: i
     futures: dict[Any, Job] = {}
     try:
         client.run(warm_up)
-        summary.workers = len(client.scheduler_info(n_workers=-1)["workers"]) if _takes_n_workers(client) else \
-            len(client.scheduler_info()["workers"])
+        summary.workers = len(client.nthreads())
         summary.startup_seconds = time.perf_counter() - started
         clock = time.perf_counter()
 
@@ -265,12 +264,6 @@ def _run_on_dask(todo: list[Job], plan: _Plan, scheduler: str | None, workers: i
         client.close()
         if cluster is not None:
             cluster.close()
-
-
-def _takes_n_workers(client: Any) -> bool:
-    import inspect
-
-    return "n_workers" in inspect.signature(client.scheduler_info).parameters
 
 
 __all__ = ["SweepSummary", "meets", "run_sweep"]
