@@ -36,11 +36,15 @@ def _catches(pid: int, sig: int) -> bool:
 
 
 @pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="needs /proc to see when the handler is installed")
-@pytest.mark.parametrize(("sig", "code", "message"), [
-    (signal.SIGTERM, 143, "terminated (SIGTERM); nothing half-written was left"),
-    (signal.SIGINT, 130, "interrupted (SIGINT); nothing half-written was left"),
+@pytest.mark.parametrize(("sig", "code", "message", "delay"), [
+    (signal.SIGTERM, 143, "terminated (SIGTERM); nothing half-written was left", 0.5),
+    # a signal that lands while modules are still being imported made the shutdown die of SIGINT (-2)
+    # in one run out of three before the CLI exited directly: three landing times
+    (signal.SIGINT, 130, "interrupted (SIGINT); nothing half-written was left", 0.3),
+    (signal.SIGINT, 130, "interrupted (SIGINT); nothing half-written was left", 0.5),
+    (signal.SIGINT, 130, "interrupted (SIGINT); nothing half-written was left", 0.7),
 ])
-def test_signal_exit_code_and_previous_run_kept(tmp_path: Path, sig: int, code: int, message: str) -> None:
+def test_signal_exit_code_and_previous_run_kept(tmp_path: Path, sig: int, code: int, message: str, delay: float) -> None:
     scenario = tmp_path / "long_walk.yaml"
     scenario.write_text(LONG)
     run = tmp_path / "run"
@@ -55,7 +59,7 @@ def test_signal_exit_code_and_previous_run_kept(tmp_path: Path, sig: int, code: 
         while not _catches(child.pid, signal.SIGTERM):  # the CLI's handler is in place: the command has started
             assert child.poll() is None and time.monotonic() < deadline, child.communicate()
             time.sleep(0.05)
-        time.sleep(0.5)
+        time.sleep(delay)
         child.send_signal(sig)
         stdout, stderr = child.communicate(timeout=60)
     finally:

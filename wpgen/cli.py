@@ -63,11 +63,30 @@ def _raise_terminated(signum: int, frame: object) -> None:
     raise Terminated()
 
 
+_PROCESS = {"owned": False}
+"""``owned``: wpgen runs as its own process (the ``wpgen`` script, ``python -m wpgen``), not inside a caller."""
+
+
 def _ignore_further_signals() -> None:
     """Once a signal is being handled, a second one (or one held back and re-raised) must not kill the exit path."""
     if threading.current_thread() is threading.main_thread():
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, signal.SIG_IGN)
+
+
+def _exit_after_signal(code: int) -> None:
+    """End a process interrupted by a signal with `code`, now.
+
+    Everything the command was doing has unwound by the time the signal's exception reaches here
+    (files are written atomically), so nothing is lost. A signal that lands while a module is being
+    imported leaves that module half-initialised, and the interpreter's normal shutdown then died of
+    SIGINT (exit -2) in about one run out of three (measured): a process of its own exits directly.
+    """
+    if _PROCESS["owned"]:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    raise typer.Exit(code)
 
 
 def _show_version(value: bool) -> None:
@@ -101,11 +120,11 @@ def _errors() -> Iterator[None]:
     except KeyboardInterrupt:
         _ignore_further_signals()
         err.print("interrupted (SIGINT); nothing half-written was left", soft_wrap=True)
-        raise typer.Exit(130) from None
+        _exit_after_signal(130)
     except Terminated:
         _ignore_further_signals()
         err.print("terminated (SIGTERM); nothing half-written was left", soft_wrap=True)
-        raise typer.Exit(Terminated.exit_code) from None
+        _exit_after_signal(Terminated.exit_code)
     except (typer.Exit, typer.Abort, typer.BadParameter):
         raise
     except Exception as exc:  # an internal error: say so plainly, keep the traceback behind a switch
@@ -284,7 +303,7 @@ def simulate(
             signum = received[0]
             err.print(f"{'interrupted' if signum == signal.SIGINT else 'terminated'}: wrote the "
                       f"{info['simulated_time']:.2f} s simulated so far (completed: false)")
-            raise typer.Exit(130 if signum == signal.SIGINT else 143)
+            _exit_after_signal(130 if signum == signal.SIGINT else 143)
         if info["fell"] or info.get("failure"):
             raise typer.Exit(1)
 
@@ -671,5 +690,11 @@ def models_build(
             typer.echo(str(path))
 
 
+def main() -> None:
+    """The ``wpgen`` script and ``python -m wpgen``: the CLI as a process of its own."""
+    _PROCESS["owned"] = True
+    app(prog_name="wpgen")
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(app())
+    main()

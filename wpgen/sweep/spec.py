@@ -28,7 +28,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from wpgen.errors import ScenarioError
 from wpgen.scenario.messages import describe
 from wpgen.scenario.yaml_lines import Lines, dotted, nearest_line, read_yaml
-from wpgen.sweep.metrics import METRICS, MODES
+from wpgen.sweep.metrics import METRICS
 from wpgen.sweep.paths import PathError, parse_path
 
 MAX_VARIANTS = 10_000
