@@ -266,7 +266,7 @@ def simulate(
                                                 help="Position-mode CoM loop: none | ik | mpc-blend (default controller.feedback)."),
     video: Optional[Path] = typer.Option(None, "--video", help="Also render an MP4 of the walk (30 fps, tracking camera)."),
     snapshots: Optional[str] = typer.Option(None, "--snapshots", help="Also write PNG stills at these times [s], e.g. 0,1,2,3."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no summary (a fall is still said)."),
 ) -> None:
     """Walk the scenario in MuJoCo, planner, MPC and controller in the loop; write sim_<mode>.*."""
     with _errors():
@@ -295,9 +295,11 @@ def simulate(
             f"stopped: {info['failure']}" if info.get("failure") else "completed" if info["completed"] else "stopped early")
         com = metrics.get("com_rms")
         landing = metrics.get("foot_landing_error_max")
-        err.print(f"{folder}: {mode.value} ({info['feedback']}), {state}; {info['simulated_time']:.2f} s at "
-                  f"{info['real_time_factor']:.1f}x real time; CoM RMS {1e3 * com:.2f} mm"
-                  + (f", landing max {1e3 * landing:.1f} mm" if landing is not None else ""), soft_wrap=True)
+        if not quiet or info["fell"] or info.get("failure"):
+            err.print(f"{folder}: {mode.value} ({info['feedback']}), {state}; {info['simulated_time']:.2f} s at "
+                      f"{info['real_time_factor']:.1f}x real time"
+                      + (f"; CoM RMS {1e3 * com:.2f} mm" if com is not None else "")
+                      + (f", landing max {1e3 * landing:.1f} mm" if landing is not None else ""), soft_wrap=True)
         out.print(str(folder / f"sim_{mode.value}.json"))
         if received:
             signum = received[0]
