@@ -113,6 +113,8 @@ def build_sections(runs: list[Run], folder: Path, *, paper_set: bool, video_seco
                 "The same walks simulated in each control mode.", tables=(comparison_table(runs),),
                 notes=_torque_notes(runs)),
     ]
+    if paper_set:
+        sections.append(_momentum_section(folder, progress))
     timed_sims = [(f"{run.label} {mode}", sim) for run in runs for mode, sim in run.sims.items()]
     if timed_sims:
         progress("timing")
@@ -125,6 +127,23 @@ def build_sections(runs: list[Run], folder: Path, *, paper_set: bool, video_seco
     sections.append(Section("runs", "Runs", "The run folders this report was made from.",
                             tables=((runs_table(runs),) + ((differences,) if differences else ()))))
     return sections
+
+
+def _momentum_section(folder: Path, progress: Progress) -> Section:
+    """Whole-body vs table-cart ZMP of the brisk walk, planned without and with the momentum correction."""
+    from wpgen.provenance import SOURCE_ROOT
+    from wpgen.report.figures_momentum import momentum_figure, plan_both
+    from wpgen.report.paper import MOMENTUM_SCENARIO
+    from wpgen.scenario import load_scenario
+
+    progress("whole-body ZMP")
+    scenario = load_scenario(SOURCE_ROOT / MOMENTUM_SCENARIO)
+    figure = momentum_figure(scenario.name, scenario.robot, plan_both(scenario), folder)
+    return Section("momentum", "Whole-body ZMP and the momentum correction",
+                   "The table-cart model sees the CoM alone; the swinging legs' angular momentum moves the robot's real "
+                   "(whole-body) ZMP. At 0.30 m/s it leaves the soles unless the MPC is given the shift of the previous "
+                   "planning pass (mpc.momentum_correction, README).",
+                   (Group(scenario.name, (figure,)),))
 
 
 def runs_table(runs: list[Run]) -> Table:

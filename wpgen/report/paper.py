@@ -27,6 +27,9 @@ PAPER_SET: tuple[tuple[str, tuple[str, ...]], ...] = (
 )
 """Scenario files of the paper set and the simulations each needs (Fig. 3; Fig. 5; variable timing; Fig. 7-8)."""
 
+MOMENTUM_SCENARIO = "scenarios/brisk_straight.yaml"
+"""The brisk walk (0.30 m/s) whose whole-body ZMP the paper set draws with and without the correction (issue 13)."""
+
 TOLERANCES = {"length": 0.005, "time": 0.011}
 """How close to the paper's step length [m] and times [s] counts as matched (one control period for times)."""
 
