@@ -62,3 +62,15 @@ def test_ik_feedback_is_refused_in_torque_mode() -> None:
 
     with pytest.raises(InputError, match="torque mode takes none .* or mpc-blend"):
         simulate(parse_scenario(WALK, "<walk>"), "torque", feedback="ik")
+
+
+def test_a_faster_qp_walks_and_a_period_off_the_physics_grid_is_refused() -> None:
+    from wpgen.errors import InputError
+
+    text = WALK.replace("duration: 9.0", "duration: 9.0\ncontroller: {torque_qp_period: 0.005}")
+    result = simulate(parse_scenario(text, "<walk>"), "torque")
+    assert result.info["completed"] and result.info["metrics"]["com_rms"] < 1e-3
+    assert result.info["controller"]["qp"]["counts"]["solved"] >= 2 * 900  # two QPs per 10 ms tick
+    with pytest.raises(InputError, match="torque_qp_period"):
+        simulate(parse_scenario(WALK.replace("duration: 9.0", "duration: 9.0\ncontroller: {torque_qp_period: 0.003}"),
+                                "<walk>"), "torque")

@@ -169,6 +169,9 @@ class ControllerParams:
                                   "0.5 run away within 2 s)", bounds=(0.0, 1.0, True))
     physics_timestep: float = param(0.001, "s", "MuJoCo step (1 kHz, iCub's joint loop; the control period stays "
                                     "10 ms)", bounds=(1e-4, 0.01, True))
+    torque_qp_period: float = param(0.01, "s", "torque mode: the QP is solved this often on the measured state "
+                                    "(the paper: 100 Hz); the MPC and the references stay at 10 ms, the torque is held "
+                                    "between QP solves", bounds=(1e-4, 0.01, True))
     settle_time: float = param(0.5, "s", "the robot stands on its initial configuration this long before t = 0",
                                bounds=(0.0, 10.0, True))
     com_kp: tuple[float, float, float] = param((60.0, 70.0, 70.0), "1/s^2", "WBC Kp_CoM (reference only; the "

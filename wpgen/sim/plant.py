@@ -61,6 +61,11 @@ class MujocoPlant:
                              f"control period {dt} s")
         self.substeps = int(round(substeps))
         self.dt = dt
+        qp_steps = params.torque_qp_period / params.physics_timestep
+        if mode == "torque" and (abs(qp_steps - round(qp_steps)) > 1e-9 or self.substeps % round(qp_steps)):
+            raise InputError(f"controller.torque_qp_period: {params.torque_qp_period} s must be a whole number of "
+                             f"physics steps ({params.physics_timestep} s) that divides the control period {dt} s")
+        self.qp_steps = int(round(qp_steps))
         use_actuators(self.model, mode)
         self.index = mujoco_index(robot, self.model)
         if mode == "position":
@@ -143,11 +148,12 @@ class MujocoPlant:
                 self._apply_pushes()
             mujoco.mj_step(m, d)
 
-    def step_torque(self, tau: np.ndarray) -> None:
-        """One control period of torque control: joint torques tau (23,) [N m] held (zero-order hold)."""
+    def step_torque(self, tau: np.ndarray, steps: int | None = None) -> None:
+        """Torque control: joint torques tau (23,) [N m] held (zero-order hold) for `steps` physics steps
+        (default: one control period)."""
         m, d = self.model, self.data
         d.ctrl[self.index.motor_actuators] = tau
-        for _ in range(self.substeps):
+        for _ in range(self.substeps if steps is None else steps):
             if self.pushes:
                 self._apply_pushes()
             mujoco.mj_step(m, d)

@@ -196,7 +196,9 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         timings.add("qp" if torque_mode else "ik", time.perf_counter() - started)
         started = time.perf_counter()
         if torque_mode:
-            plant.step_torque(command_next.tau)
+            plant.step_torque(command_next.tau, plant.qp_steps)
+            for _ in range(plant.substeps // plant.qp_steps - 1):  # a QP faster than the 10 ms references
+                plant.step_torque(controller.torque(refs, plant.measure()).tau, plant.qp_steps)
             status = STATUS_CODES.get(command_next.status, 3)
         else:
             plant.step_position(command.q, command_next.q)

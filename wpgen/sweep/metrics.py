@@ -1,6 +1,7 @@
 """What a sweep collects from each variant: the metrics of a plan and of a simulation, and the walking speed.
 
-``speed`` [m/s] is the base's horizontal displacement over the walking part (first lift-off to last touchdown of
+Plan metrics include the waypoint tracking of meta.json ``planner_lag``: ``path_error_max|rms`` [m] (the
+unicycle's point F to the path's F*) and ``saturated_share``. ``speed`` [m/s] is the base's horizontal displacement over the walking part (first lift-off to last touchdown of
 the planned contacts) divided by its duration, for every mode; a walk that fell is measured up to its fall.
 """
 
@@ -14,7 +15,7 @@ import pandas as pd
 MODES = ("plan", "position", "torque")
 
 PLAN_METRICS = ("speed", "steps", "step_duration_min", "swing_length_max", "zmp_slack_max", "support_margin_min",
-                "wbzmp_margin_min", "plan_passes")
+                "wbzmp_margin_min", "plan_passes", "path_error_max", "path_error_rms", "saturated_share")
 SIM_METRICS = ("speed", "com_rms", "com_max", "com_rms_xy", "foot_landing_error_max", "foot_landing_error_mean",
                "foot_landing_yaw_error_max", "zmp_margin_min", "zmp_margin_p05", "real_time_factor", "t_fall",
                "simulated_time")
@@ -54,6 +55,11 @@ def plan_metrics(result: Any) -> dict[str, Any]:
         "support_margin_min": (com.get("support_margin") or {}).get("min"),
         "wbzmp_margin_min": body.get("margin_min"),
         "plan_passes": body.get("passes"),
+        # how far the unicycle's point F lagged a waypoints path F* [m] (None for other references), and how long
+        # eq. 5 was saturated [-] (meta.json planner_lag)
+        "path_error_max": (result.plan.lag or {}).get("error_max"),
+        "path_error_rms": (result.plan.lag or {}).get("error_rms"),
+        "saturated_share": (result.plan.lag or {}).get("saturated_share"),
     }
 
 
