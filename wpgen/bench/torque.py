@@ -23,6 +23,8 @@ import numpy as np
 import pandas as pd
 
 from wpgen.control.torque_qp import TorqueQp
+from wpgen.ik.whole_body import mean_yaw
+from wpgen.planner.angles import yaw_difference
 from wpgen.control.torque_types import FootReference, TorqueReference
 from wpgen.params import ControllerParams, build_params
 from wpgen.robot import Robot, load_robot
@@ -62,11 +64,6 @@ class PlaybackResult:
     counts: dict[str, int]
 
 
-def wrap(angle: np.ndarray | float) -> np.ndarray | float:
-    """Angle in (-pi, pi]."""
-    return np.pi - np.mod(np.pi - np.asarray(angle), 2.0 * np.pi)
-
-
 def foot_motion(poses: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """(velocity (n, 6), acceleration (n, 6)) of flat soles (x, y, z, yaw) by central differences."""
     continuous = poses.copy()
@@ -101,7 +98,7 @@ def plan_references(trajectory: pd.DataFrame, robot: Robot, dt: float) -> list[T
         yaw_l, yaw_r = feet["left"][0][i, 3], feet["right"][0][i, 3]
         refs.append(TorqueReference(com=com[i], com_vel=com_vel[i], com_acc=com_acc[i], left=foot["left"],
                                     right=foot["right"], left_load=float(trajectory["left_load"].iloc[i]),
-                                    posture=posture[i], torso_yaw=float(yaw_l + 0.5 * wrap(yaw_r - yaw_l))))
+                                    posture=posture[i], torso_yaw=mean_yaw(float(yaw_l), float(yaw_r))))
     return refs
 
 
@@ -179,7 +176,7 @@ def landing_errors(run: Path, soles: list[tuple[float, np.ndarray, np.ndarray]],
             continue
         sole = soles[i][1] if step["foot"] == "left" else soles[i][2]
         distances.append(float(np.hypot(sole[0] - step["x"], sole[1] - step["y"])))
-        yaws.append(float(abs(wrap(sole[3] - step["yaw"]))))
+        yaws.append(abs(yaw_difference(float(sole[3]), float(step["yaw"]))))
     return distances, yaws
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable
 
 import numpy as np
@@ -43,7 +43,6 @@ class SimResult:
     frame: pd.DataFrame
     info: dict[str, Any]
     plan: Any = None
-    footholds: list[dict[str, Any]] = field(default_factory=list)
 
 
 class SimLog:
