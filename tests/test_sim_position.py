@@ -56,6 +56,16 @@ def walk():
     return simulate(parse_scenario(WALK, "<walk>"), "position")
 
 
+@pytest.fixture(scope="module")
+def soft_walk():
+    """The same walk on soft position servos (kp 1000 instead of 10000): the stance joints sag under load."""
+    return simulate(parse_scenario(WALK + "controller: {position_kp: 1000}\n", "<soft walk>"), "position")
+
+
+FOOT_BOUNDS = {"foot_tilt_max": 0.006, "cop_edge_fraction": 0.15, "cop_zmp_rms": 0.015, "cop_zmp_max": 0.13}
+"""Bounds [rad, -, m, m] on the measured feet and CoP of the short walk (today: 2.6 mrad, 11 %, 12 mm, 117 mm)."""
+
+
 def test_short_walk_closed_loop_tracks_the_plan(walk) -> None:
     info, frame = walk.info, walk.frame
     assert info["completed"] and not info["fell"] and info["t_fall"] is None
@@ -63,9 +73,69 @@ def test_short_walk_closed_loop_tracks_the_plan(walk) -> None:
     metrics = info["metrics"]
     assert metrics["com_rms"] < 2e-3  # goal 1 mm, acceptance 5 mm
     assert metrics["landings"] >= 2 and metrics["foot_landing_error_max"] < 0.01
-    assert metrics["zmp_margin_min"] > -1e-3  # the measured CoP stays on the measured feet
+    for name, bound in FOOT_BOUNDS.items():  # flat loaded feet, CoP off the edges and on the planned ZMP
+        assert metrics[name] < bound, name
     assert info["controller"]["ik_held_last_command"] == 0
     assert abs(frame[["lfoot_fz", "rfoot_fz"]].sum(axis=1).mean() - 33.06 * 9.81) < 15.0
+
+
+def test_soft_servos_break_the_feet_and_cop_bounds(soft_walk) -> None:
+    """Every bound of FOOT_BOUNDS can fail: on sagging servos the loaded feet tilt (21 mrad), the CoP rides the
+    sole edges (20 %) and leaves the planned ZMP (19 mm RMS, 143 mm at worst), while the robot still walks."""
+    assert soft_walk.info["completed"]
+    metrics = soft_walk.info["metrics"]
+    for name, bound in FOOT_BOUNDS.items():
+        assert metrics[name] > bound, name
+
+
+def test_sole_tilt_is_the_sole_frame_roll_and_pitch(walk) -> None:
+    """``lfoot_roll|pitch`` are the ZYX Euler angles of the sole frame (Pinocchio's l_sole at the measured state)."""
+    robot = load_robot("icub")
+    model, data = robot.model, robot.model.createData()
+    frame = walk.frame
+    assert (frame[["lfoot_roll", "lfoot_pitch", "rfoot_roll", "rfoot_pitch"]].abs().to_numpy() < 0.05).all()
+    for k in (0, 150, 300):
+        row = frame.iloc[k]
+        quat = np.array([row.base_qx, row.base_qy, row.base_qz, row.base_qw])
+        q = robot.q_from_joints(np.array([row.base_x, row.base_y, row.base_z]), quat,
+                                row[[f"q_{j}" for j in robot.joints]].to_numpy(float))
+        pin.framesForwardKinematics(model, data, q)
+        R = data.oMf[model.getFrameId("r_sole")].rotation
+        assert abs(math.atan2(R[2, 1], R[2, 2]) - row.rfoot_roll) < 1e-6
+        assert abs(math.asin(-R[2, 0]) - row.rfoot_pitch) < 1e-6
+
+
+def test_a_contact_between_two_measurements_is_a_fall(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The fall rule is checked after every physics step: a non-foot floor contact on one intermediate substep of
+    a 10 ms period, gone at its end, still ends the run (reading the last substep once per tick missed it)."""
+    from wpgen.params import ControllerParams, build_params
+    from wpgen.sim.mujoco_index import standing_state
+    from wpgen.sim.plant import MujocoPlant
+
+    robot = load_robot("icub")
+    plant = MujocoPlant(robot, "position", build_params(ControllerParams, robot.defaults["controller"]))
+    qpos, b = standing_state(robot, plant.model), plant.index.base_qpos
+    plant.start(qpos[b : b + 3], qpos[b + 3 : b + 7], qpos[plant.index.qpos], 0.0)
+    assert plant.fall() is None
+    chest = plant.body_id("chest")
+    calls = iter(range(100))
+    real = plant.sensors.floor_touchers
+    monkeypatch.setattr(plant.sensors, "floor_touchers",
+                        lambda: np.array([chest]) if next(calls) == 3 else real()[:0])
+    plant.step_position(robot.nominal_posture, robot.nominal_posture)
+    assert plant.sensors.touching_floor() == []  # the last substep has no such contact
+    reason = plant.fall()
+    assert reason is not None and "chest touched the floor" in reason and "0.004 s" in reason
+
+
+def test_the_torque_bench_uses_the_simulation_fall_rule_and_landing_delay() -> None:
+    import inspect
+
+    from wpgen.bench import torque as bench
+    from wpgen.sim.metrics import LANDING_DELAY
+
+    assert inspect.signature(bench.landing_errors).parameters["settle"].default == LANDING_DELAY
+    assert not hasattr(bench, "FALL_HEIGHT") and bench.FallMonitor is not None
 
 
 def test_measured_columns_are_one_physical_state(walk) -> None:

@@ -3,11 +3,19 @@ correcting the feet from their measured poses."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
+from wpgen.control.torque_qp import TORQUE_LIMIT_TOLERANCE, TorqueQp
+from wpgen.control.torque_types import FootReference, TorqueReference
+from wpgen.params import ControllerParams, build_params
+from wpgen.robot import load_robot
 from wpgen.scenario import parse_scenario
+from wpgen.sim.mujoco_model import load_scene, standing_state, use_actuators
 from wpgen.sim.runner import simulate
+from wpgen.timing import CONTROLLER_MODULES
 
 WALK = """
 name: torque_walk
@@ -34,16 +42,53 @@ def test_torque_walk_tracks_the_plan(walk) -> None:
     assert metrics["landings"] >= 2
     assert metrics["com_rms"] < 1e-3  # goal 0.5 mm, acceptance 5 mm
     assert metrics["foot_landing_error_max"] < 5e-3 and metrics["foot_landing_yaw_error_max"] < 0.01
-    assert metrics["zmp_margin_min"] > 0.0
+    # flat loaded feet, the CoP well inside the soles and on the planned ZMP (today: 0.5 mrad, 0.2 %, 4 mm, 22 mm)
+    assert metrics["foot_tilt_max"] < 0.002 and metrics["cop_edge_fraction"] < 0.03
+    assert metrics["cop_zmp_rms"] < 0.01 and metrics["cop_zmp_max"] < 0.05
     counts = info["controller"]["qp"]["counts"]
     assert counts.get("held", 0) == 0
 
 
-def test_torques_are_finite_and_within_the_effort_limits(walk) -> None:
+def test_the_qp_solution_itself_keeps_within_the_torque_limits(walk) -> None:
+    """The QP's own solution, before it is clipped to the limits (MuJoCo would clamp ``qfrc_actuator`` anyway)."""
     taus = walk.frame[[c for c in walk.frame.columns if c.startswith("tau_")]].to_numpy()
     assert np.isfinite(taus).all()
-    legs = walk.frame[[c for c in walk.frame.columns if c.startswith("tau_") and ("hip" in c or "knee" in c or "ankle" in c)]]
-    assert np.abs(legs.to_numpy()).max() <= 55.5 + 1e-6
+    metrics = walk.info["metrics"]
+    assert metrics["torque_clipped_ticks"] == 0 and metrics["torque_excess_max"] <= TORQUE_LIMIT_TOLERANCE
+    assert walk.info["controller"]["qp"]["limits"]["clipped_solves"] == 0
+
+
+def test_a_qp_without_its_torque_rows_is_counted_as_clipped(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The counters can fail: with 5 N m limits a standing robot needs more; with the limit rows the QP keeps
+    within them, without them (a QP built to break it) its solution exceeds them, counted, and is clipped."""
+    robot = load_robot("icub")
+    model = load_scene(robot)
+    use_actuators(model, "torque")
+    params = dataclasses.replace(build_params(ControllerParams, robot.defaults["controller"]), torque_max=5.0)
+    qp = TorqueQp(robot, params, model)
+    q, v = qp.state_map.to_pinocchio(standing_state(robot, model), np.zeros(model.nv))
+    terms = qp.dynamics.compute(q, v)
+    depth = np.array([0.0, 0.0, qp.dynamics.depth])
+    feet = {}
+    for foot in ("left", "right"):
+        frame = terms.feet[foot]
+        feet[foot] = FootReference(pose=np.array([*(frame.position - depth),
+                                                  np.arctan2(frame.rotation[1, 0], frame.rotation[0, 0])]))
+    ref = TorqueReference(com=terms.com, com_vel=np.zeros(3), com_acc=np.zeros(3), left=feet["left"],
+                          right=feet["right"], left_load=0.5, posture=q[7:].copy())
+    loaded = {"left": 160.0, "right": 160.0}
+    held = qp.solve(q, v, ref, loaded)
+    assert held.torque_excess <= TORQUE_LIMIT_TOLERANCE and qp.clipped_solves == 0
+
+    def without_torque_rows(feet_in_contact):  # eq. 27 only: the torque limit rows come last
+        A, b = TorqueQp._inequalities(qp, feet_in_contact)
+        return A[: -2 * qp.nj], b[: -2 * qp.nj]
+
+    monkeypatch.setattr(qp, "_inequalities", without_torque_rows)
+    qp._solvers.clear()
+    broken = qp.solve(q, v, ref, loaded)
+    assert broken.torque_excess > 1.0 and qp.clipped_solves == 1 and qp.excess_max == broken.torque_excess
+    assert np.abs(broken.tau).max() <= 5.0 + 1e-9  # what is applied is still clipped
 
 
 def test_the_planner_replans_from_the_measured_feet(walk) -> None:
@@ -71,6 +116,15 @@ def test_a_faster_qp_walks_and_a_period_off_the_physics_grid_is_refused() -> Non
     result = simulate(parse_scenario(text, "<walk>"), "torque")
     assert result.info["completed"] and result.info["metrics"]["com_rms"] < 1e-3
     assert result.info["controller"]["qp"]["counts"]["solved"] >= 2 * 900  # two QPs per 10 ms tick
+    # each module is timed where it runs: the second QP of each tick is "qp" (and "qp_model"), not "physics"
+    timings = result.info["timings"]
+    ticks = timings["tick"]["count"]
+    assert ticks == 900
+    assert timings["qp"]["count"] == timings["qp_model"]["count"] == 2 * ticks
+    assert timings["physics"]["count"] == 2 * ticks  # one per QP period: the MuJoCo steps alone
+    assert timings["ik_posture"]["count"] == timings["mpc"]["count"] == ticks and "ik" not in timings
+    inside = sum(timings[m]["total"] for m in (*CONTROLLER_MODULES, "physics") if m in timings)
+    assert inside <= timings["tick"]["total"] + 1e-6  # disjoint parts of the tick
     with pytest.raises(InputError, match="torque_qp_period"):
         simulate(parse_scenario(WALK.replace("duration: 9.0", "duration: 9.0\ncontroller: {torque_qp_period: 0.003}"),
                                 "<walk>"), "torque")

@@ -1,4 +1,4 @@
-"""Per-module wall-clock timings, summarised as count / p50 / p95 / max in [ms]."""
+"""Per-module wall-clock timings, summarised as count / p50 / p95 / max in [ms], and the control loop they add up to."""
 
 from __future__ import annotations
 
@@ -35,4 +35,22 @@ class Timings:
         return out
 
 
-__all__ = ["Timings"]
+CONTROLLER_MODULES = ("planner", "mpc", "ik", "ik_posture", "qp_model", "qp")
+"""The modules of the controller (paper Fig. 4 and 6) as ``wpgen simulate`` times them: the control loop the
+paper's "less than 8 ms" speaks of (IV-A) is their sum per 10 ms tick."""
+
+MODULES = (*CONTROLLER_MODULES, "measure", "physics", "tick")
+"""Every module the simulation loop times: the controller's, the simulated sensors (reads and logging), the
+MuJoCo physics steps and the whole tick (``wpgen.sim.runner``)."""
+
+
+def loop_per_tick(summary: dict[str, dict[str, float]]) -> float | None:
+    """Average control loop [ms]: the total of the CONTROLLER_MODULES over the number of ticks (None: no tick)."""
+    tick = summary.get("tick") or {}
+    if not tick.get("count"):
+        return None
+    total = sum(float((summary.get(name) or {}).get("total", 0.0)) for name in CONTROLLER_MODULES)
+    return total / float(tick["count"])
+
+
+__all__ = ["CONTROLLER_MODULES", "MODULES", "Timings", "loop_per_tick"]

@@ -12,5 +12,5 @@ set:
 vary:
   reference.duration: [0.5, 0.6, 0.7]
   reference.length: [0.1, 0.15, 0.21, 0.24]
-metrics: [speed, com_rms, com_max, foot_landing_error_max, zmp_margin_min, t_fall, real_time_factor]
+metrics: [speed, com_rms, com_max, foot_landing_error_max, cop_zmp_rms, t_fall, real_time_factor]
 require: {com_rms: {max: 0.01}}

@@ -7,4 +7,4 @@ base: ../straight.yaml
 modes: [torque]
 vary:
   controller.torque_qp_period: [0.01, 0.005, 0.002, 0.001]
-metrics: [com_rms, com_max, foot_landing_error_max, foot_landing_yaw_error_max, zmp_margin_min, real_time_factor, t_fall]
+metrics: [com_rms, com_max, foot_landing_error_max, foot_landing_yaw_error_max, cop_zmp_rms, real_time_factor, t_fall]

@@ -6,4 +6,4 @@ base: ../straight.yaml
 modes: [torque]
 vary:
   controller.physics_timestep: [0.0005, 0.001, 0.002, 0.005]
-metrics: [com_rms, com_max, foot_landing_error_max, foot_landing_yaw_error_max, zmp_margin_min, real_time_factor, t_fall]
+metrics: [com_rms, com_max, foot_landing_error_max, foot_landing_yaw_error_max, cop_zmp_rms, real_time_factor, t_fall]

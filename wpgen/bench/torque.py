@@ -4,7 +4,9 @@ The plan (``wpgen plan``: ``trajectory.parquet`` at 10 ms) gives the CoM and its
 and acceleration, the soles (their velocities and accelerations by finite differences
 here), contacts, load and the IK posture; :class:`TorqueQp` runs every ``qp_period`` on the
 measured MuJoCo state, its torque held between QP ticks, physics at the MJCF's 1 kHz. The
-robot starts in the IK's configuration of t = 0. Nothing replans: this measures the
+robot starts in the IK's configuration of t = 0. A fall is the simulation's rule
+(:class:`~wpgen.sim.plant.FallMonitor`, checked after every physics step) and the landing
+errors are taken LANDING_DELAY after impact, as ``wpgen simulate`` does. Nothing replans: this measures the
 controller alone (the simulation loop with planner and MPC is ``wpgen simulate``).
 
     python -c "from wpgen.bench.torque import play_run; print(play_run('runs/straight'))"
@@ -29,10 +31,9 @@ from wpgen.control.torque_types import FootReference, TorqueReference
 from wpgen.params import ControllerParams, build_params
 from wpgen.robot import Robot, load_robot
 from wpgen.sim.measure import Sensors
+from wpgen.sim.metrics import LANDING_DELAY
 from wpgen.sim.mujoco_model import load_scene, use_actuators
-
-FALL_HEIGHT = 0.3
-"""A base lower than this above its start [m] is a fall."""
+from wpgen.sim.plant import FallMonitor
 
 
 @dataclass(frozen=True)
@@ -42,8 +43,8 @@ class PlaybackResult:
     Attributes:
         duration: Simulated time [s]; fell: the robot fell (then ``duration`` is when).
         com_rms, com_max: CoM error to the plan (3D) at the QP ticks.
-        landing_mean, landing_max: Horizontal distance of each landed sole from its planned foothold, 0.2 s after
-            impact; landing_yaw_max: its yaw error.
+        landing_mean, landing_max: Horizontal distance of each landed sole from its planned foothold,
+            LANDING_DELAY (``wpgen.sim.metrics``, as the simulation) after impact; landing_yaw_max: its yaw error.
         qp_p50, qp_p95, tick_p50, tick_p95: clarabel and whole controller tick [ms].
         real_time_factor: Simulated time / wall time of the whole loop (physics included).
         counts: Statuses of the QP.
@@ -129,7 +130,7 @@ def play_run(run_dir: str | Path, *, qp_period: float = 0.01, duration: float | 
     mujoco.mj_forward(model, data)
     sensors = Sensors(model, data, controller.state_map.index)
     motors = controller.state_map.index.motor_actuators
-    base_z0 = float(data.qpos[controller.state_map.index.base_qpos + 2])
+    falls = FallMonitor(sensors, float(data.qpos[controller.state_map.index.base_qpos + 2]))
     steps_per_tick = max(1, round(qp_period / model.opt.timestep))
     end = duration if duration is not None else float(trajectory["t"].iloc[-1])
     n_steps = round(end / model.opt.timestep)
@@ -145,10 +146,11 @@ def play_run(run_dir: str | Path, *, qp_period: float = 0.01, duration: float | 
             q, v = controller.state_map.from_data(data)
             command = controller.solve(q, v, ref, {foot: c.fz for foot, c in measurement.contacts.items()})
             data.ctrl[motors] = command.tau
-            if data.qpos[controller.state_map.index.base_qpos + 2] < base_z0 - FALL_HEIGHT or sensors.touching_floor():
+            if falls.reason() is not None:
                 fell = True
                 break
         mujoco.mj_step(model, data)
+        falls.step()
     wall = time.perf_counter() - start
     simulated = data.time
     landing, landing_yaw = landing_errors(run, soles)
@@ -165,7 +167,7 @@ def play_run(run_dir: str | Path, *, qp_period: float = 0.01, duration: float | 
 
 
 def landing_errors(run: Path, soles: list[tuple[float, np.ndarray, np.ndarray]],
-                   settle: float = 0.2) -> tuple[list[float], list[float]]:
+                   settle: float = LANDING_DELAY) -> tuple[list[float], list[float]]:
     """Horizontal [m] and yaw [rad] errors of each landed foot ``settle`` s after its planned impact."""
     footsteps = pd.read_csv(run / "footsteps.csv")
     times = np.array([s[0] for s in soles])

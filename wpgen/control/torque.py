@@ -10,6 +10,7 @@ one sample ahead.
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 import mujoco
@@ -22,6 +23,7 @@ from wpgen.control.torque_types import FootReference, TorqueCommand, TorqueRefer
 from wpgen.ik.whole_body import UnreachableTargetError, WholeBodyIk, mean_yaw
 from wpgen.params import DT, ControllerParams, IkParams
 from wpgen.robot import Robot
+from wpgen.timing import Timings
 
 
 class TorqueController:
@@ -64,30 +66,44 @@ class TorqueController:
                                right=feet["right"], left_load=refs.left_load, posture=self.posture,
                                torso_yaw=mean_yaw(float(refs.lfoot[3]), float(refs.rfoot[3])))
 
-    def torque(self, refs_now: BodyReferences, measured: Any) -> TorqueCommand:
-        """Torques for the period starting at refs_now.t, from the state measured then."""
+    def torque(self, refs_now: BodyReferences, measured: Any, timings: Timings | None = None) -> TorqueCommand:
+        """Torques for the period starting at refs_now.t, from the state measured then.
+
+        Args:
+            timings: Receives "qp_model" (the dynamics terms, eq. 12) and "qp" (state conversion, tasks eq.
+                20-22, assembly eq. 23-28 and clarabel) [s] of this solve; None: not timed (e.g. settling).
+        """
+        started = time.perf_counter()
         q, v = self.qp.state_map.to_pinocchio(measured.qpos, measured.qvel)
         fz = {foot: contact.fz for foot, contact in measured.contacts.items()}
-        return self.qp.solve(q, v, self.reference(refs_now), fz)
+        command = self.qp.solve(q, v, self.reference(refs_now), fz)
+        if timings is not None:
+            timings.add("qp_model", command.model_time)
+            timings.add("qp", time.perf_counter() - started - command.model_time)
+        return command
 
-    def command(self, refs_next: BodyReferences, refs_now: BodyReferences, measured: Any) -> TorqueCommand:
-        """Torques for [t_k, t_k+1) (references and state of sample k), then the posture of sample k+1."""
-        command = self.torque(refs_now, measured)
+    def command(self, refs_next: BodyReferences, refs_now: BodyReferences, measured: Any,
+                timings: Timings | None = None) -> TorqueCommand:
+        """Torques for [t_k, t_k+1) (references and state of sample k), then the posture of sample k+1.
+
+        Args:
+            timings: Receives the QP's "qp_model" and "qp" (:meth:`torque`) and the posture IK's "ik_posture" [s].
+        """
+        command = self.torque(refs_now, measured, timings)
+        started = time.perf_counter()
         try:
             self.ik.solve(refs_next.lfoot, refs_next.rfoot, refs_next.com, refs_next.t, diagnose=False)
             self.posture = self.ik.configuration()[2]
         except UnreachableTargetError:
             self.ik_failures += 1  # keep the last posture reference
+        if timings is not None:
+            timings.add("ik_posture", time.perf_counter() - started)
         return command
 
     def stats(self) -> dict[str, Any]:
-        """QP statuses, fallbacks, structures and the IK posture failures."""
-        stats = self.qp.statistics()
-        return {"qp": {k: v for k, v in stats.items() if k != "timings"}, "ik_posture_failures": self.ik_failures}
-
-    def timings(self) -> dict[str, Any]:
-        """The QP's own timings (qp, model, tick) [ms]."""
-        return dict(self.qp.statistics().get("timings", {}))
+        """QP statuses, fallbacks, structures, torque limits, its own timings [ms] (clarabel alone as "qp",
+        settling included) and the IK posture failures."""
+        return {"qp": self.qp.statistics(), "ik_posture_failures": self.ik_failures}
 
 
 __all__ = ["TorqueController"]

@@ -26,7 +26,10 @@ handles at this size. The dynamics therefore hold exactly at every solution.
   dynamics: the torque realising s_ddot* includes g), ``torque_weight`` ||tau||^2 and the
   load-switching term w_f (F_r ||f_l||^2 + F_l ||f_r||^2), all halved.
 - Constraints: eq. 27 per foot in contact (:mod:`wpgen.control.contacts`) and the motors'
-  torque limits (the tighter of the MJCF motor ranges and ``torque_max``).
+  torque limits (the tighter of the MJCF motor ranges and ``torque_max``). The solution is clipped
+  to the limits before it is applied; how often and by how much the QP's own (unclipped) solution
+  exceeded them is counted (``limits`` of :meth:`TorqueQp.statistics`): beyond the solver's tolerance
+  it means the limit rows did not hold.
 - Contact state: a foot is a contact of the QP when planned in contact AND its measured
   normal force exceeds ``CONTACT_FORCE_MIN`` (2 N; 20 N left the robot hovering). A foot that
   is not a contact has no wrench variable: its wrench is zero by construction.
@@ -63,6 +66,10 @@ from wpgen.timing import Timings
 WRENCH = 6
 TASKS = ("com", "left", "right")
 """High-priority tasks, in the order of the equality rows."""
+
+TORQUE_LIMIT_TOLERANCE = 1e-6
+"""An unclipped QP torque beyond its limit by more than this [N m] counts as clipped (clarabel's own
+feasibility tolerance is ~1e-8 relative)."""
 
 
 @dataclass(frozen=True)
@@ -133,6 +140,8 @@ class TorqueQp:
         self.last_tau = np.zeros(self.nj)
         self.counts: Counter[str] = Counter()
         self.timings = Timings()
+        self.clipped_solves = 0
+        self.excess_max = 0.0
 
     def solve(self, q: np.ndarray, v: np.ndarray, ref: TorqueReference, measured_fz: dict[str, float]) -> TorqueCommand:
         """Joint torques for the measured state (q, v) (Pinocchio conventions, see :class:`StateMap`).
@@ -147,7 +156,8 @@ class TorqueQp:
         """
         start = time.perf_counter()
         terms = self.dynamics.compute(q, v)
-        self.timings.add("model", time.perf_counter() - start)
+        model_time = time.perf_counter() - start
+        self.timings.add("model", model_time)
         loaded = {foot: float(measured_fz.get(foot, 0.0)) > CONTACT_FORCE_MIN for foot in FEET}
         planned = {foot: ref.foot(foot).contact for foot in FEET}
         active = {foot: planned[foot] and loaded[foot] for foot in FEET}
@@ -163,7 +173,11 @@ class TorqueQp:
             status, solve_time = "relaxed", solve_time + result.solve_time
             if not result.ok:
                 self.counts[f"failed:{result.status}"] += 1
+        excess = 0.0
         if result.ok:
+            excess = float(np.max(np.abs(result.x[: self.nj]) - self.tau_max, initial=0.0))
+            self.excess_max = max(self.excess_max, excess)
+            self.clipped_solves += int(excess > TORQUE_LIMIT_TOLERANCE)
             tau = np.clip(result.x[: self.nj], -self.tau_max, self.tau_max)
             N, n0 = problem.nu_dot_map
             nu_dot = N @ result.x + n0
@@ -181,11 +195,16 @@ class TorqueQp:
         self.timings.add("tick", tick)
         return TorqueCommand(tau=tau, wrenches=wrenches, contacts=active, strict=problem.strict, status=status,
                              iterations=iterations, fallback=status != "solved", solve_time=solve_time,
-                             tick_time=tick, nu_dot=nu_dot)
+                             tick_time=tick, nu_dot=nu_dot, model_time=model_time, torque_excess=excess)
 
     def statistics(self) -> dict[str, object]:
-        """Counts per status (and per failed clarabel status), structures built, timings [ms] of qp / model / tick."""
-        return {"counts": dict(self.counts), "structures": len(self._solvers), "timings": self.timings.summary()}
+        """Counts per status (and per failed clarabel status), structures built, the torque limits (``limits``:
+        ``clipped_solves``, solves whose unclipped torque exceeded a limit by more than TORQUE_LIMIT_TOLERANCE,
+        and ``excess_max`` [N m], the largest excess of any solve, 0 when every solve kept within), and the
+        timings [ms] of qp (clarabel) / model / tick."""
+        return {"counts": dict(self.counts), "structures": len(self._solvers),
+                "limits": {"clipped_solves": self.clipped_solves, "excess_max": self.excess_max},
+                "timings": self.timings.summary()}
 
     # ------------------------------------------------------------------ tasks
 
@@ -315,4 +334,4 @@ class TorqueQp:
         return self.dynamics.compute(q, v).chest.rotation
 
 
-__all__ = ["QpProblem", "TaskRow", "TorqueQp"]
+__all__ = ["QpProblem", "TORQUE_LIMIT_TOLERANCE", "TaskRow", "TorqueQp"]

@@ -68,6 +68,9 @@ class TorqueCommand:
         solve_time: Clarabel time of the accepted solve (updates and solves of fallbacks included) [s].
         tick_time: Whole controller tick: model terms, task references, assembly and solves [s].
         nu_dot: (nv,) accelerations the QP predicts (Pinocchio's free-flyer convention).
+        model_time: The dynamics terms (M, h, Jacobians) of this tick [s], part of tick_time.
+        torque_excess: Largest amount [N m] by which the QP's own solution exceeded a torque limit before
+            ``tau`` was clipped to it (0 within the limits, or when no solve succeeded).
     """
 
     tau: np.ndarray
@@ -80,6 +83,8 @@ class TorqueCommand:
     solve_time: float
     tick_time: float
     nu_dot: np.ndarray
+    model_time: float = 0.0
+    torque_excess: float = 0.0
 
 
 __all__ = ["FootReference", "TorqueCommand", "TorqueReference"]

@@ -9,6 +9,8 @@ A metric regresses when it moves beyond its tolerance in its bad direction:
 - ``lower`` (errors, residuals, slack, time): regression when now > baseline + allowed;
 - ``higher`` (margins, real-time factor): regression when now < baseline - allowed;
 - ``equal`` (counts, durations, lengths, where the robot ends): regression when |now - baseline| > allowed;
+- a metric the baseline does not hold yet (e.g. added since it was written) is reported as new, never as a
+  regression; one the baseline holds that is no longer in the table is ignored (``--update`` drops it);
 - ``true`` / ``false`` (completed, fell): the value is required whatever the baseline says.
 
 allowed = max(abs, rel · |baseline|). A move beyond the tolerance in the good direction is not a
@@ -35,7 +37,7 @@ class Metric:
 
     Attributes:
         name: Key in the stage's metrics (``com_rms``).
-        unit: ``m``, ``s``, ``rad``, ``count``, ``1`` (a ratio), ``x`` (a factor) or ``bool``.
+        unit: ``m``, ``s``, ``rad``, ``N m``, ``count``, ``1`` (a ratio), ``x`` (a factor) or ``bool``.
         better: One of :data:`DIRECTIONS` (see the module docstring).
         abs_tol: Absolute tolerance, in the metric's unit.
         rel_tol: Relative tolerance, a share of |baseline|.
@@ -113,13 +115,19 @@ SIM_METRICS = (
     Metric("foot_landing_error_mean", "m", "lower", 0.0005, 0.25, description="same, mean"),
     Metric("foot_landing_yaw_error_max", "rad", "lower", 0.005, 0.25, description="landed sole yaw error, worst"),
     Metric("landings", "count", "equal", description="footholds landed (compared 0.1 s after impact)"),
-    Metric("zmp_margin_min", "m", "higher", 0.002,
-           description="measured CoP inside the measured support polygon, worst sample"),
-    Metric("zmp_margin_p05", "m", "higher", 0.002, description="same, 5th percentile"),
+    Metric("foot_tilt_max", "rad", "lower", 0.002, 0.5,
+           description="measured sole roll or pitch while that foot carries weight, worst sample (a foot on its edge)"),
+    Metric("cop_edge_fraction", "1", "lower", 0.03,
+           description="share of the loaded-foot samples with the foot's CoP within 5 mm of its sole's edge"),
+    Metric("cop_zmp_rms", "m", "lower", 0.002, 0.2, description="measured CoP vs the planned ZMP (MPC), RMS"),
+    Metric("cop_zmp_max", "m", "lower", 0.01, 0.15, description="same, worst sample (the impacts)"),
     Metric("samples_without_support", "count", "lower", 5, description="samples with no foot carrying weight"),
     Metric("commands_not_ok", "count", "lower", 5, 0.25,
            description="ticks whose command was not the controller's first choice (position: IK retried or held; "
                        "torque: QP relaxed or held)"),
+    Metric("torque_clipped_ticks", "count", "lower",
+           description="torque: QP solves whose own solution exceeded a torque limit (before clipping)"),
+    Metric("torque_excess_max", "N m", "lower", 1e-6, description="torque: largest excess over a torque limit"),
     Metric("real_time_factor", "x", "higher", 0.0, 0.9, timing=True,
            description="simulated seconds per wall second (fails below a tenth)"),
 )
@@ -217,7 +225,8 @@ def sim_metrics(info: dict[str, Any]) -> dict[str, Any]:
         "fell": bool(info.get("fell")),
         **{name: metrics.get(name) for name in (
             "com_rms", "com_max", "com_rms_xy", "foot_landing_error_max", "foot_landing_error_mean",
-            "foot_landing_yaw_error_max", "landings", "zmp_margin_min", "zmp_margin_p05", "samples_without_support")},
+            "foot_landing_yaw_error_max", "landings", "foot_tilt_max", "cop_edge_fraction", "cop_zmp_rms",
+            "cop_zmp_max", "samples_without_support", "torque_clipped_ticks", "torque_excess_max")},
         "commands_not_ok": not_ok,
         "real_time_factor": info.get("real_time_factor"),
     }

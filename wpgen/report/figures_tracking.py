@@ -10,11 +10,13 @@ import numpy as np
 
 from wpgen.report.figure import COLORS, Figure, legend_above, new_figure, save
 from wpgen.report.runs import Run, Simulation
+from wpgen.timing import loop_per_tick
 
 PAPER_LOOP_MS = 8.0
 """The paper's "less than 8 ms" per control loop, on average (IV-A) [ms]."""
 
-TIMED_MODULES = (("planner", "planner (per replan)"), ("mpc", "MPC"), ("ik", "IK"), ("qp", "torque QP"))
+TIMED_MODULES = (("planner", "planner (per replan)"), ("mpc", "MPC"), ("ik", "IK"), ("ik_posture", "posture IK"),
+                 ("qp_model", "QP dynamics terms"), ("qp", "torque QP"))
 """Modules of ``sim_<mode>.json`` ``timings`` shown, with their labels."""
 
 
@@ -74,12 +76,9 @@ def left_foot_figure(run: Run, sim: Simulation, folder: Path) -> Figure:
 
 
 def loop_ms(sim: Simulation) -> float | None:
-    """Average control-loop time [ms]: the tick without the physics step (planner, MPC, IK, QP), per tick."""
-    timings = sim.info.get("timings", {})
-    tick, physics = timings.get("tick"), timings.get("physics")
-    if not tick or not tick.get("count"):
-        return None
-    return (float(tick["total"]) - float((physics or {}).get("total", 0.0))) / float(tick["count"])
+    """Average control-loop time [ms]: the controller's modules (planner, MPC, IK, posture IK, QP dynamics
+    terms and QP; :data:`wpgen.timing.CONTROLLER_MODULES`) summed, per 10 ms tick."""
+    return loop_per_tick(sim.info.get("timings", {}))
 
 
 def timing_figure(sims: Iterable[tuple[str, Simulation]], folder: Path) -> Figure:

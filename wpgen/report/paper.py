@@ -17,7 +17,7 @@ import numpy as np
 from wpgen.report.figures_tracking import PAPER_LOOP_MS, loop_ms
 from wpgen.report.runs import Run
 from wpgen.report.steps import step_table, timed
-from wpgen.report.tables import Table
+from wpgen.report.tables import Table, sim_outcome
 
 PAPER_SET: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("scenarios/straight.yaml", ("position", "open-loop")),
@@ -32,6 +32,11 @@ MOMENTUM_SCENARIO = "scenarios/brisk_straight.yaml"
 
 TOLERANCES = {"length": 0.005, "time": 0.011}
 """How close to the paper's step length [m] and times [s] counts as matched (one control period for times)."""
+
+TORQUE_TRACKING = {"com_rms": 0.005, "landing": 0.005}
+"""Fig. 7-8 bounds [m]: the measured CoM within 5 mm RMS of the desired one (the paper's Fig. 7 plots the two
+overlapping, without a number; 5 mm is wpgen's acceptance bound for torque walks), and each landed foot within
+5 mm of its foothold LANDING_DELAY after impact, once the footholds were reset from the measured feet (Fig. 8)."""
 
 BEATEN_FACTOR = 2.0
 """Ours beats an upper bound of the paper when it is this many times smaller."""
@@ -49,12 +54,12 @@ class Claim:
 
 
 def _sim_state(run: Run, mode: str) -> tuple[bool, str]:
+    """(walked, what the `mode` simulation did): walked only when it completed, did not fall and did not fail."""
     sim = run.sims.get(mode)
     if sim is None:
         return False, run.missing.get(mode, f"no {mode} simulation")
-    if sim.fell:
-        return False, f"{mode} simulation fell at {sim.info['t_fall']:.2f} s"
-    return bool(sim.info.get("completed")), f"{mode} simulation walked to the end without falling"
+    walked, what = sim_outcome(sim)
+    return walked, f"{mode} simulation {what}" + (" without falling" if walked else "")
 
 
 def _straight(runs: list[Run]) -> Claim:
@@ -87,24 +92,52 @@ def _variable_timing(runs: list[Run]) -> Claim:
         durations += list(timed(steps)["duration"])
         distances += list(steps["distance_from_stance"])
         labels.append(run.label)
-        falls += [f"{run.label} {m}" for m, s in run.sims.items() if s.fell]
+        falls += [f"{run.label} {m} {what}" for m, s in run.sims.items() for walked, what in [sim_outcome(s)] if not walked]
     within = min(durations) >= 1.3 - 1e-9 and max(durations) <= 5.0 + 1e-9 and max(distances) <= 0.175 + 1e-6
     ours = (f"{len(durations)} steps of {min(durations):.2f}-{max(durations):.2f} s, landing at most "
             f"{max(distances):.3f} m from the stance foot ({', '.join(labels)})"
-            + (f"; fell: {', '.join(falls)}" if falls else ""))
+            + (f"; did not walk to the end: {', '.join(falls)}" if falls else ""))
     return Claim("Fig. 5", paper, ours, "matched" if within and not falls else "short")
 
 
 def _torque(runs: list[Run]) -> Claim:
-    paper = "torque control walks with steps >= 3 s (t_min raised to 3 s, t_max 5 s) (IV-C, Fig. 7-8)"
+    """Fig. 7-8: the torque walk with steps >= 3 s walked to its end, its measured CoM tracked the desired one
+    (com_rms within TORQUE_TRACKING), and the desired footholds were reset from the measured feet (counted,
+    ``feet_corrections`` of sim_torque.json) with the landed feet within TORQUE_TRACKING of them."""
+    paper = ("torque control walks with steps >= 3 s (t_min raised to 3 s, t_max 5 s), the measured CoM on the "
+             "desired one (Fig. 7), the desired feet reset from the measured ones after each step (Fig. 8) (IV-C)")
     run = next((r for r in runs if "torque" in r.sims or "torque" in r.missing), None)
     if run is None:
         return Claim("Fig. 7-8", paper, "no torque simulation requested in this report", "short", data=False)
     walked, state = _sim_state(run, "torque")
     steps = timed(step_table(run.footsteps, run.scenario, float(run.meta["planner"]["t_max"])))
     shortest = float(steps["duration"].min()) if len(steps) else float("nan")
-    ours = f"{run.label}: shortest step {shortest:.2f} s; {state}"
-    return Claim("Fig. 7-8", paper, ours, "matched" if walked and shortest >= 3.0 - 1e-9 else "short")
+    parts = [f"{run.label}: shortest step {shortest:.2f} s", state]
+    misses = [] if shortest >= 3.0 - 1e-9 else ["steps shorter than 3 s"]
+    sim = run.sims.get("torque")
+    if sim is not None:
+        m = sim.metrics
+        com_rms, landing, landings = m.get("com_rms"), m.get("foot_landing_error_max"), m.get("landings") or 0
+        corrections = list(sim.info.get("feet_corrections") or [])
+        bound = TORQUE_TRACKING["com_rms"]
+        if com_rms is None:
+            parts.append("no CoM tracking measured")
+            misses.append("CoM tracking")
+        else:
+            parts.append(f"CoM {1e3 * com_rms:.2f} mm RMS from the desired (bound {1e3 * bound:g} mm)")
+            misses += [] if com_rms <= bound else ["CoM tracking"]
+        shifts = [np.hypot(*(np.asarray(c["planned"][f][:2], float) - np.asarray(c["measured"][f][:2], float)))
+                  for c in corrections for f in ("left", "right") if f in c.get("planned", {}) and f in c.get("measured", {})]
+        landed = (f"; landed {1e3 * landing:.2f} mm at most from the corrected footholds ({landings} landings, "
+                  f"bound {1e3 * TORQUE_TRACKING['landing']:g} mm)" if landing is not None else "; no landing measured")
+        parts.append(f"{len(corrections)} feet corrections from the measured feet"
+                     + (f" (desired moved by {1e3 * max(shifts):.2f} mm at most)" if shifts else "") + landed)
+        if not corrections:
+            misses.append("no feet corrections")
+        if landing is None or landing > TORQUE_TRACKING["landing"]:
+            misses.append("landing error")
+    ours = "; ".join(parts) + (f" — short: {', '.join(misses)}" if misses and walked else "")
+    return Claim("Fig. 7-8", paper, ours, "matched" if walked and not misses else "short")
 
 
 def _loop(runs: list[Run], mode: str) -> Claim | None:
@@ -146,4 +179,5 @@ def paper_targets(root: Path) -> list[tuple[Path, tuple[str, ...]]]:
     return [(Path(root) / path, modes) for path, modes in PAPER_SET]
 
 
-__all__ = ["BEATEN_FACTOR", "CLAIMS", "Claim", "PAPER_SET", "TOLERANCES", "paper_claims", "paper_targets"]
+__all__ = ["BEATEN_FACTOR", "CLAIMS", "Claim", "PAPER_SET", "TOLERANCES", "TORQUE_TRACKING", "paper_claims",
+           "paper_targets"]

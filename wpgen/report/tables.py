@@ -30,10 +30,31 @@ def mm(value: Any, digits: int = 1) -> str:
     return f"{1e3 * float(value):.{digits}f}"
 
 
+def sim_outcome(sim: Any) -> tuple[bool, str]:
+    """(walked, what happened) of a simulation (``sim_<mode>.json``): walked only when it ran to the scenario's end
+    (``completed``), did not fall and had no failure; otherwise the text names what ended it."""
+    info = sim.info
+    if info.get("fell"):
+        t_fall = info.get("t_fall")
+        return False, f"fell at {float(t_fall):.2f} s" if t_fall is not None else "fell"
+    if info.get("failure"):
+        failure = " ".join(str(info["failure"]).split())
+        return False, f"failure: {failure if len(failure) <= 90 else failure[:89] + '…'}"
+    ended = info.get("simulated_time")
+    at = f" at {float(ended):.2f} s" if ended is not None else ""
+    if info.get("interrupted"):
+        return False, f"interrupted{at}"
+    if not info.get("completed"):
+        return False, f"stopped{at} before the end"
+    return True, "walked to the end"
+
+
 def _push_outcome(run: Run, sim: Any) -> str:
+    """"yes" only for a run that walked to its end after the pushes; otherwise what happened."""
     if not run.scenario.pushes:
         return "—"
-    return "no (fell)" if sim.fell else "yes"
+    walked, what = sim_outcome(sim)
+    return "yes" if walked else f"no ({what})" if sim.fell or sim.info.get("failure") else f"unknown ({what})"
 
 
 def comparison_table(runs: Iterable[Run]) -> Table:
@@ -41,7 +62,8 @@ def comparison_table(runs: Iterable[Run]) -> Table:
     runs = list(runs)
     pushes = any(run.scenario.pushes for run in runs)
     header = ("run", "simulation", "CoM feedback", "CoM RMS [mm]", "CoM max [mm]", "landing error max [mm]",
-              "landing error mean [mm]", "CoP margin min [mm]", "real-time factor", "fell")
+              "landing error mean [mm]", "CoP vs ZMP RMS / max [mm]", "CoP at the sole edge [%]",
+              "loaded foot tilt max [mrad]", "real-time factor", "outcome")
     header += ("push survived",) if pushes else ()
     rows = []
     for run in runs:
@@ -49,18 +71,21 @@ def comparison_table(runs: Iterable[Run]) -> Table:
             sim = run.sims.get(mode)
             if sim is None:
                 if mode in run.missing:
-                    rows.append((run.label, mode, "—", *("—",) * 5, "—", "not simulated") + (("—",) if pushes else ()))
+                    rows.append((run.label, mode, "—", *("—",) * 7, "—", "not simulated") + (("—",) if pushes else ()))
                 continue
             m = sim.metrics
-            fell = f"yes, at {sim.info['t_fall']:.2f} s" if sim.fell else ("no" if sim.info.get("completed") else "stopped")
+            edge, tilt = m.get("cop_edge_fraction"), m.get("foot_tilt_max")
             row = (run.label, mode, str(sim.info.get("feedback", "—")) if mode != "torque" else "QP",
                    mm(m.get("com_rms"), 2), mm(m.get("com_max"), 2), mm(m.get("foot_landing_error_max")),
-                   mm(m.get("foot_landing_error_mean")), mm(m.get("zmp_margin_min")),
-                   f"{float(sim.info.get('real_time_factor', math.nan)):.1f}", fell)
+                   mm(m.get("foot_landing_error_mean")), f"{mm(m.get('cop_zmp_rms'))} / {mm(m.get('cop_zmp_max'))}",
+                   f"{100 * edge:.1f}" if edge is not None else "—", mm(tilt, 2),
+                   f"{float(sim.info.get('real_time_factor', math.nan)):.1f}", sim_outcome(sim)[1])
             rows.append(row + ((_push_outcome(run, sim),) if pushes else ()))
     return Table("Position vs torque vs open loop",
                  "Measured against desired in MuJoCo; open loop is position control without the CoM feedback. "
-                 "CoP margin: distance of the measured CoP inside the measured support polygon.",
+                 "CoP vs ZMP: measured centre of pressure against the planned ZMP of the same sample; CoP at the "
+                 "sole edge: share of the loaded-foot samples with the foot's CoP within 5 mm of its sole's edge; "
+                 "tilt: measured sole roll or pitch while the foot carries weight.",
                  header, tuple(rows))
 
 
@@ -79,7 +104,8 @@ def timing_table(runs: Iterable[Run]) -> Table:
             loop = loop_ms(sim)
             rows.append((run.label, mode, *cells, f"{loop:.2f}" if loop is not None else "—", f"< {PAPER_LOOP_MS:g}"))
     return Table("Computation time", "Per call of each module in the simulation loop (planner: per replan), and the "
-                 "whole loop without the physics step, per 10 ms tick.", header, tuple(rows))
+                 "control loop: the controller's modules (planner, MPC, IK, posture IK, QP dynamics terms, QP) summed per 10 ms "
+                 "tick, without the physics steps and the simulated sensors.", header, tuple(rows))
 
 
 def steps_table(runs: Iterable[Run]) -> Table:
@@ -124,4 +150,4 @@ def differences_table(runs: Iterable[Run]) -> Table | None:
                  "in every run.", ("field", *(run.label for run in runs)), rows)
 
 
-__all__ = ["Table", "comparison_table", "differences_table", "mm", "steps_table", "timing_table"]
+__all__ = ["Table", "comparison_table", "differences_table", "mm", "sim_outcome", "steps_table", "timing_table"]

@@ -9,7 +9,7 @@ gives the measured CoM and soles. Contact forces are those of the last physics s
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import mujoco
@@ -56,6 +56,8 @@ class Measurement:
         q: (23,) joint angles in ``robot.joints`` order [rad]; v: (23,) joint speeds [rad/s].
         com: (3,) centre of mass [m]; com_vel: (3,) its velocity [m/s].
         lfoot, rfoot: (4,) sole poses (x, y, z, yaw) [m, m, m, rad], yaw in (-pi, pi].
+        lfoot_tilt, rfoot_tilt: (2,) sole roll and pitch [rad] (:func:`sole_tilt`: ZYX Euler angles of the
+            sole frame in the world, R = Rz(yaw) Ry(pitch) Rx(roll)); (0, 0) for a sole flat on the floor.
         contacts: {"left": FootContact, "right": FootContact}.
         tau: (23,) joint torques the actuators applied in the last physics step [N m].
         qpos, qvel: The whole MuJoCo state (for controllers that convert it, e.g. to Pinocchio's).
@@ -75,6 +77,8 @@ class Measurement:
     tau: np.ndarray
     qpos: np.ndarray
     qvel: np.ndarray
+    lfoot_tilt: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    rfoot_tilt: np.ndarray = field(default_factory=lambda: np.zeros(2))
 
     def cop(self) -> np.ndarray:
         """(2,) centre of pressure of both feet [m] (NaN when neither carries weight)."""
@@ -94,6 +98,16 @@ def sole_pose(data: mujoco.MjData, site: int) -> np.ndarray:
     """(x, y, z, yaw) of a site [m, rad]: yaw of its x axis about world z."""
     R = data.site_xmat[site].reshape(3, 3)
     return np.array([*data.site_xpos[site], math.atan2(R[1, 0], R[0, 0])])
+
+
+def sole_tilt(data: mujoco.MjData, site: int) -> np.ndarray:
+    """(roll, pitch) of a site [rad]: the ZYX Euler angles of its frame in the world, R = Rz(yaw) Ry(pitch) Rx(roll).
+
+    Roll turns the sole about its own x axis (forward: rolling onto the inner or outer edge), pitch about
+    the y axis once the roll is removed (positive: toes down, heel up); both are 0 for a sole flat on the floor.
+    """
+    R = data.site_xmat[site].reshape(3, 3)
+    return np.array([math.atan2(R[2, 1], R[2, 2]), math.asin(max(-1.0, min(1.0, -R[2, 0])))])
 
 
 class Sensors:
@@ -182,17 +196,25 @@ class Sensors:
             tau=d.qfrc_actuator[ix.qvel].copy(),
             qpos=d.qpos.copy(),
             qvel=d.qvel.copy(),
+            lfoot_tilt=sole_tilt(d, ix.sole_sites["left"]),
+            rfoot_tilt=sole_tilt(d, ix.sole_sites["right"]),
         )
 
-    def touching_floor(self) -> list[str]:
-        """Names of the bodies other than the feet that touch the floor (a fall), from the last step's contacts."""
+    def floor_touchers(self) -> np.ndarray:
+        """Body ids other than the feet that touch the floor in the current (last step's) contacts; cheap enough
+        to call after every physics step (:class:`~wpgen.sim.plant.FallMonitor`)."""
         _, _, others = self._floor_contacts()
         feet = (self.index.foot_geoms["left"], self.index.foot_geoms["right"])
         others = others[(others != feet[0]) & (others != feet[1])]
-        if others.size == 0:
-            return []
-        bodies = self.model.geom_bodyid[others]
+        return self.model.geom_bodyid[others] if others.size else others
+
+    def body_names(self, bodies: Any) -> list[str]:
+        """Sorted unique names of MuJoCo body ids."""
         return sorted({mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, int(b)) or str(b) for b in bodies})
 
+    def touching_floor(self) -> list[str]:
+        """Names of the bodies other than the feet that touch the floor (a fall), from the last step's contacts."""
+        return self.body_names(self.floor_touchers())
 
-__all__ = ["CONTACT_FORCE_MIN", "FootContact", "Measurement", "Sensors", "sole_pose"]
+
+__all__ = ["CONTACT_FORCE_MIN", "FootContact", "Measurement", "Sensors", "sole_pose", "sole_tilt"]

@@ -27,6 +27,49 @@ FALL_HEIGHT_RATIO = 0.7
 """The robot has fallen when its base is below this share of its height at t = 0 (CONTRACT.md)."""
 
 
+class FallMonitor:
+    """The one fall rule (the simulation loop and ``wpgen.bench.torque`` both use it), checked after every
+    physics step: a body other than the feet touches the floor, or the base origin drops below
+    FALL_HEIGHT_RATIO of its height at the start. The first offending step is kept (a fall is final), so
+    a contact that lasts less than a control period between two measurements is not missed.
+
+    Args:
+        sensors: The robot's sensors (floor contacts).
+        base_height0: Base origin height at t = 0 [m] (world z).
+    """
+
+    def __init__(self, sensors: Sensors, base_height0: float = float("nan")) -> None:
+        self.sensors = sensors
+        self.base_height0 = base_height0
+        self._base_z = sensors.index.base_qpos + 2
+        self._reason: str | None = None
+        self.t_fall: float | None = None
+
+    def reset(self, base_height0: float) -> None:
+        """Forget any fall (e.g. during settling) and take `base_height0` [m] as the start height."""
+        self.base_height0 = base_height0
+        self._reason, self.t_fall = None, None
+
+    def step(self) -> None:
+        """Check the state after one physics step."""
+        if self._reason is not None:
+            return
+        d = self.sensors.data
+        touching = self.sensors.floor_touchers()
+        if touching.size:
+            self._reason = f"{', '.join(self.sensors.body_names(touching))} touched the floor"
+        elif d.qpos[self._base_z] < FALL_HEIGHT_RATIO * self.base_height0:
+            self._reason = (f"base at {d.qpos[self._base_z]:.3f} m, below {FALL_HEIGHT_RATIO:.0%} of its "
+                            f"{self.base_height0:.3f} m start")
+        if self._reason is not None:
+            self.t_fall = float(d.time)
+            self._reason += f" (physics step at {self.t_fall:.3f} s)"
+
+    def reason(self) -> str | None:
+        """Why the robot has fallen since the last reset, or None."""
+        return self._reason
+
+
 @dataclass(frozen=True)
 class Push:
     """An external force [N] (world frame) on body ``body_id`` during [t_start, t_end) [s]."""
@@ -77,6 +120,7 @@ class MujocoPlant:
         self.sensors = Sensors(self.model, self.data, self.index)
         self.pushes: list[Push] = []
         self.base_height0 = float("nan")
+        self.falls = FallMonitor(self.sensors)
         self._fractions = np.arange(1, self.substeps + 1) / self.substeps
 
     def body_id(self, name: str) -> int:
@@ -123,6 +167,7 @@ class MujocoPlant:
                 mujoco.mj_step(m, d)
         d.time = 0.0
         self.base_height0 = float(d.qpos[ix.base_qpos + 2])
+        self.falls.reset(self.base_height0)
 
     def _gravity_hold(self) -> np.ndarray:
         """A stiff joint PD around the start configuration (settling in torque mode only)."""
@@ -147,6 +192,7 @@ class MujocoPlant:
             if self.pushes:
                 self._apply_pushes()
             mujoco.mj_step(m, d)
+            self.falls.step()
 
     def step_torque(self, tau: np.ndarray, steps: int | None = None) -> None:
         """Torque control: joint torques tau (23,) [N m] held (zero-order hold) for `steps` physics steps
@@ -157,19 +203,14 @@ class MujocoPlant:
             if self.pushes:
                 self._apply_pushes()
             mujoco.mj_step(m, d)
+            self.falls.step()
 
     def measure(self) -> Measurement:
         return self.sensors.read()
 
-    def fall(self, measured: Measurement) -> str | None:
-        """Why the robot has fallen (a body touching the floor, or the base too low), or None."""
-        touching = self.sensors.touching_floor()
-        if touching:
-            return f"{', '.join(touching)} touched the floor"
-        if measured.base_position[2] < FALL_HEIGHT_RATIO * self.base_height0:
-            return (f"base at {measured.base_position[2]:.3f} m, below {FALL_HEIGHT_RATIO:.0%} of its "
-                    f"{self.base_height0:.3f} m start")
-        return None
+    def fall(self) -> str | None:
+        """Why the robot has fallen at any physics step since the start (:class:`FallMonitor`), or None."""
+        return self.falls.reason()
 
 
-__all__ = ["FALL_HEIGHT_RATIO", "MujocoPlant", "Push"]
+__all__ = ["FALL_HEIGHT_RATIO", "FallMonitor", "MujocoPlant", "Push"]

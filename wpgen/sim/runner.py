@@ -5,6 +5,13 @@ Every 10 ms tick: measure the robot, advance the planner and the MPC
 controller for the next command, and run the physics for one control period. The log has
 one row per plan sample (CONTRACT.md, simulation output): the measured state at t_k and the
 references of sample k.
+
+Timings (``sim_<mode>.json`` ``timings``, :data:`wpgen.timing.MODULES`), each booked where it runs:
+``planner`` (per replan), ``mpc`` (per tick), ``ik`` (position: the IK of the set-points), ``ik_posture``
+(torque: the IK of the QP's posture reference), ``qp_model`` (torque: the dynamics terms, eq. 12) and
+``qp`` (the rest of each torque QP solve: tasks, assembly, clarabel; once per QP period, so twice per
+tick at ``controller.torque_qp_period`` 5 ms), ``measure`` (sensor reads and logging), ``physics``
+(MuJoCo steps only) and ``tick`` (the whole 10 ms iteration).
 """
 
 from __future__ import annotations
@@ -46,7 +53,13 @@ class SimResult:
 
 
 class SimLog:
-    """Rows of the simulation table, one per control sample (CONTRACT.md columns and wpgen's extras)."""
+    """Rows of the simulation table, one per control sample (CONTRACT.md columns and wpgen's extras).
+
+    Beside the measured state and the references of the sample: ``lfoot_roll|pitch``, ``rfoot_roll|pitch``
+    [rad], the measured soles' roll and pitch (ZYX Euler angles of the sole frame in the world,
+    :func:`~wpgen.sim.measure.sole_tilt`), and ``zmp_x|y`` [m], the planned ZMP of the sample (the MPC's
+    table-cart ZMP C chi_k, eq. 7, as ``trajectory.parquet``'s ``zmp_x|y``).
+    """
 
     def __init__(self, joints: tuple[str, ...]) -> None:
         self.joints = joints
@@ -55,7 +68,8 @@ class SimLog:
             ["t", "com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "com_ref_z",
              "com_target_x", "com_target_y", "com_target_z", "com_vx", "com_vy", "com_vz"]
             + [f"{foot}_{axis}" for foot in ("lfoot", "rfoot", "lfoot_ref", "rfoot_ref") for axis in ("x", "y", "z", "yaw")]
-            + ["lfoot_contact_ref", "rfoot_contact_ref", "left_load_ref"]
+            + ["lfoot_roll", "lfoot_pitch", "rfoot_roll", "rfoot_pitch"]
+            + ["lfoot_contact_ref", "rfoot_contact_ref", "left_load_ref", "zmp_x", "zmp_y"]
             + ["lfoot_fz", "rfoot_fz", "lfoot_cop_x", "lfoot_cop_y", "rfoot_cop_x", "rfoot_cop_y", "cop_x", "cop_y"]
             + [f"{foot}_{c}" for foot in ("lfoot", "rfoot") for c in ("fx", "fy", "tx", "ty", "tz")]
             + ["base_x", "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz"]
@@ -64,12 +78,12 @@ class SimLog:
         )
 
     def append(self, m: Measurement, refs: BodyReferences, com_target: np.ndarray, q_ref: np.ndarray,
-               status: int) -> None:
+               status: int, zmp: np.ndarray) -> None:
         left, right = m.contacts["left"], m.contacts["right"]
         self.rows.append(np.concatenate([
             [refs.t], m.com, refs.com, com_target, m.com_vel,
-            m.lfoot, m.rfoot, refs.lfoot, refs.rfoot,
-            [float(refs.lfoot_contact), float(refs.rfoot_contact), refs.left_load],
+            m.lfoot, m.rfoot, refs.lfoot, refs.rfoot, m.lfoot_tilt, m.rfoot_tilt,
+            [float(refs.lfoot_contact), float(refs.rfoot_contact), refs.left_load], zmp,
             [left.fz, right.fz], left.cop, right.cop, m.cop(),
             left.force[:2], left.torque, right.force[:2], right.torque,
             m.base_position, m.base_quat_wxyz, m.q, q_ref, m.tau, [status],
@@ -169,13 +183,19 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
     wall_start = time.perf_counter()
     next_report = 0.0
     status, com_target, q_ref = 0, command.com_target, command.q
+    zmp_of = loop.mpc.model.zmp  # the planned ZMP C chi (eq. 7) of a sample's references
+
+    def planned_zmp(r: BodyReferences) -> np.ndarray:
+        return zmp_of(np.stack([r.com[:2], r.com_vel[:2], r.com_acc[:2]]))
+
     for k in range(loop.n):
         tick_start = time.perf_counter()
         measured = plant.measure()
         if torque_mode:
             q_ref, com_target = controller.posture, refs.com
-        log.append(measured, refs, com_target, q_ref, status)
-        fell_reason = plant.fall(measured)
+        log.append(measured, refs, com_target, q_ref, status, planned_zmp(refs))
+        timings.add("measure", time.perf_counter() - tick_start)
+        fell_reason = plant.fall()  # checked after every physics step of the last period
         if fell_reason is not None:
             t_fall = refs.t
             break
@@ -185,24 +205,33 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
             interrupted = True
             break
         mpc_state = com_feedback.mpc_state(loop.mpc.state, measured.com, measured.com_vel)
-        try:
+        try:  # times "mpc" and (at merge points) "planner" itself
             refs_next = loop.tick(k, mpc_state=mpc_state, measured_feet=measured.feet_xy_yaw() if torque_mode else None)
         except InfeasibleError as exc:  # e.g. a push the MPC cannot balance from the measured state: the run ends here
             failure = str(exc)
             break
-        started = time.perf_counter()
-        command_next = controller.command(refs_next, refs, measured)
-        timings.add("qp" if torque_mode else "ik", time.perf_counter() - started)
-        started = time.perf_counter()
-        if torque_mode:
+        if torque_mode:  # times "qp_model", "qp" and "ik_posture" itself
+            command_next = controller.command(refs_next, refs, measured, timings)
+            started = time.perf_counter()
             plant.step_torque(command_next.tau, plant.qp_steps)
+            timings.add("physics", time.perf_counter() - started)
             for _ in range(plant.substeps // plant.qp_steps - 1):  # a QP faster than the 10 ms references
-                plant.step_torque(controller.torque(refs, plant.measure()).tau, plant.qp_steps)
+                started = time.perf_counter()
+                again = plant.measure()
+                timings.add("measure", time.perf_counter() - started)
+                tau = controller.torque(refs, again, timings).tau
+                started = time.perf_counter()
+                plant.step_torque(tau, plant.qp_steps)
+                timings.add("physics", time.perf_counter() - started)
             status = STATUS_CODES.get(command_next.status, 3)
         else:
+            started = time.perf_counter()
+            command_next = controller.command(refs_next, refs, measured)
+            timings.add("ik", time.perf_counter() - started)
+            started = time.perf_counter()
             plant.step_position(command.q, command_next.q)
+            timings.add("physics", time.perf_counter() - started)
             status, com_target, q_ref = STATUS_CODES.get(command_next.status, 3), command_next.com_target, command_next.q
-        timings.add("physics", time.perf_counter() - started)
         refs, command = refs_next, command_next
         timings.add("tick", time.perf_counter() - tick_start)
         if on_progress is not None and refs.t >= next_report:
@@ -236,12 +265,19 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         "feedback_gains": {"kc": com_feedback.kc, "kd": com_feedback.kd, "ki": com_feedback.ki,
                            "max_correction": com_feedback.max_correction, "blend": com_feedback.blend},
         "pushes": [{"t": p.t, "body": p.body, "force": list(p.force), "duration": p.duration} for p in scenario.pushes],
-        "metrics": sim_metrics(frame, plan, robot),
+        "metrics": {**sim_metrics(frame, plan, robot), **(_torque_limits(controller) if torque_mode else {})},
         "controller": controller.stats(),
-        "timings": {**timings.summary(), **({f"qp_{k}": v for k, v in controller.timings().items()} if torque_mode else {})},
+        "timings": timings.summary(),
         "feet_corrections": loop.planner.corrections,
     }
     return SimResult(frame, info, plan)
+
+
+def _torque_limits(controller: Any) -> dict[str, Any]:
+    """``torque_clipped_ticks`` (QP solves whose own solution exceeded a torque limit beyond the solver's
+    tolerance, before clipping; settling included) and ``torque_excess_max`` [N m] (the largest excess)."""
+    limits = controller.qp.statistics()["limits"]
+    return {"torque_clipped_ticks": int(limits["clipped_solves"]), "torque_excess_max": float(limits["excess_max"])}
 
 
 __all__ = ["MODES", "STATUS_CODES", "SimLog", "SimResult", "simulate"]

@@ -17,7 +17,8 @@ MODES = ("plan", "position", "torque")
 PLAN_METRICS = ("speed", "steps", "step_duration_min", "swing_length_max", "zmp_slack_max", "support_margin_min",
                 "wbzmp_margin_min", "plan_passes", "path_error_max", "path_error_rms", "saturated_share")
 SIM_METRICS = ("speed", "com_rms", "com_max", "com_rms_xy", "foot_landing_error_max", "foot_landing_error_mean",
-               "foot_landing_yaw_error_max", "zmp_margin_min", "zmp_margin_p05", "real_time_factor", "t_fall",
+               "foot_landing_yaw_error_max", "foot_tilt_max", "cop_edge_fraction", "cop_zmp_rms", "cop_zmp_max",
+               "torque_clipped_ticks", "torque_excess_max", "real_time_factor", "t_fall",
                "simulated_time")
 METRICS = {"plan": PLAN_METRICS, "position": SIM_METRICS, "torque": SIM_METRICS}
 """Metric names each mode can report (a metric a run does not produce is None, e.g. t_fall of a walk that stood)."""
