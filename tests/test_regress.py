@@ -159,6 +159,39 @@ def test_a_stage_the_baseline_has_must_still_run() -> None:
     assert any("baseline has no position metrics" in note for note in report.notes)
 
 
+def test_a_baseline_from_before_a_metric_was_added_or_dropped_still_judges(recorded: Path) -> None:
+    """A baseline written before foot_tilt_max ... existed, and holding the dropped zmp_margin_min|p05: the new
+    metrics are reported as new (not regressions), the dropped ones are ignored, and the rest is still checked."""
+    now = read_baseline(recorded / "short_walk.json").stages["position"]["metrics"]
+    added = ("foot_tilt_max", "cop_edge_fraction", "cop_zmp_rms", "cop_zmp_max", "torque_clipped_ticks",
+             "torque_excess_max")
+    old = {k: v for k, v in now.items() if k not in added} | {"zmp_margin_min": -1e-5, "zmp_margin_p05": 8e-6}
+    report = ScenarioReport("short_walk", WALK, Path("x.json"), {
+        "position": StageOutcome("short_walk", "position", "ok", now)})
+    _judge(report, read_baseline_dict({"position": {"status": "ok", "metrics": old}}), ("position",), update=False)
+    assert report.problems == []
+    verdicts = {c.metric: c.verdict for c in report.checks}
+    assert {verdicts[m] for m in ("foot_tilt_max", "cop_edge_fraction", "cop_zmp_rms", "cop_zmp_max")} == {"new"}
+    assert verdicts["torque_clipped_ticks"] == "ok"  # position mode has none, nor had the baseline
+    assert "zmp_margin_min" not in verdicts and verdicts["com_rms"] == "ok"
+    worse = ScenarioReport("short_walk", WALK, Path("x.json"), {"position": StageOutcome(
+        "short_walk", "position", "ok", now | {"cop_zmp_rms": now["cop_zmp_rms"] + 0.01})})
+    _judge(worse, read_baseline_dict({"position": {"status": "ok", "metrics": now}}), ("position",), update=False)
+    assert [p for p in worse.problems if "position.cop_zmp_rms" in p], worse.problems
+
+
+def test_the_feet_metrics_catch_soft_servos() -> None:
+    """The tolerances of the measured-feet metrics fire on the short walk at position kp 1000 (tests/
+    test_sim_position.py measures it: 21 mrad, 20 %, 19 mm, 143 mm) against today's 2.6 mrad, 11 %, 12 mm, 117 mm."""
+    today = {"foot_tilt_max": 0.0026, "cop_edge_fraction": 0.115, "cop_zmp_rms": 0.012, "cop_zmp_max": 0.117}
+    soft = {"foot_tilt_max": 0.021, "cop_edge_fraction": 0.196, "cop_zmp_rms": 0.0194, "cop_zmp_max": 0.143}
+    for name, value in soft.items():
+        assert compare_value("position", METRICS["position"][name], today[name], value).verdict == "regressed", name
+    clipped = METRICS["torque"]["torque_clipped_ticks"]
+    assert compare_value("torque", clipped, 0, 1).verdict == "regressed"
+    assert compare_value("torque", METRICS["torque"]["torque_excess_max"], 0.0, 0.01).verdict == "regressed"
+
+
 def read_baseline_dict(stages: dict) -> object:
     from wpgen.regress.baseline import Baseline
 
