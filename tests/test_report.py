@@ -16,7 +16,9 @@ from wpgen.cli import app
 from wpgen.report.build import build_report, build_sections
 from wpgen.report.figures_walk import footsteps_figure
 from wpgen.report.html import render_index
+from wpgen.report.paper import paper_claims
 from wpgen.report.runs import gather_run
+from wpgen.report.tables import comparison_table
 
 WALK = """
 name: report_walk
@@ -99,12 +101,96 @@ def test_a_missing_torque_simulation_leaves_the_other_sections(report, tmp_path)
     assert "Footsteps from above" in html and "Computation time" in html
 
 
+def _with_sim(run, mode: str, **info):
+    """The run with the `mode` simulation's JSON changed (a run folder that fell, failed, ... without simulating)."""
+    sim = run.sims[mode]
+    return dataclasses.replace(run, sims={**run.sims, mode: dataclasses.replace(sim, info={**sim.info, **info})})
+
+
+def _row(runs, figure: str) -> tuple[str, str]:
+    """(verdict, ours) of the claims row of `figure` ("Fig. 5", "Fig. 7-8", ...)."""
+    rows = [row for row in paper_claims(runs).rows if row[0] == figure]
+    assert len(rows) == 1, rows
+    return rows[0][3], rows[0][2]
+
+
+def _slow_steps(run):
+    """The run's footsteps with every time 3x (its steps then last >= 3 s, as the paper's torque walk)."""
+    steps = run.footsteps.copy()
+    steps[["impact_time", "lift_time"]] *= 3.0
+    return dataclasses.replace(run, footsteps=steps, meta={**run.meta, "planner": {**run.meta["planner"], "t_max": 15.0}})
+
+
 def test_paper_claims_are_computed_with_a_verdict(report) -> None:
-    _, _, out, _ = report
+    root, scenario, out, _ = report
     html = (out / "index.html").read_text()
     verdicts = re.findall(r'class="status-(\w+)"', html)
     assert verdicts and set(verdicts) <= {"matched", "beaten", "short"}
-    assert "Fig. 5" in html  # a joystick walk with the paper's limits speaks to the variable timing
+    run = gather_run(scenario, root / "runs", MODES)
+    _torque_or_skip(run)
+    rows = {row[0]: row for row in paper_claims([run]).rows if row[0] != "IV-A"}
+    assert [r[0] for r in paper_claims([run]).rows] == ["Fig. 3", "Fig. 5", "Fig. 7-8", "IV-A", "IV-A"]
+    assert rows["Fig. 3"][3] == "short" and "no straight run" in rows["Fig. 3"][2]
+    assert rows["Fig. 5"][3] == "matched"  # a joystick walk with the paper's limits speaks to the variable timing
+    verdict, ours = _row([run], "Fig. 7-8")  # steps of 1.3 s: not the paper's >= 3 s torque walk
+    assert verdict == "short" and "steps shorter than 3 s" in ours
+    assert "feet corrections from the measured feet" in ours and "mm RMS from the desired" in ours
+    # the same torque walk with >= 3 s steps matches: CoM tracked, feet corrected and landed on the corrections
+    verdict, ours = _row([_slow_steps(run)], "Fig. 7-8")
+    assert verdict == "matched", ours
+    corrections = len(run.sims["torque"].info["feet_corrections"])
+    assert corrections > 0 and f"{corrections} feet corrections" in ours
+    # the loop rows: the controller modules summed per tick against the paper's 8 ms
+    for per_tick, expected in ((3.0, "beaten"), (6.0, "matched"), (9.0, "short")):
+        timed = _with_sim(_with_sim(run, "position", timings={"tick": {"count": 10, "total": 999.0},
+                                                              "mpc": {"count": 10, "total": 4.0 * per_tick},
+                                                              "ik": {"count": 10, "total": 6.0 * per_tick},
+                                                              "physics": {"count": 10, "total": 900.0}}),
+                          "torque", timings={})
+        loop_rows = [row for row in paper_claims([timed]).rows if row[0] == "IV-A"]
+        assert len(loop_rows) == 1 and loop_rows[0][3] == expected, (per_tick, loop_rows)
+        assert f"{per_tick:.2f} ms" in loop_rows[0][2]
+
+
+def test_a_fallen_failed_or_interrupted_run_turns_its_rows_short(report) -> None:
+    root, scenario, _, _ = report
+    run = _slow_steps(gather_run(scenario, root / "runs", MODES))
+    _torque_or_skip(run)
+    assert _row([run], "Fig. 7-8")[0] == "matched" and _row([run], "Fig. 5")[0] == "matched"
+    fell = _with_sim(run, "torque", fell=True, completed=False, t_fall=2.0, simulated_time=2.0)
+    verdict, ours = _row([fell], "Fig. 7-8")
+    assert verdict == "short" and "fell at 2.00 s" in ours and "without falling" not in ours
+    failed = _with_sim(run, "torque", completed=False, failure="mpc at t=3.20 s: infeasible", simulated_time=3.2)
+    verdict, ours = _row([failed], "Fig. 7-8")
+    assert verdict == "short" and "failure: mpc at t=3.20 s: infeasible" in ours
+    stopped = _with_sim(run, "position", completed=False, interrupted=True, simulated_time=4.0)
+    verdict, ours = _row([stopped], "Fig. 5")
+    assert verdict == "short" and "interrupted at 4.00 s" in ours
+    uncorrected = _with_sim(run, "torque", feet_corrections=[])
+    verdict, ours = _row([uncorrected], "Fig. 7-8")
+    assert verdict == "short" and "no feet corrections" in ours
+    off = _with_sim(run, "torque", metrics={**run.sims["torque"].metrics, "com_rms": 0.02})
+    verdict, ours = _row([off], "Fig. 7-8")
+    assert verdict == "short" and "CoM tracking" in ours
+
+
+def test_push_survived_only_when_the_run_walked_to_its_end(report) -> None:
+    from wpgen.scenario.schema import Push
+
+    root, scenario, _, _ = report
+    run = gather_run(scenario, root / "runs", ("position",))
+    pushed = dataclasses.replace(run, scenario=run.scenario.model_copy(
+        update={"pushes": [Push(t=1.0, body="chest", force=[0.0, 50.0, 0.0], duration=0.1)]}))
+    header = comparison_table([pushed]).header
+    column, outcome = header.index("push survived"), header.index("outcome")
+    assert comparison_table([pushed]).rows[0][column] == "yes"
+    failed = _with_sim(pushed, "position", completed=False, failure="mpc at t=1.30 s: infeasible", simulated_time=1.3)
+    row = comparison_table([failed]).rows[0]
+    assert row[column] == "no (failure: mpc at t=1.30 s: infeasible)" and row[outcome].startswith("failure")
+    fell = _with_sim(pushed, "position", completed=False, fell=True, t_fall=1.5)
+    assert comparison_table([fell]).rows[0][column] == "no (fell at 1.50 s)"
+    stopped = _with_sim(pushed, "position", completed=False, interrupted=True, simulated_time=1.2)
+    assert comparison_table([stopped]).rows[0][column] == "unknown (interrupted at 1.20 s)"
 
 
 def test_cli_report_of_a_run_folder(report, tmp_path) -> None:
