@@ -119,11 +119,10 @@ def test_a_contact_between_two_measurements_is_a_fall(monkeypatch: pytest.Monkey
     assert plant.fall() is None
     chest = plant.body_id("chest")
     calls = iter(range(100))
-    real = plant.sensors.floor_touchers
-    monkeypatch.setattr(plant.sensors, "floor_touchers",
-                        lambda: np.array([chest]) if next(calls) == 3 else real()[:0])
+    monkeypatch.setattr(plant.sensors, "floor_touched", lambda: next(calls) == 3)  # the 4th of 10 substeps
+    monkeypatch.setattr(plant.sensors, "floor_touchers", lambda: np.array([chest]))
     plant.step_position(robot.nominal_posture, robot.nominal_posture)
-    assert plant.sensors.touching_floor() == []  # the last substep has no such contact
+    assert not plant.sensors.floor_touched()  # no such contact at the end of the period
     reason = plant.fall()
     assert reason is not None and "chest touched the floor" in reason and "0.004 s" in reason
 

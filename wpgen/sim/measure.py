@@ -126,6 +126,10 @@ class Sensors:
         self._foot_bodies = {foot: int(model.geom_bodyid[index.foot_geoms[foot]]) for foot in ("left", "right")}
         self._root = int(model.body_rootid[index.base_body])
         self._floor_z = float(model.geom_pos[index.floor_geom, 2]) if index.floor_geom >= 0 else 0.0
+        # (floor, geom) and (geom, floor) for every geom but the feet: a fall, checked at every physics step
+        feet = {index.floor_geom, index.foot_geoms["left"], index.foot_geoms["right"]}
+        others = [g for g in range(model.ngeom) if g not in feet] if index.floor_geom >= 0 else []
+        self._fall_pairs = frozenset([(index.floor_geom, g) for g in others] + [(g, index.floor_geom) for g in others])
 
     def _floor_contacts(self) -> tuple[Any, np.ndarray, np.ndarray]:
         """(``data.contact``, indices of its floor contacts, the other geom of each)."""
@@ -200,9 +204,15 @@ class Sensors:
             rfoot_tilt=sole_tilt(d, ix.sole_sites["right"]),
         )
 
+    def floor_touched(self) -> bool:
+        """A body other than the feet touches the floor in the current contacts (a few microseconds: called after
+        every physics step by :class:`~wpgen.sim.plant.FallMonitor`)."""
+        if self.data.ncon == 0:
+            return False
+        return not self._fall_pairs.isdisjoint(map(tuple, self.data.contact.geom.tolist()))
+
     def floor_touchers(self) -> np.ndarray:
-        """Body ids other than the feet that touch the floor in the current (last step's) contacts; cheap enough
-        to call after every physics step (:class:`~wpgen.sim.plant.FallMonitor`)."""
+        """Body ids other than the feet that touch the floor in the current (last step's) contacts."""
         _, _, others = self._floor_contacts()
         feet = (self.index.foot_geoms["left"], self.index.foot_geoms["right"])
         others = others[(others != feet[0]) & (others != feet[1])]

@@ -5,7 +5,8 @@ Position mode drives the position actuators (``<joint>_position``, kp/kv from
 ``controller.position_kp``/``position_kv``) with set-points interpolated linearly from the
 last command to the new one at the physics rate; torque mode drives the motors
 (``<joint>_motor``) with a torque held over the period. Pushes are external forces on a
-body (``xfrc_applied``, at the body's centre of mass, world frame) while they last.
+body (``xfrc_applied``, at the body's centre of mass, world frame) while they last. Falls
+are checked after every physics step (:class:`FallMonitor`), not only at the 10 ms samples.
 """
 
 from __future__ import annotations
@@ -55,9 +56,8 @@ class FallMonitor:
         if self._reason is not None:
             return
         d = self.sensors.data
-        touching = self.sensors.floor_touchers()
-        if touching.size:
-            self._reason = f"{', '.join(self.sensors.body_names(touching))} touched the floor"
+        if self.sensors.floor_touched():
+            self._reason = f"{', '.join(self.sensors.body_names(self.sensors.floor_touchers()))} touched the floor"
         elif d.qpos[self._base_z] < FALL_HEIGHT_RATIO * self.base_height0:
             self._reason = (f"base at {d.qpos[self._base_z]:.3f} m, below {FALL_HEIGHT_RATIO:.0%} of its "
                             f"{self.base_height0:.3f} m start")
