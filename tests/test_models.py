@@ -13,9 +13,8 @@ import pytest
 
 from wpgen.errors import ModelError
 from wpgen.params import ControllerParams, build_params
-from wpgen.robot import MODELS_DIR, load_robot
+from wpgen.robot import MODELS_DIR, load_robot, read_robot_yaml
 from wpgen.models import build_mjcf
-from wpgen.models.mjcf_settings import MjcfSettings
 from wpgen.sim.mujoco_model import (
     STAND_KEY,
     load_mjcf,
@@ -146,8 +145,9 @@ def test_effort_limits_come_from_the_urdf_or_torque_max(robot, model, index) -> 
     torque_max = build_params(ControllerParams, robot.defaults["controller"]).torque_max
     pin_model = robot.model
     effort = {pin_model.names[j]: pin_model.effortLimit[pin_model.joints[j].idx_v] for j in range(2, pin_model.njoints)}
+    placeholder = read_robot_yaml(robot.name)["actuation"]["effort_placeholder"]
     for k, name in enumerate(robot.joints):
-        expected = effort[name] if effort[name] < MjcfSettings().effort_placeholder else torque_max
+        expected = effort[name] if effort[name] < placeholder else torque_max
         assert model.actuator_ctrlrange[index.motor_actuators[k]] == pytest.approx([-expected, expected])
         assert model.actuator_forcerange[index.position_actuators[k]] == pytest.approx([-expected, expected])
         assert model.jnt_actfrcrange[model.dof_jntid[index.qvel[k]]] == pytest.approx([-expected, expected])

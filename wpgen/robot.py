@@ -19,7 +19,9 @@ from typing import Any
 import numpy as np
 import yaml
 
+from wpgen.actuation import Actuation, read_actuation
 from wpgen.errors import ModelError, UnknownRobotError
+from wpgen.params import ControllerParams, build_params
 from wpgen.yaml12 import safe_load
 
 MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
@@ -83,6 +85,7 @@ class Robot:
         defaults: Stage defaults from robot.yaml ("planner", "mpc", "ik", "controller").
         model: Pinocchio model with a free-flyer root and only ``joints`` (others locked at 0 rad).
         collision_model: Pinocchio collision model of ``model``: primitive shapes only (the foot boxes), no meshes.
+        actuation: Joint drives (armature, damping, torque limits) from robot.yaml ``actuation`` and the URDF.
     """
 
     name: str
@@ -96,6 +99,7 @@ class Robot:
     defaults: dict[str, dict[str, Any]]
     model: Any = field(repr=False)
     collision_model: Any = field(repr=False)
+    actuation: Actuation = field(repr=False)
 
     @property
     def mass(self) -> float:
@@ -236,6 +240,8 @@ def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
         posture[joints_in_model.index(jname)] = float(value)
     soles = sole_rectangles_from_urdf(model, collision, frames)
     defaults = {k: dict(spec.get(k) or {}) for k in ("planner", "mpc", "ik", "controller")}
+    torque_max = build_params(ControllerParams, defaults["controller"], where="controller").torque_max
+    actuation = read_actuation(spec.get("actuation"), model, torque_max, str(folder / "robot.yaml"))
     return Robot(
         name=name,
         folder=folder,
@@ -248,6 +254,7 @@ def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
         defaults=defaults,
         model=model,
         collision_model=collision,
+        actuation=actuation,
     )
 
 

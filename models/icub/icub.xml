@@ -5,7 +5,6 @@
   <size nkey="1" />
   <default>
     <default class="robot">
-      <joint armature="0.05" />
       <default class="visual">
         <geom contype="0" conaffinity="0" group="2" density="0" />
       </default>
@@ -67,34 +66,34 @@
       <camera name="track" quat="0.732413 0.647113 0.140171 0.158647" pos="1 -2.2 0.3" mode="trackcom" />
       <body name="r_hip_1" pos="0.0064515 0.026 -0.119913" quat="0 0 0 -1">
         <inertial pos="-0.0005145 -0.0380753 -7.1e-05" quat="0.702832 0.707742 0.0529812 -0.0481733" mass="0.919978" diaginertia="0.000580144 0.000574638 0.000404252" />
-        <joint name="r_hip_pitch" class="robot" range="-0.785398 2.33874" actuatorfrcrange="-55.5 55.5" damping="1" axis="0 -1 0" actuatorfrclimited="true" />
+        <joint name="r_hip_pitch" class="robot" range="-0.785398 2.33874" actuatorfrcrange="-55.5 55.5" armature="0.05" damping="1" axis="0 -1 0" actuatorfrclimited="true" />
         <geom class="visual" pos="0.0428515 0.026 0.151913" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_hip_1_prt-binary" />
         <geom name="r_hip_1_0" class="collision" pos="0.0428515 0.026 0.151913" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_hip_1_prt-binary" />
         <body name="r_hip_2" pos="0 -0.0441 0">
           <inertial pos="-0.0009614 7.55046e-05 -0.0537485" quat="0.707265 -0.00474137 -0.00746744 0.706893" mass="0.539454" diaginertia="0.0106103 0.0104451 0.0102771" />
-          <joint name="r_hip_roll" class="robot" range="-0.349066 2.0944" actuatorfrcrange="-37 37" damping="1" axis="-1 0 0" actuatorfrclimited="true" />
+          <joint name="r_hip_roll" class="robot" range="-0.349066 2.0944" actuatorfrcrange="-37 37" armature="0.05" damping="1" axis="-1 0 0" actuatorfrclimited="true" />
           <geom class="visual" pos="0.0428515 0.0701 0.151913" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_hip_2_prt-binary" />
           <geom name="r_hip_2_0" class="collision" pos="0.0428515 0.0701 0.151913" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_hip_2_prt-binary" />
           <geom class="visual" pos="0.0427727 0.0701139 0.151913" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_r_upper_thigh_prt-binary" />
           <geom name="r_hip_3_0" class="collision" pos="0.0427727 0.0701139 0.151913" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_r_upper_thigh_prt-binary" />
           <body name="r_upper_leg" pos="-0.0009363 1.39e-05 -0.0887">
             <inertial pos="0.0034 -2.91e-05 -0.078954" quat="0.770015 0.0186283 0.00226625 0.63775" mass="1.8035" diaginertia="0.00648123 0.00647056 0.00145231" />
-            <joint name="r_hip_yaw" class="robot" range="-1.39626 1.39626" actuatorfrcrange="-37 37" damping="1" axis="0 0 -1" actuatorfrclimited="true" />
+            <joint name="r_hip_yaw" class="robot" range="-1.39626 1.39626" actuatorfrcrange="-37 37" armature="0.05" damping="1" axis="0 0 -1" actuatorfrclimited="true" />
             <geom class="visual" pos="0.043709 0.0701 0.240813" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_r_thigh_prt-binary" />
             <geom name="r_upper_leg_0" class="collision" pos="0.043709 0.0701 0.240813" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_r_thigh_prt-binary" />
             <body name="r_lower_leg" pos="0 0 -0.145825">
               <inertial pos="0.0012364 -0.0035131 -0.088794" quat="0.992736 0.0357732 0.045782 -0.105359" mass="1.472" diaginertia="0.00461204 0.00424223 0.0014802" />
-              <joint name="r_knee" class="robot" range="-2.16421 0.0698132" actuatorfrcrange="-37 37" damping="1" axis="0 -1 0" actuatorfrclimited="true" />
+              <joint name="r_knee" class="robot" range="-2.16421 0.0698132" actuatorfrcrange="-37 37" armature="0.05" damping="1" axis="0 -1 0" actuatorfrclimited="true" />
               <geom class="visual" pos="0.043709 0.0701 0.386638" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_r_shank_prt-binary" />
               <geom name="r_lower_leg_0" class="collision" pos="0.043709 0.0701 0.386638" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_r_shank_prt-binary" />
               <body name="r_ankle_1" pos="0 0 -0.2005">
                 <inertial pos="0.0151436 -0.0008686 4.2e-05" quat="-0.0974686 0.706465 0.0994599 0.693913" mass="0.6803" diaginertia="0.000448682 0.000413265 0.000299541" />
-                <joint name="r_ankle_pitch" class="robot" range="-0.610865 0.610865" actuatorfrcrange="-37 37" damping="1" axis="0 1 0" actuatorfrclimited="true" />
+                <joint name="r_ankle_pitch" class="robot" range="-0.610865 0.610865" actuatorfrcrange="-37 37" armature="0.05" damping="1" axis="0 1 0" actuatorfrclimited="true" />
                 <geom class="visual" pos="0.043709 0.0701 0.587138" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_ankle_prt-binary" />
                 <geom name="r_ankle_1_0" class="collision" pos="0.043709 0.0701 0.587138" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_ankle_prt-binary" />
                 <body name="r_ankle_2">
                   <inertial pos="0.0182531 -0.00317253 -0.0508293" quat="-0.0553397 0.729613 -0.037207 0.680602" mass="0.647988" diaginertia="0.0115584 0.0114072 0.0103395" />
-                  <joint name="r_ankle_roll" class="robot" range="-0.436332 0.436332" actuatorfrcrange="-37 37" damping="1" axis="-1 0 0" actuatorfrclimited="true" />
+                  <joint name="r_ankle_roll" class="robot" range="-0.436332 0.436332" actuatorfrcrange="-37 37" armature="0.05" damping="1" axis="-1 0 0" actuatorfrclimited="true" />
                   <geom class="visual" pos="0.0437878 0.0700861 0.587138" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_foot_prt-binary" />
                   <geom name="r_ankle_2_0" class="collision" pos="0.0437878 0.0700861 0.587138" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_foot_prt-binary" />
                   <geom class="visual" pos="0.043709 0.0701 0.586938" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_r_sole_prt-binary" />
@@ -108,17 +107,17 @@
       </body>
       <body name="torso_1" pos="0 0.0270463 0" quat="0.5 0.5 -0.5 -0.5">
         <inertial pos="0.0270921 0.029148 -0.0004398" quat="0.99901 0.0379433 0.00514218 -0.0226347" mass="0.67144" diaginertia="0.000409169 0.000384587 0.00029894" />
-        <joint name="torso_pitch" class="robot" range="-0.349066 1.22173" actuatorfrcrange="-50 50" damping="1" axis="1 0 0" actuatorfrclimited="true" />
+        <joint name="torso_pitch" class="robot" range="-0.349066 1.22173" actuatorfrcrange="-50 50" armature="0.05" damping="1" axis="1 0 0" actuatorfrclimited="true" />
         <geom class="visual" pos="0.0270463 0.032 0.0364" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_lap_belt_1_prt-binary" />
         <geom name="torso_1_0" class="collision" pos="0.0270463 0.032 0.0364" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_lap_belt_1_prt-binary" />
         <body name="torso_2" pos="0.0270463 0.032 -0.0573446">
           <inertial pos="-0.000113508 0.0361525 0.0570963" quat="0.706739 0.707474 -0.000124378 0.000167074" mass="0.425685" diaginertia="0.000829234 0.000604802 0.000436517" />
-          <joint name="torso_roll" class="robot" range="-0.523599 0.523599" actuatorfrcrange="-50 50" damping="1" axis="0 0 -1" actuatorfrclimited="true" />
+          <joint name="torso_roll" class="robot" range="-0.523599 0.523599" actuatorfrcrange="-50 50" armature="0.05" damping="1" axis="0 0 -1" actuatorfrclimited="true" />
           <geom class="visual" pos="0 0.1433 0.0386531" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_lap_belt_2_prt-binary" />
           <geom name="torso_2_0" class="collision" pos="0 0.1433 0.0386531" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_lap_belt_2_prt-binary" />
           <body name="chest" pos="0 0.05 0.0628421">
             <inertial pos="6.01898e-05 0.109172 -0.0384358" quat="0.574691 0.818344 -0.00344353 0.00558685" mass="9.44779" diaginertia="0.12626 0.108735 0.0689493" />
-            <joint name="torso_yaw" class="robot" range="-0.872665 0.872665" actuatorfrcrange="-50 50" damping="1" axis="0 -1 0" actuatorfrclimited="true" />
+            <joint name="torso_yaw" class="robot" range="-0.872665 0.872665" actuatorfrcrange="-50 50" armature="0.05" damping="1" axis="0 -1 0" actuatorfrclimited="true" />
             <geom class="visual" pos="0 0.0928 -0.024189" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_chest_bb_prt-binary" />
             <geom name="chest_0" class="collision" pos="0 0.0928 -0.024189" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_chest_bb_prt-binary" />
             <geom class="visual" pos="0 0.0928 -0.024189" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_neck_1_prt-binary" />
@@ -130,24 +129,24 @@
             <site name="chest" group="4" />
             <body name="r_shoulder_1" pos="-0.120016 0.0928 0.0079693" quat="0 0.258819 0 0.965926">
               <inertial pos="-0.0122656 3.2e-05 -0.00321064" quat="0.923843 -0.00544345 0.382668 0.00707757" mass="0.114862" diaginertia="0.0100036 0.01 0.00999644" />
-              <joint name="r_shoulder_pitch" class="robot" range="-1.66679 0.174533" actuatorfrcrange="-50 50" damping="1" axis="-0.965926 0 0.258819" actuatorfrclimited="true" />
+              <joint name="r_shoulder_pitch" class="robot" range="-1.66679 0.174533" actuatorfrcrange="-50 50" armature="0.05" damping="1" axis="-0.965926 0 0.258819" actuatorfrclimited="true" />
               <geom class="visual" pos="0.0990079 0 -0.0265292" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_shoulder_1_prt-binary" />
               <geom name="r_shoulder_1_0" class="collision" pos="0.0990079 0 -0.0265292" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_shoulder_1_prt-binary" />
               <body name="r_shoulder_2" pos="-0.00758047 0 0.0142102" quat="0.707107 -0.183013 1.00849e-07 -0.683013">
                 <inertial pos="-0.0214142 0.000271725 -0.0194402" quat="-0.0271128 0.922305 0.0516326 0.382037" mass="0.238162" diaginertia="0.0100103 0.01 0.00998966" />
-                <joint name="r_shoulder_roll" class="robot" range="0 2.80649" actuatorfrcrange="-50 50" damping="1" axis="-0.258819 0 -0.965926" actuatorfrclimited="true" />
+                <joint name="r_shoulder_roll" class="robot" range="0 2.80649" actuatorfrcrange="-50 50" armature="0.05" damping="1" axis="-0.258819 0 -0.965926" actuatorfrclimited="true" />
                 <geom class="visual" pos="0.106588 2.31915e-07 -0.0407392" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_shoulder_2_prt-binary" />
                 <geom name="r_shoulder_2_0" class="collision" pos="0.106588 2.31915e-07 -0.0407392" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_shoulder_2_prt-binary" />
                 <body name="r_shoulder_3" pos="-0.0253461 2.3275e-07 -0.00538765" quat="0.991445 -0.126079 -9.78946e-09 0.0337826">
                   <inertial pos="-0.0632158 8.27444e-05 0.0256137" quat="0.414102 0.578567 0.558886 0.425943" mass="1.10423" diaginertia="0.0114392 0.0113832 0.0104961" />
-                  <joint name="r_shoulder_yaw" class="robot" range="-0.645772 1.39626" actuatorfrcrange="-50 50" damping="1" axis="0.965926 0 -0.258819" actuatorfrclimited="true" />
+                  <joint name="r_shoulder_yaw" class="robot" range="-0.645772 1.39626" actuatorfrcrange="-50 50" armature="0.05" damping="1" axis="0.965926 0 -0.258819" actuatorfrclimited="true" />
                   <geom class="visual" pos="0.131934 0 -0.0353516" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_upper_arm_prt-binary" />
                   <geom name="r_shoulder_3_0" class="collision" pos="0.131934 0 -0.0353516" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_r_upper_arm_prt-binary" />
                   <geom class="visual" pos="0.131934 0 -0.0353517" quat="1 0 0 0" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_r_elbow_prt-binary" />
                   <geom name="r_upper_arm_0" class="collision" pos="0.131934 0 -0.0353517" quat="1 0 0 0" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_r_elbow_prt-binary" />
                   <body name="r_elbow_1" pos="-0.127457 -0.0224999 0.049681">
                     <inertial pos="-0.0910955 0.0185487 0.00915626" quat="0.319816 0.651034 0.459788 0.512316" mass="1.18715" diaginertia="0.0365088 0.0363768 0.0303765" />
-                    <joint name="r_elbow" class="robot" range="0.261799 1.85005" actuatorfrcrange="-50 50" damping="1" axis="0 1 0" actuatorfrclimited="true" />
+                    <joint name="r_elbow" class="robot" range="0.261799 1.85005" actuatorfrcrange="-50 50" armature="0.05" damping="1" axis="0 1 0" actuatorfrclimited="true" />
                     <geom class="visual" pos="0.25939 0.0224999 -0.0850326" quat="1 0 0 0" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_r_elbow_prosup_prt-binary" />
                     <geom name="r_elbow_1_0" class="collision" pos="0.25939 0.0224999 -0.0850326" quat="1 0 0 0" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_r_elbow_prosup_prt-binary" />
                     <geom class="visual" pos="0.258425 0.0224999 -0.0847738" quat="1 0 0 0" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_r_forearm_prt-binary" />
@@ -162,24 +161,24 @@
             </body>
             <body name="l_shoulder_1" pos="0.120016 0.0928 0.0079693">
               <inertial pos="-0.008985 -3.3e-05 -0.0088998" quat="-0.00583024 0.923837 0.00758142 0.382666" mass="0.114882" diaginertia="0.0100036 0.01 0.00999644" />
-              <joint name="l_shoulder_pitch" class="robot" range="-1.66679 0.174533" actuatorfrcrange="-50 50" damping="1" axis="0.965926 0 0.258819" actuatorfrclimited="true" />
+              <joint name="l_shoulder_pitch" class="robot" range="-1.66679 0.174533" actuatorfrcrange="-50 50" armature="0.05" damping="1" axis="0.965926 0 0.258819" actuatorfrclimited="true" />
               <geom class="visual" pos="-0.120257 0 -0.032223" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_shoulder_1_prt-binary" />
               <geom name="l_shoulder_1_0" class="collision" pos="-0.120257 0 -0.032223" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_shoulder_1_prt-binary" />
               <body name="l_shoulder_2" pos="-0.013671 0 0.0085204" quat="0.707107 0.183013 0 -0.683013">
                 <inertial pos="0.0214746 0.000268958 -0.0194107" quat="0.922885 0.0218391 0.382274 -0.0409077" mass="0.238162" diaginertia="0.010013 0.01 0.00998696" />
-                <joint name="l_shoulder_roll" class="robot" range="0 2.80649" actuatorfrcrange="-50 50" damping="1" axis="-0.258819 0 0.965926" actuatorfrclimited="true" />
+                <joint name="l_shoulder_roll" class="robot" range="0 2.80649" actuatorfrcrange="-50 50" armature="0.05" damping="1" axis="-0.258819 0 0.965926" actuatorfrclimited="true" />
                 <geom class="visual" pos="-0.106587 1.10801e-07 -0.0407434" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_shoulder_2_prt-binary" />
                 <geom name="l_shoulder_2_0" class="collision" pos="-0.106587 1.10801e-07 -0.0407434" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_shoulder_2_prt-binary" />
                 <body name="l_shoulder_3" pos="0.0253143 1.11636e-07 -0.00540062" quat="0.991445 -0.126079 9.78946e-09 -0.0337826">
                   <inertial pos="0.0633194 0.00012243 0.025614" quat="0.550833 0.431858 0.40853 0.585819" mass="1.10593" diaginertia="0.0114438 0.0113869 0.0104966" />
-                  <joint name="l_shoulder_yaw" class="robot" range="-0.645772 1.39626" actuatorfrcrange="-50 50" damping="1" axis="0.965926 0 0.258819" actuatorfrclimited="true" />
+                  <joint name="l_shoulder_yaw" class="robot" range="-0.645772 1.39626" actuatorfrcrange="-50 50" armature="0.05" damping="1" axis="0.965926 0 0.258819" actuatorfrclimited="true" />
                   <geom class="visual" pos="-0.131901 0 -0.0353428" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_upper_arm_prt-binary" />
                   <geom name="l_shoulder_3_0" class="collision" pos="-0.131901 0 -0.0353428" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_upper_arm_prt-binary" />
                   <geom class="visual" pos="-0.131901 0 -0.0353429" quat="1 0 0 0" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_l_elbow_prt-binary" />
                   <geom name="l_upper_arm_0" class="collision" pos="-0.131901 0 -0.0353429" quat="1 0 0 0" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_l_elbow_prt-binary" />
                   <body name="l_elbow_1" pos="0.127489 -0.0339999 0.0496898">
                     <inertial pos="0.0910405 0.0298717 0.00919213" quat="0.45888 0.512379 0.31863 0.652205" mass="1.18811" diaginertia="0.0365104 0.0363771 0.0303762" />
-                    <joint name="l_elbow" class="robot" range="0.261799 1.85005" actuatorfrcrange="-50 50" damping="1" axis="0 -1 0" actuatorfrclimited="true" />
+                    <joint name="l_elbow" class="robot" range="0.261799 1.85005" actuatorfrcrange="-50 50" armature="0.05" damping="1" axis="0 -1 0" actuatorfrclimited="true" />
                     <geom class="visual" pos="-0.25939 0.0339999 -0.0850326" quat="1 0 0 0" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_l_elbow_prosup_prt-binary" />
                     <geom name="l_elbow_1_0" class="collision" pos="-0.25939 0.0339999 -0.0850326" quat="1 0 0 0" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_l_elbow_prosup_prt-binary" />
                     <geom class="visual" pos="-0.258425 0.0339999 -0.0847738" quat="1 0 0 0" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_l_forearm_prt-binary" />
@@ -197,34 +196,34 @@
       </body>
       <body name="l_hip_1" pos="0.0064515 -0.026 -0.119913" quat="0 0 0 -1">
         <inertial pos="-0.0005108 0.0380923 -8.3e-05" quat="0.706519 0.701948 0.0614495 -0.0657574" mass="0.919725" diaginertia="0.000579182 0.000573129 0.000404525" />
-        <joint name="l_hip_pitch" class="robot" range="-0.785398 2.33874" actuatorfrcrange="-55.5 55.5" damping="1" axis="0 -1 0" actuatorfrclimited="true" />
+        <joint name="l_hip_pitch" class="robot" range="-0.785398 2.33874" actuatorfrcrange="-55.5 55.5" armature="0.05" damping="1" axis="0 -1 0" actuatorfrclimited="true" />
         <geom class="visual" pos="0.0428515 -0.026 0.151913" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_hip_1_prt-binary" />
         <geom name="l_hip_1_0" class="collision" pos="0.0428515 -0.026 0.151913" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_hip_1_prt-binary" />
         <body name="l_hip_2" pos="0 0.0441 0">
           <inertial pos="-0.00107064 9.64911e-05 -0.0535229" quat="0.706904 -0.0132372 -0.0170399 0.70698" mass="0.542199" diaginertia="0.0106189 0.0104513 0.0102795" />
-          <joint name="l_hip_roll" class="robot" range="-0.349066 2.0944" actuatorfrcrange="-37 37" damping="1" axis="1 0 0" actuatorfrclimited="true" />
+          <joint name="l_hip_roll" class="robot" range="-0.349066 2.0944" actuatorfrcrange="-37 37" armature="0.05" damping="1" axis="1 0 0" actuatorfrclimited="true" />
           <geom class="visual" pos="0.0428515 -0.0701 0.151913" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_hip_2_prt-binary" />
           <geom name="l_hip_2_0" class="collision" pos="0.0428515 -0.0701 0.151913" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_hip_2_prt-binary" />
           <geom class="visual" pos="0.0428789 -0.0700248 0.151913" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_l_upper_thigh_prt-binary" />
           <geom name="l_hip_3_0" class="collision" pos="0.0428789 -0.0700248 0.151913" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_l_upper_thigh_prt-binary" />
           <body name="l_upper_leg" pos="-0.0008302 7.52e-05 -0.0887">
             <inertial pos="0.0033869 0.0001018 -0.078916" quat="0.681539 0.00155142 0.0183285 0.731551" mass="1.8084" diaginertia="0.00648824 0.00647988 0.0014557" />
-            <joint name="l_hip_yaw" class="robot" range="-1.39626 1.39626" actuatorfrcrange="-37 37" damping="1" actuatorfrclimited="true" />
+            <joint name="l_hip_yaw" class="robot" range="-1.39626 1.39626" actuatorfrcrange="-37 37" armature="0.05" damping="1" actuatorfrclimited="true" />
             <geom class="visual" pos="0.0437091 -0.0701 0.240813" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_l_thigh_prt-binary" />
             <geom name="l_upper_leg_0" class="collision" pos="0.0437091 -0.0701 0.240813" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_l_thigh_prt-binary" />
             <body name="l_lower_leg" pos="0 0 -0.145825">
               <inertial pos="0.0009998 0.0034969 -0.088567" quat="0.991171 -0.037701 0.041511 0.120144" mass="1.4724" diaginertia="0.0046085 0.00423616 0.00148461" />
-              <joint name="l_knee" class="robot" range="-2.16421 0.0698132" actuatorfrcrange="-37 37" damping="1" axis="0 -1 0" actuatorfrclimited="true" />
+              <joint name="l_knee" class="robot" range="-2.16421 0.0698132" actuatorfrcrange="-37 37" armature="0.05" damping="1" axis="0 -1 0" actuatorfrclimited="true" />
               <geom class="visual" pos="0.0437091 -0.0701 0.386638" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_l_shank_prt-binary" />
               <geom name="l_lower_leg_0" class="collision" pos="0.0437091 -0.0701 0.386638" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_l_shank_prt-binary" />
               <body name="l_ankle_1" pos="0 0 -0.2005">
                 <inertial pos="0.0151531 0.000902 4.2e-05" quat="0.0942725 0.706107 -0.103691 0.694099" mass="0.6798" diaginertia="0.000447943 0.000413255 0.000298766" />
-                <joint name="l_ankle_pitch" class="robot" range="-0.610865 0.610865" actuatorfrcrange="-37 37" damping="1" axis="0 1 0" actuatorfrclimited="true" />
+                <joint name="l_ankle_pitch" class="robot" range="-0.610865 0.610865" actuatorfrcrange="-37 37" armature="0.05" damping="1" axis="0 1 0" actuatorfrclimited="true" />
                 <geom class="visual" pos="0.0437091 -0.0701 0.587138" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_ankle_prt-binary" />
                 <geom name="l_ankle_1_0" class="collision" pos="0.0437091 -0.0701 0.587138" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_ankle_prt-binary" />
                 <body name="l_ankle_2">
                   <inertial pos="0.0182944 0.00317677 -0.0508205" quat="0.055139 0.729649 0.0369804 0.680591" mass="0.64809" diaginertia="0.0115617 0.0114107 0.0103396" />
-                  <joint name="l_ankle_roll" class="robot" range="-0.436332 0.436332" actuatorfrcrange="-37 37" damping="1" axis="1 0 0" actuatorfrclimited="true" />
+                  <joint name="l_ankle_roll" class="robot" range="-0.436332 0.436332" actuatorfrcrange="-37 37" armature="0.05" damping="1" axis="1 0 0" actuatorfrclimited="true" />
                   <geom class="visual" pos="0.0436817 -0.0701752 0.587138" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_foot_prt-binary" />
                   <geom name="l_ankle_2_0" class="collision" pos="0.0436817 -0.0701752 0.587138" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.9 0.9 0.9 1" mesh="sim_sea_2-5_l_foot_prt-binary" />
                   <geom class="visual" pos="0.0437091 -0.0701 0.586938" quat="0.5 0.5 0.5 0.5" type="mesh" rgba="0.635 0.137 0.114 1" mesh="sim_sea_2-5_l_sole_prt-binary" />

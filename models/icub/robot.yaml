@@ -67,6 +67,18 @@ nominal_posture:
   r_shoulder_roll: 0.4
   r_elbow: 0.6
 
+# Joint drives: what `wpgen models build` writes into icub.xml and what the torque controller assumes, from this one
+# description (the controller never reads them back from the simulator, whose plant may differ on purpose).
+# Damping comes from the URDF (<dynamics damping="1"/>, 1.0 N m s/rad), effort limits from the URDF too.
+actuation:
+  # Reflected rotor inertia added to every controlled joint [kg m^2]. iCub's joints have ~100:1 harmonic drives whose
+  # input-side inertia is 0.054e-4 kg m^2 (robotology/whole-body-controllers#49), with the motor rotor of the same
+  # order: n^2 J ~ 0.05-0.1 kg m^2. The lower value; any non-zero value removes the jitter of light links (mujoco#1904).
+  armature: 0.05
+  # URDF efforts at or above this [N m] are placeholders (arms, torso and head say 50000) and are replaced by
+  # controller.torque_max (50 N m); the legs' URDF efforts (55.5 N m hip pitch, 37 N m the others) are kept.
+  effort_placeholder: 1000.0
+
 # Stage defaults: iCub's values, each with its source, are the defaults of wpgen/params.py (one source; the README's
 # parameter table lists them). A section here overrides them for this robot; iCub needs no override.
 planner: {}

@@ -2,7 +2,7 @@
 
 Second step of ``wpgen models build`` (the first is :mod:`wpgen.models.urdf_to_mjcf`). Every
 value not taken from the URDF comes from :class:`wpgen.models.mjcf_settings.MjcfSettings` or
-robot.yaml; models/icub/README.md lists the steps and their reasons.
+robot.yaml (the joint drives: ``robot.actuation``); models/icub/README.md lists the steps and their reasons.
 """
 
 from __future__ import annotations
@@ -71,7 +71,8 @@ def robot_spec(robot: Robot, settings: MjcfSettings) -> mujoco.MjSpec:
     """The robot's MuJoCo spec, without floor (``meshdir`` is this machine's mesh folder).
 
     Starts from the fused URDF tree (:func:`wpgen.models.urdf_to_mjcf.fused_tree`) and adds the
-    joint dynamics, the actuators, the contact classes, the options, the camera and the
+    joint drives of ``robot.actuation`` (armature, damping, effort limits: the values the torque
+    controller assumes), the actuators, the contact classes, the options, the camera and the
     ``stand`` keyframe.
     """
     spec = fused_tree(robot)
@@ -80,11 +81,15 @@ def robot_spec(robot: Robot, settings: MjcfSettings) -> mujoco.MjSpec:
     set_options(spec, settings)
     classes = add_classes(spec, settings)
     assign_geom_classes(spec, robot, classes)
-    efforts = effort_limits(robot, spec, settings)
-    for name in robot.joints:
+    drives = robot.actuation
+    efforts = dict(zip(robot.joints, drives.effort_limit.tolist()))
+    for i, name in enumerate(robot.joints):
         joint = spec.joint(name)
         joint.classname = classes["robot"]
-        joint.armature = settings.armature
+        joint.armature = float(drives.armature[i])
+        damping = np.array(joint.damping)  # MuJoCo's damping coefficients: [0] is the linear (viscous) one
+        damping[0] = drives.damping[i]
+        joint.damping = damping
         joint.actfrcrange = [-efforts[name], efforts[name]]
         joint.actfrclimited = mujoco.mjtLimited.mjLIMITED_TRUE
     add_actuators(spec, robot, efforts)
@@ -123,7 +128,6 @@ def add_classes(spec: mujoco.MjSpec, settings: MjcfSettings) -> dict[str, mujoco
     detection. Visuals are group 2, collisions group 3 (MuJoCo Menagerie's convention).
     """
     robot_class = spec.add_default("robot", spec.default)
-    robot_class.joint.armature = settings.armature
     visual = spec.add_default("visual", robot_class)
     visual.geom.contype = 0
     visual.geom.conaffinity = 0
@@ -161,16 +165,6 @@ def assign_geom_classes(spec: mujoco.MjSpec, robot: Robot, classes: dict[str, mu
     missing = feet - {g.name for g in spec.geoms}
     if missing:
         raise ModelError(f"{robot.urdf_path}: no foot collision box {sorted(missing)}")
-
-
-def effort_limits(robot: Robot, spec: mujoco.MjSpec, settings: MjcfSettings) -> dict[str, float]:
-    """Torque limit [N m] per joint: the URDF effort, or controller.torque_max for placeholders."""
-    torque_max = controller_params(robot).torque_max
-    limits = {}
-    for name in robot.joints:
-        urdf_effort = float(spec.joint(name).actfrcrange[1])
-        limits[name] = torque_max if urdf_effort >= settings.effort_placeholder or urdf_effort <= 0 else urdf_effort
-    return limits
 
 
 def add_actuators(spec: mujoco.MjSpec, robot: Robot, efforts: dict[str, float]) -> None:

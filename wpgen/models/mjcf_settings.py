@@ -1,8 +1,10 @@
 """Physics choices of the MuJoCo model that the URDF does not fix, each with its source.
 
 The URDF gives the kinematics, inertias, joint ranges, effort limits (legs) and
-joint damping; everything MuJoCo needs beyond that lives here, so that
-``wpgen models build`` is a pure function of the URDF, robot.yaml and these values.
+joint damping, robot.yaml the joint drives' armature and effort placeholders
+(``robot.actuation``, which the torque controller reads too); everything MuJoCo needs
+beyond that lives here, so that ``wpgen models build`` is a pure function of the URDF,
+robot.yaml and these values.
 """
 
 from __future__ import annotations
@@ -16,14 +18,6 @@ class MjcfSettings:
 
     Attributes:
         timestep: Physics step [s]: 1 ms, the period of iCub's joint torque loop (paper I, 1 kHz).
-        armature: Reflected rotor inertia added to every joint [kg m^2]. iCub's joints have ~100:1
-            harmonic drives whose input-side inertia is 0.054e-4 kg m^2 (whole-body-controllers
-            issue #49), with the motor rotor of the same order: n^2 J ~ 0.05-0.1 kg m^2. The lower
-            value keeps the rigid-body model of the torque controller (which ignores armature)
-            close to the simulated robot; any non-zero value removes the jitter of light links
-            (mujoco #1904).
-        effort_placeholder: Efforts at or above this [N m] are URDF placeholders (arms, torso and
-            head say 50000) and are replaced by robot.yaml ``controller.torque_max``.
         foot_friction: Sliding friction of the foot boxes [-], the URDF's Gazebo ``mu1 = mu2 = 1``.
         foot_condim: 3 (normal + 2D sliding friction): each box touches the floor at its 4 corners,
             whose tangential forces already resist yaw, so torsional friction (condim 4/6) adds
@@ -39,8 +33,6 @@ class MjcfSettings:
     """
 
     timestep: float = 0.001
-    armature: float = 0.05
-    effort_placeholder: float = 1000.0
     foot_friction: float = 1.0
     foot_condim: int = 3
     foot_solref: tuple[float, float] = (0.005, 1.0)
