@@ -1,7 +1,8 @@
-"""The torque QP (paper III-C) and the MuJoCo -> Pinocchio state conversion it runs on."""
+"""The torque QP (paper III-C) and the state -> Pinocchio conversion it runs on, checked against MuJoCo."""
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import mujoco
@@ -12,8 +13,8 @@ import pytest
 from wpgen.bench.torque import play_run
 from wpgen.control.contacts import contact_rows
 from wpgen.control.dynamics import FEET
-from wpgen.control.mujoco_state import StateMap
 from wpgen.control.qp import QpResult
+from wpgen.control.state import pinocchio_state
 from wpgen.control.torque_qp import TorqueQp
 from wpgen.control.torque_types import FootReference, TorqueReference
 from wpgen.params import GRAVITY, ControllerParams, build_params
@@ -21,7 +22,7 @@ from wpgen.pipeline import plan_to_folder
 from wpgen.robot import load_robot
 from wpgen.scenario import load_scenario
 from wpgen.sim.measure import Sensors
-from wpgen.sim.mujoco_model import load_scene, standing_state, use_actuators
+from wpgen.sim.mujoco_model import load_scene, mujoco_index, standing_state, use_actuators
 
 LOADED = {"left": 160.0, "right": 160.0}
 """Measured normal forces of a robot standing on both feet [N]."""
@@ -40,19 +41,32 @@ def mj_model(robot):
 
 
 @pytest.fixture(scope="module")
+def index(robot, mj_model):
+    return mujoco_index(robot, mj_model)
+
+
+@pytest.fixture(scope="module")
 def params(robot):
     return build_params(ControllerParams, robot.defaults["controller"])
 
 
 @pytest.fixture()
-def controller(robot, params, mj_model):
-    return TorqueQp(robot, params, mj_model)
+def controller(robot, params):
+    return TorqueQp(robot, params)
+
+
+def measure(mj_model, data, index):
+    """The sensors' reading of ``data`` (kinematics recomputed)."""
+    return Sensors(mj_model, data, index).read()
 
 
 @pytest.fixture(scope="module")
-def standing(robot, mj_model):
-    """(q, v) of the robot standing still, Pinocchio conventions."""
-    return StateMap(robot, mj_model).to_pinocchio(standing_state(robot, mj_model), np.zeros(mj_model.nv))
+def standing(robot, mj_model, index):
+    """(q, v) of the robot standing still in MuJoCo, Pinocchio conventions."""
+    data = mujoco.MjData(mj_model)
+    data.qpos[:] = standing_state(robot, mj_model)
+    mujoco.mj_forward(mj_model, data)
+    return pinocchio_state(measure(mj_model, data, index))
 
 
 def reference_at(controller: TorqueQp, q: np.ndarray, v: np.ndarray, **changes) -> TorqueReference:
@@ -84,9 +98,8 @@ def forward_accelerations(controller: TorqueQp, q: np.ndarray, v: np.ndarray, co
 # ----------------------------------------------------------------- state conversion
 
 
-def random_mujoco_state(robot, mj_model, rng) -> mujoco.MjData:
+def random_mujoco_state(robot, mj_model, index, rng) -> mujoco.MjData:
     data = mujoco.MjData(mj_model)
-    index = StateMap(robot, mj_model).index
     data.qpos[:] = standing_state(robot, mj_model)
     data.qpos[index.qpos] += rng.normal(0.0, 0.3, len(robot.joints))
     quat = rng.normal(size=4)
@@ -98,12 +111,10 @@ def random_mujoco_state(robot, mj_model, rng) -> mujoco.MjData:
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
-def test_state_conversion_matches_mujoco_mass_matrix_bias_and_com(robot, mj_model, controller, seed):
-    data = random_mujoco_state(robot, mj_model, np.random.default_rng(seed))
-    state_map = controller.state_map
-    q, v = state_map.from_data(data)
+def test_state_conversion_matches_mujoco_mass_matrix_bias_and_com(robot, mj_model, index, controller, seed):
+    data = random_mujoco_state(robot, mj_model, index, np.random.default_rng(seed))
+    q, v = pinocchio_state(measure(mj_model, data, index))
     terms = controller.dynamics.compute(q, v)
-    index = state_map.index
     order = np.r_[index.base_qvel + np.arange(6), index.qvel]  # MuJoCo dofs in Pinocchio's order
     M_mj = np.zeros((mj_model.nv, mj_model.nv))
     mujoco.mj_fullM(mj_model, data, M_mj)
@@ -121,14 +132,21 @@ def test_state_conversion_matches_mujoco_mass_matrix_bias_and_com(robot, mj_mode
     np.testing.assert_allclose(T.T @ data.qvel[order], v, atol=1e-12)
 
 
-def test_state_conversion_round_trips(robot, mj_model, controller):
-    data = random_mujoco_state(robot, mj_model, np.random.default_rng(3))
-    q, v = controller.state_map.from_data(data)
-    qpos, qvel = controller.state_map.to_mujoco(q, v)
-    np.testing.assert_allclose(qpos, data.qpos, atol=1e-15)
-    np.testing.assert_allclose(qvel, data.qvel, atol=1e-14)
-    q_xyzw = data.qpos[4:7]
-    np.testing.assert_array_equal(q[3:6], q_xyzw)  # Pinocchio (x, y, z, w), MuJoCo (w, x, y, z)
+def test_state_conversion_gives_mujocos_base_pose_and_twist(robot, mj_model, index):
+    data = random_mujoco_state(robot, mj_model, index, np.random.default_rng(3))
+    q, v = pinocchio_state(measure(mj_model, data, index))
+    b, bv = index.base_qpos, index.base_qvel
+    np.testing.assert_array_equal(q[3:7], np.r_[data.qpos[b + 4 : b + 7], data.qpos[b + 3]])  # (x, y, z, w)
+    np.testing.assert_array_equal(q[7:], data.qpos[index.qpos])
+    model = robot.model
+    pin_data = model.createData()
+    pin.forwardKinematics(model, pin_data, q, v)
+    np.testing.assert_allclose(pin_data.oMi[1].translation, data.xpos[index.base_body], atol=1e-12)
+    np.testing.assert_allclose(pin_data.oMi[1].rotation, data.xmat[index.base_body].reshape(3, 3), atol=1e-12)
+    world = pin.getVelocity(model, pin_data, 1, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+    np.testing.assert_allclose(world.linear, data.qvel[bv : bv + 3], atol=1e-12)  # world linear velocity
+    np.testing.assert_allclose(v[3:6], data.qvel[bv + 3 : bv + 6], atol=0.0)  # base-frame angular velocity
+    np.testing.assert_array_equal(v[6:], data.qvel[index.qvel])
 
 
 def test_drifts_are_the_derivatives_of_the_task_velocities(controller, standing):
@@ -236,6 +254,15 @@ def test_a_foot_whose_plan_and_force_disagree_is_relaxed_into_the_cost(controlle
         -controller.params.torque_feet_kp[2] * controller.params.torque_touchdown_depth, rel=1e-6)
 
 
+def test_the_contact_force_threshold_is_a_controller_parameter(robot, params, controller, standing):
+    q, v = standing
+    light = {"left": 160.0, "right": 5.0}  # the right foot touches with 5 N
+    assert controller.solve(q, v, reference_at(controller, q, v), light).contacts == {"left": True, "right": True}
+    strict = TorqueQp(robot, dataclasses.replace(params, contact_force_min=20.0))
+    command = strict.solve(q, v, reference_at(strict, q, v), light)
+    assert command.contacts == {"left": True, "right": False} and command.strict["right"] is False
+
+
 def test_an_infeasible_stack_falls_back_to_relaxed_tasks_then_to_the_last_torque(controller, standing, monkeypatch):
     q, v = standing
     impossible = reference_at(controller, q, v, com_acc=np.array([30.0, 0.0, 0.0]))  # far beyond friction
@@ -253,9 +280,9 @@ def test_an_infeasible_stack_falls_back_to_relaxed_tasks_then_to_the_last_torque
     assert stats["relaxed"] == 1 and stats["held"] == 1 and stats["failed:NumericalError"] == 2
 
 
-def test_updating_clarabel_gives_the_solution_of_a_fresh_solver(robot, params, mj_model, controller, standing):
+def test_updating_clarabel_gives_the_solution_of_a_fresh_solver(robot, params, controller, standing):
     q, v = standing
-    rebuilt = TorqueQp(robot, params, mj_model, rebuild=True)
+    rebuilt = TorqueQp(robot, params, rebuild=True)
     for com_acc in ([0.0, 0.0, 0.0], [0.2, -0.1, 0.0], [-0.3, 0.2, 0.1]):
         ref = reference_at(controller, q, v, com_acc=np.array(com_acc))
         np.testing.assert_allclose(controller.solve(q, v, ref, LOADED).tau, rebuilt.solve(q, v, ref, LOADED).tau,
@@ -266,21 +293,21 @@ def test_updating_clarabel_gives_the_solution_of_a_fresh_solver(robot, params, m
 # ----------------------------------------------------------------- closed loop in MuJoCo
 
 
-def test_stands_two_seconds_in_mujoco_under_torque_control(robot, mj_model, controller):
+def test_stands_two_seconds_in_mujoco_under_torque_control(robot, mj_model, index, controller):
     data = mujoco.MjData(mj_model)
     data.qpos[:] = standing_state(robot, mj_model)
     mujoco.mj_forward(mj_model, data)
-    sensors = Sensors(mj_model, data, controller.state_map.index)
-    q, v = controller.state_map.from_data(data)
+    sensors = Sensors(mj_model, data, index)
+    q, v = pinocchio_state(sensors.read())
     ref = reference_at(controller, q, v, posture=robot.nominal_posture.copy())
-    motors = controller.state_map.index.motor_actuators
+    motors = index.motor_actuators
     steps_per_tick = round(controller.dt / mj_model.opt.timestep)
     errors = []
     for step in range(round(2.0 / mj_model.opt.timestep)):
         if step % steps_per_tick == 0:  # QP at 100 Hz, torque held between ticks, physics at 1 kHz
             measurement = sensors.read()
             errors.append(np.linalg.norm(measurement.com - ref.com))
-            q, v = controller.state_map.from_data(data)
+            q, v = pinocchio_state(measurement)
             command = controller.solve(q, v, ref, {foot: c.fz for foot, c in measurement.contacts.items()})
             assert np.all(np.isfinite(command.tau))
             data.ctrl[motors] = command.tau

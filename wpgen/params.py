@@ -192,6 +192,9 @@ class ControllerParams:
                           bounds=(0.0, 1000.0, True))
     torque_max: float = param(50.0, "N m", "joint torque cap where the URDF gives none (WBC tau_max)",
                               bounds=(0.0, 1000.0, False))
+    contact_force_min: float = param(2.0, "N", "torque QP: a foot planned in contact is a contact of the QP once its "
+                                     "measured normal force exceeds this (research/mujoco_walking.md: planned AND "
+                                     "> 2 N; 20 N left the robot hovering)", bounds=(0.0, 1000.0, True))
     torque_com_kp: float = param(150.0, "1/s^2", "torque QP CoM stiffness (research/mujoco_walking.md: ~150 walked, "
                                  "40 gave 7 mm on turn_right)", bounds=(0.0, 1e5, True))
     torque_com_kd: float = param(24.5, "1/s", "torque QP CoM damping, 2 sqrt(kp)", bounds=(0.0, 1e4, True))

@@ -22,6 +22,7 @@ import mujoco
 import numpy as np
 import pandas as pd
 
+from wpgen.control.state import pinocchio_state
 from wpgen.control.torque_qp import TorqueQp
 from wpgen.ik.whole_body import mean_yaw
 from wpgen.planner.angles import yaw_difference
@@ -29,7 +30,7 @@ from wpgen.control.torque_types import FootReference, TorqueReference
 from wpgen.params import ControllerParams, build_params
 from wpgen.robot import Robot, load_robot
 from wpgen.sim.measure import Sensors
-from wpgen.sim.mujoco_model import load_scene, use_actuators
+from wpgen.sim.mujoco_model import MujocoIndex, load_scene, mujoco_index, use_actuators
 
 FALL_HEIGHT = 0.3
 """A base lower than this above its start [m] is a fall."""
@@ -102,13 +103,15 @@ def plan_references(trajectory: pd.DataFrame, robot: Robot, dt: float) -> list[T
     return refs
 
 
-def initial_qpos(trajectory: pd.DataFrame, robot: Robot, controller: TorqueQp) -> np.ndarray:
+def initial_qpos(trajectory: pd.DataFrame, robot: Robot, model: mujoco.MjModel, index: MujocoIndex) -> np.ndarray:
     """MuJoCo qpos of the plan's t = 0 configuration (the IK's base pose and joints)."""
     row = trajectory.iloc[0]
-    q = robot.q_from_joints(row[["base_x", "base_y", "base_z"]].to_numpy(dtype=float),
-                            row[["base_qx", "base_qy", "base_qz", "base_qw"]].to_numpy(dtype=float),
-                            row[[f"q_{j}" for j in robot.joints]].to_numpy(dtype=float))
-    return controller.state_map.to_mujoco(q, np.zeros(controller.nv))[0]
+    qpos = model.qpos0.copy()
+    b = index.base_qpos
+    qpos[b : b + 3] = row[["base_x", "base_y", "base_z"]].to_numpy(dtype=float)
+    qpos[b + 3 : b + 7] = row[["base_qw", "base_qx", "base_qy", "base_qz"]].to_numpy(dtype=float)
+    qpos[index.qpos] = row[[f"q_{j}" for j in robot.joints]].to_numpy(dtype=float)
+    return qpos
 
 
 def play_run(run_dir: str | Path, *, qp_period: float = 0.01, duration: float | None = None,
@@ -122,14 +125,15 @@ def play_run(run_dir: str | Path, *, qp_period: float = 0.01, duration: float | 
     model = load_scene(robot)
     use_actuators(model, "torque")
     plan_dt = float(meta["dt"])
-    controller = TorqueQp(robot, params, model, qp_period, rebuild=rebuild)
+    controller = TorqueQp(robot, params, qp_period, rebuild=rebuild)
     refs = plan_references(trajectory, robot, plan_dt)
+    index = mujoco_index(robot, model)
     data = mujoco.MjData(model)
-    data.qpos[:] = initial_qpos(trajectory, robot, controller)
+    data.qpos[:] = initial_qpos(trajectory, robot, model, index)
     mujoco.mj_forward(model, data)
-    sensors = Sensors(model, data, controller.state_map.index)
-    motors = controller.state_map.index.motor_actuators
-    base_z0 = float(data.qpos[controller.state_map.index.base_qpos + 2])
+    sensors = Sensors(model, data, index)
+    motors = index.motor_actuators
+    base_z0 = float(data.qpos[index.base_qpos + 2])
     steps_per_tick = max(1, round(qp_period / model.opt.timestep))
     end = duration if duration is not None else float(trajectory["t"].iloc[-1])
     n_steps = round(end / model.opt.timestep)
@@ -142,10 +146,10 @@ def play_run(run_dir: str | Path, *, qp_period: float = 0.01, duration: float | 
             measurement = sensors.read()
             com_errors.append(np.linalg.norm(measurement.com - ref.com))
             soles.append((t, measurement.lfoot, measurement.rfoot))
-            q, v = controller.state_map.from_data(data)
+            q, v = pinocchio_state(measurement)
             command = controller.solve(q, v, ref, {foot: c.fz for foot, c in measurement.contacts.items()})
             data.ctrl[motors] = command.tau
-            if data.qpos[controller.state_map.index.base_qpos + 2] < base_z0 - FALL_HEIGHT or sensors.touching_floor():
+            if data.qpos[index.base_qpos + 2] < base_z0 - FALL_HEIGHT or sensors.touching_floor():
                 fell = True
                 break
         mujoco.mj_step(model, data)

@@ -2,10 +2,10 @@
 
 The Pinocchio model is a copy of ``robot.model`` with
 
-- the MJCF's joint armature on the mass-matrix diagonal (``model.armature``, which
-  Pinocchio's CRBA adds) and its viscous damping in the bias, ``h = C nu + G + D nu``
-  (MuJoCo applies ``-D qvel`` as a passive force), so that the QP and the simulator
-  agree on M and h;
+- the joints' armature on the mass-matrix diagonal (``model.armature``, which Pinocchio's
+  CRBA adds) and their viscous damping in the bias, ``h = C nu + G + D nu`` (the drive
+  opposes ``-D nu``), both from the robot description (:mod:`wpgen.control.model`), the
+  values the MJCF is built with, so that the QP and the simulated robot agree on M and h;
 - one contact frame per foot at the bottom of the foot box, ``CONTACT_FRAMES``, with the
   sole frame's orientation: the URDF sole frames sit 10.5 mm above the surface that
   touches the floor (research/mujoco_walking.md), and a CoP constraint written about the
@@ -20,11 +20,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 import pinocchio as pin
 
-from wpgen.control.mujoco_state import StateMap
+from wpgen.control.model import ControlModel
 from wpgen.robot import Robot
 
 FEET = ("left", "right")
@@ -76,22 +75,6 @@ class DynamicsTerms:
     chest: FrameTerms
 
 
-def contact_depth(robot: Robot, mj_model: mujoco.MjModel) -> float:
-    """Height of the bottom of the foot box in the sole frame [m] (-0.0105 for iCub), from the MuJoCo model."""
-    index = StateMap(robot, mj_model).index
-    data = mujoco.MjData(mj_model)
-    mujoco.mj_kinematics(mj_model, data)
-    depths = []
-    for foot in FEET:
-        site, geom = index.sole_sites[foot], index.foot_geoms[foot]
-        R_world_site = data.site_xmat[site].reshape(3, 3)
-        R_world_geom = data.geom_xmat[geom].reshape(3, 3)
-        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-        corners_world = data.geom_xpos[geom] + (signs * mj_model.geom_size[geom]) @ R_world_geom.T
-        depths.append(float(((corners_world - data.site_xpos[site]) @ R_world_site)[:, 2].min()))
-    return min(depths)
-
-
 def with_contact_frames(robot: Robot, depth: float) -> pin.Model:
     """A copy of ``robot.model`` with ``CONTACT_FRAMES`` at ``depth`` [m] along each sole frame's z axis."""
     model = pin.Model(robot.model)
@@ -103,21 +86,21 @@ def with_contact_frames(robot: Robot, depth: float) -> pin.Model:
 
 
 class WholeBodyDynamics:
-    """Computes :class:`DynamicsTerms` of the robot on a Pinocchio state, MJCF armature and damping included.
+    """Computes :class:`DynamicsTerms` of the robot on a Pinocchio state, armature and damping included.
 
     Args:
         robot: The robot.
-        mj_model: The compiled MuJoCo model the robot runs in (armature, damping, foot boxes).
+        control: Its armature, damping and foot contact geometry (:func:`wpgen.control.model.control_model`).
     """
 
-    def __init__(self, robot: Robot, mj_model: mujoco.MjModel) -> None:
-        state_map = StateMap(robot, mj_model)
-        self.depth = contact_depth(robot, mj_model)
+    def __init__(self, robot: Robot, control: ControlModel) -> None:
+        self.depth = control.contact_depth
         """Height of the contact frames in the sole frames [m] (negative: below)."""
         self.model = with_contact_frames(robot, self.depth)
-        self.model.armature[:] = state_map.armature()
+        self.model.armature[:] = control.armature
         self.data = self.model.createData()
-        self.damping = state_map.damping()
+        self.damping = control.damping
+        """(nv,) viscous damping [N m s/rad] in h."""
         self.frame_ids = {foot: self.model.getFrameId(CONTACT_FRAMES[foot]) for foot in FEET}
         self.chest_id = self.model.getFrameId(robot.frames.chest)
         self._zero = np.zeros(self.model.nv)
@@ -168,5 +151,4 @@ class WholeBodyDynamics:
         )
 
 
-__all__ = ["CONTACT_FRAMES", "FEET", "DynamicsTerms", "FrameTerms", "WholeBodyDynamics", "contact_depth",
-           "with_contact_frames"]
+__all__ = ["CONTACT_FRAMES", "FEET", "DynamicsTerms", "FrameTerms", "WholeBodyDynamics", "with_contact_frames"]

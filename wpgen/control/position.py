@@ -19,6 +19,7 @@ import numpy as np
 from wpgen.architecture import BodyReferences
 from wpgen.control.base import PositionCommand
 from wpgen.control.feedback import ComFeedback
+from wpgen.control.state import RobotState
 from wpgen.ik.whole_body import TaskErrors, UnreachableTargetError, WholeBodyIk
 from wpgen.params import DT, IkParams
 from wpgen.robot import Robot
@@ -61,7 +62,7 @@ class PositionController:
         self._last = self._command(refs.com, "ok")
         return self._last
 
-    def feet_targets(self, refs_next: BodyReferences, measured: Any) -> tuple[np.ndarray, np.ndarray]:
+    def feet_targets(self, refs_next: BodyReferences, measured: RobotState | None) -> tuple[np.ndarray, np.ndarray]:
         """Sole targets of the IK: the planned poses, or, closed loop, the measured poses of the feet that stand.
 
         The IK's world is then the robot's (a foot on the ground is where it is, not where it was planned
@@ -88,7 +89,8 @@ class PositionController:
             targets.append(target)
         return targets[0], targets[1]
 
-    def command(self, refs_next: BodyReferences, refs_now: BodyReferences, measured: Any) -> PositionCommand:
+    def command(self, refs_next: BodyReferences, refs_now: BodyReferences,
+                measured: RobotState | None) -> PositionCommand:
         """Joint set-points for sample refs_next.k given the state measured at refs_now.t."""
         if measured is None:
             target = refs_next.com

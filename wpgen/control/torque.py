@@ -2,8 +2,9 @@
 
 Every tick the QP (:class:`~wpgen.control.torque_qp.TorqueQp`, eq. 20-28) turns the references of
 the current sample (the MPC's CoM with its acceleration as feedforward, the planned soles with
-their velocities and accelerations, the planner's load) and the measured MuJoCo state into joint
-torques for the motors, held over the control period. The postural task follows the whole-body
+their velocities and accelerations, the planner's load) and the measured state
+(:class:`~wpgen.control.state.RobotState`) into joint torques for the motors, held over the control
+period. The postural task follows the whole-body
 IK of the same references (the paper's Fig. 6: the IK output feeds the QP's posture), solved
 one sample ahead.
 """
@@ -12,11 +13,11 @@ from __future__ import annotations
 
 from typing import Any
 
-import mujoco
 import numpy as np
 
 from wpgen.architecture import BodyReferences
 from wpgen.control.base import PositionCommand
+from wpgen.control.state import RobotState, pinocchio_state
 from wpgen.control.torque_qp import TorqueQp
 from wpgen.control.torque_types import FootReference, TorqueCommand, TorqueReference
 from wpgen.ik.whole_body import UnreachableTargetError, WholeBodyIk, mean_yaw
@@ -25,22 +26,20 @@ from wpgen.robot import Robot
 
 
 class TorqueController:
-    """Torque QP + IK posture, commanding MuJoCo's motors.
+    """Torque QP + IK posture, commanding the joint motors.
 
     Args:
-        robot: The robot.
-        params: Controller parameters (``torque_*`` gains and weights).
+        robot: The robot: the QP's model (armature, damping, torque limits, foot contact geometry) is its description.
+        params: Controller parameters (``torque_*`` gains and weights, ``contact_force_min``).
         ik_params: IK parameters (posture references).
-        mj_model: The simulated model (armature, damping, torque limits, contact frames).
         dt: Control period [s].
     """
 
     mode = "torque"
 
-    def __init__(self, robot: Robot, params: ControllerParams, ik_params: IkParams, mj_model: mujoco.MjModel,
-                 dt: float = DT) -> None:
+    def __init__(self, robot: Robot, params: ControllerParams, ik_params: IkParams, dt: float = DT) -> None:
         self.robot = robot
-        self.qp = TorqueQp(robot, params, mj_model, dt)
+        self.qp = TorqueQp(robot, params, dt)
         self.ik = WholeBodyIk(robot, ik_params, dt=dt)
         self.posture = robot.nominal_posture.copy()
         self.ik_failures = 0
@@ -64,13 +63,13 @@ class TorqueController:
                                right=feet["right"], left_load=refs.left_load, posture=self.posture,
                                torso_yaw=mean_yaw(float(refs.lfoot[3]), float(refs.rfoot[3])))
 
-    def torque(self, refs_now: BodyReferences, measured: Any) -> TorqueCommand:
+    def torque(self, refs_now: BodyReferences, measured: RobotState) -> TorqueCommand:
         """Torques for the period starting at refs_now.t, from the state measured then."""
-        q, v = self.qp.state_map.to_pinocchio(measured.qpos, measured.qvel)
+        q, v = pinocchio_state(measured)
         fz = {foot: contact.fz for foot, contact in measured.contacts.items()}
         return self.qp.solve(q, v, self.reference(refs_now), fz)
 
-    def command(self, refs_next: BodyReferences, refs_now: BodyReferences, measured: Any) -> TorqueCommand:
+    def command(self, refs_next: BodyReferences, refs_now: BodyReferences, measured: RobotState) -> TorqueCommand:
         """Torques for [t_k, t_k+1) (references and state of sample k), then the posture of sample k+1."""
         command = self.torque(refs_now, measured)
         try:

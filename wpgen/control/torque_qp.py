@@ -6,9 +6,10 @@ accelerations are the affine function of u given by the floating-base dynamics (
 
     nu_dot(u) = M^-1 (S^T tau + J_c^T f - h),
 
-with M and h from Pinocchio on the measured state, the MJCF's armature and damping
-included (:mod:`wpgen.control.dynamics`). Why this form rather than nu_dot as extra
-variables bound by the dynamics equality: it is the paper's, and it is the smallest QP
+with M and h from Pinocchio on the measured state, the joints' armature and damping
+included (:mod:`wpgen.control.dynamics`; the robot description's values,
+:mod:`wpgen.control.model`). Why this form rather than nu_dot as extra variables bound
+by the dynamics equality: it is the paper's, and it is the smallest QP
 (35 variables in double support, 29 in single support, against 64 + 29 dynamics rows);
 the price is dense blocks (M^-1 couples everything), which clarabel's factorisation
 handles at this size. The dynamics therefore hold exactly at every solution.
@@ -26,9 +27,9 @@ handles at this size. The dynamics therefore hold exactly at every solution.
   dynamics: the torque realising s_ddot* includes g), ``torque_weight`` ||tau||^2 and the
   load-switching term w_f (F_r ||f_l||^2 + F_l ||f_r||^2), all halved.
 - Constraints: eq. 27 per foot in contact (:mod:`wpgen.control.contacts`) and the motors'
-  torque limits (the tighter of the MJCF motor ranges and ``torque_max``).
+  torque limits (the tighter of the robot's effort limits, ``robot.actuation``, and ``torque_max``).
 - Contact state: a foot is a contact of the QP when planned in contact AND its measured
-  normal force exceeds ``CONTACT_FORCE_MIN`` (2 N; 20 N left the robot hovering). A foot that
+  normal force exceeds ``contact_force_min`` (2 N; 20 N left the robot hovering). A foot that
   is not a contact has no wrench variable: its wrench is zero by construction.
 
 Fallbacks, counted in ``counts``: if clarabel does not solve the stack, every high-priority
@@ -45,19 +46,17 @@ import time
 from collections import Counter
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 
+from wpgen.actuation import BASE_NV
 from wpgen.control.contacts import ROWS_PER_FOOT, ContactRows, contact_rows
 from wpgen.control.dynamics import FEET, DynamicsTerms, WholeBodyDynamics
-from wpgen.control.mujoco_state import BASE_NV, StateMap
+from wpgen.control.model import control_model
 from wpgen.control.qp import FixedQp, QpResult
 from wpgen.control.tasks import linear_pd, pose_pd, rotation_pd, yaw_rotation
 from wpgen.control.torque_types import TorqueCommand, TorqueReference
 from wpgen.params import DT, ControllerParams
 from wpgen.robot import Robot
-from wpgen.sim.measure import CONTACT_FORCE_MIN
-from wpgen.sim.mujoco_index import standing_state
 from wpgen.timing import Timings
 
 WRENCH = 6
@@ -103,30 +102,29 @@ class TorqueQp:
     """Stack-of-tasks torque controller (paper III-C) on the measured state.
 
     Args:
-        robot: The robot (Pinocchio model, joints, soles, chest frame).
-        params: Gains and weights (``ControllerParams``: the ``torque_*`` fields and the WBC ones).
-        mj_model: The MuJoCo model the robot runs in: armature, damping, foot boxes, motor limits.
+        robot: The robot (Pinocchio model, joints, soles, chest frame, joint drives): the QP's whole model.
+        params: Gains, weights and thresholds (``ControllerParams``: the ``torque_*`` fields and the WBC ones).
         dt: QP period [s]; informative (the QP is static), e.g. for the caller's torque hold.
         rebuild: Build clarabel anew every tick instead of updating it (to measure what updating buys).
     """
 
-    def __init__(self, robot: Robot, params: ControllerParams, mj_model: mujoco.MjModel, dt: float = DT, *,
-                 rebuild: bool = False) -> None:
+    def __init__(self, robot: Robot, params: ControllerParams, dt: float = DT, *, rebuild: bool = False) -> None:
         self.robot = robot
         self.params = params
         self.dt = dt
         self.rebuild = rebuild
-        self.dynamics = WholeBodyDynamics(robot, mj_model)
-        self.state_map = StateMap(robot, mj_model)
+        self.control = control_model(robot)
+        self.dynamics = WholeBodyDynamics(robot, self.control)
         self.nv = self.dynamics.model.nv
         self.nj = self.nv - BASE_NV
-        self.tau_max = np.minimum(self.state_map.torque_limits(), params.torque_max)
+        self.tau_max = np.minimum(self.control.torque_limits, params.torque_max)
+        """(23,) torque bound per joint [N m]."""
         self.contact: dict[str, ContactRows] = {
             foot: contact_rows(robot.soles[foot], params.friction, params.torsional_friction, params.fz_min,
                                params.torque_cop_margin)
             for foot in FEET
         }
-        self.R_upright_chest = self._upright_chest_rotation(mj_model)
+        self.R_upright_chest = self.control.R_world_chest_upright
         self._joint_selection = np.eye(self.nv)[BASE_NV:]
         self._inequality_cache: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray]] = {}
         self._solvers: dict[tuple[bool, ...], FixedQp] = {}
@@ -135,7 +133,7 @@ class TorqueQp:
         self.timings = Timings()
 
     def solve(self, q: np.ndarray, v: np.ndarray, ref: TorqueReference, measured_fz: dict[str, float]) -> TorqueCommand:
-        """Joint torques for the measured state (q, v) (Pinocchio conventions, see :class:`StateMap`).
+        """Joint torques for the measured state (q, v) (Pinocchio conventions, :func:`wpgen.control.state.pinocchio_state`).
 
         Args:
             q: (30,) configuration; v: (29,) velocity (base linear velocity in the base frame).
@@ -148,7 +146,7 @@ class TorqueQp:
         start = time.perf_counter()
         terms = self.dynamics.compute(q, v)
         self.timings.add("model", time.perf_counter() - start)
-        loaded = {foot: float(measured_fz.get(foot, 0.0)) > CONTACT_FORCE_MIN for foot in FEET}
+        loaded = {foot: float(measured_fz.get(foot, 0.0)) > self.params.contact_force_min for foot in FEET}
         planned = {foot: ref.foot(foot).contact for foot in FEET}
         active = {foot: planned[foot] and loaded[foot] for foot in FEET}
         strict = {"com": True, **{foot: planned[foot] == loaded[foot] for foot in FEET}}
@@ -308,11 +306,6 @@ class TorqueQp:
             else:
                 out[foot] = np.zeros(WRENCH)
         return out
-
-    def _upright_chest_rotation(self, mj_model: mujoco.MjModel) -> np.ndarray:
-        """R_world_chest at the nominal standing posture facing +x: the torso reference at yaw 0."""
-        q, v = self.state_map.to_pinocchio(standing_state(self.robot, mj_model), np.zeros(mj_model.nv))
-        return self.dynamics.compute(q, v).chest.rotation
 
 
 __all__ = ["QpProblem", "TaskRow", "TorqueQp"]

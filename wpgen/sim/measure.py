@@ -49,6 +49,8 @@ class FootContact:
 class Measurement:
     """The robot's state at one instant (world frame, CONTRACT.md conventions).
 
+    The fields a controller reads are those of :class:`wpgen.control.state.RobotState`.
+
     Attributes:
         t: Simulation time [s].
         base_position: (3,) root link origin [m]; base_quat_wxyz: (4,) its orientation.
@@ -58,7 +60,6 @@ class Measurement:
         lfoot, rfoot: (4,) sole poses (x, y, z, yaw) [m, m, m, rad], yaw in (-pi, pi].
         contacts: {"left": FootContact, "right": FootContact}.
         tau: (23,) joint torques the actuators applied in the last physics step [N m].
-        qpos, qvel: The whole MuJoCo state (for controllers that convert it, e.g. to Pinocchio's).
     """
 
     t: float
@@ -73,8 +74,6 @@ class Measurement:
     rfoot: np.ndarray
     contacts: dict[str, FootContact]
     tau: np.ndarray
-    qpos: np.ndarray
-    qvel: np.ndarray
 
     def cop(self) -> np.ndarray:
         """(2,) centre of pressure of both feet [m] (NaN when neither carries weight)."""
@@ -180,8 +179,6 @@ class Sensors:
             rfoot=sole_pose(d, ix.sole_sites["right"]),
             contacts=self.foot_contacts(),
             tau=d.qfrc_actuator[ix.qvel].copy(),
-            qpos=d.qpos.copy(),
-            qvel=d.qvel.copy(),
         )
 
     def touching_floor(self) -> list[str]:

@@ -144,7 +144,7 @@ def simulate(
     else:
         from wpgen.control.torque import TorqueController
 
-        controller = TorqueController(robot, cparams, params["ik"], plant.model)
+        controller = TorqueController(robot, cparams, params["ik"])
     return _run(scenario, robot, params, loop, plant, controller, com_feedback, timings, on_progress, should_stop,
                 zmp_shift is not None)
 
