@@ -49,6 +49,8 @@ class FootContact:
 class Measurement:
     """The robot's state at one instant (world frame, CONTRACT.md conventions).
 
+    The fields a controller reads are those of :class:`wpgen.control.state.RobotState`.
+
     Attributes:
         t: Simulation time [s].
         base_position: (3,) root link origin [m]; base_quat_wxyz: (4,) its orientation.
@@ -60,7 +62,6 @@ class Measurement:
             sole frame in the world, R = Rz(yaw) Ry(pitch) Rx(roll)); (0, 0) for a sole flat on the floor.
         contacts: {"left": FootContact, "right": FootContact}.
         tau: (23,) joint torques the actuators applied in the last physics step [N m].
-        qpos, qvel: The whole MuJoCo state (for controllers that convert it, e.g. to Pinocchio's).
     """
 
     t: float
@@ -75,8 +76,6 @@ class Measurement:
     rfoot: np.ndarray
     contacts: dict[str, FootContact]
     tau: np.ndarray
-    qpos: np.ndarray
-    qvel: np.ndarray
     lfoot_tilt: np.ndarray = field(default_factory=lambda: np.zeros(2))
     rfoot_tilt: np.ndarray = field(default_factory=lambda: np.zeros(2))
 
@@ -198,8 +197,6 @@ class Sensors:
             rfoot=sole_pose(d, ix.sole_sites["right"]),
             contacts=self.foot_contacts(),
             tau=d.qfrc_actuator[ix.qvel].copy(),
-            qpos=d.qpos.copy(),
-            qvel=d.qvel.copy(),
             lfoot_tilt=sole_tilt(d, ix.sole_sites["left"]),
             rfoot_tilt=sole_tilt(d, ix.sole_sites["right"]),
         )
