@@ -156,6 +156,10 @@ def _mutated(path: str, value: object, delete: bool = False) -> str:
         ("ik", {"backend": "pinocchio"}, "ik.backend", "must be 'placo'"),
         ("pushes", [{"t": 1.0, "body": "chest", "force": [0, 40], "duration": 0.1}], "pushes.0.force", ""),
         ("pushes", [{"t": 99.0, "body": "chest", "force": [0, 40, 0], "duration": 0.1}], "pushes.0.t", "after"),
+        ("pushes", [{"t": 1.0, "body": "pelvis", "force": [0, 40, 0], "duration": 0.1}], "pushes.0.body",
+         "no body 'pelvis' in robot 'icub'; valid: root_link, l_hip_1, "),
+        ("pushes", [{"t": 1.0, "body": "head", "force": [0, 40, 0], "duration": 0.1}], "pushes.0.body",
+         "r_elbow_1"),  # a URDF link that the simulated robot fuses into its parent (the chest)
     ],
 )
 def test_bad_fields_are_named(path: str, value: object, field: str, words: str) -> None:

@@ -113,6 +113,8 @@ vary:
 
 @pytest.mark.parametrize("text, where, what", [
     ("name: b\nbase: short.yaml\nmodes: [plan, walk]\n", "b.yaml:3", "modes.1"),
+    ("name: b\nbase: short.yaml\nmodes: [position]\nset:\n  pushes: [{t: 2.0, body: pelvis, force: [0, 30, 0], "
+     "duration: 0.1}]\nvary:\n  reference.length: [0.08, 0.1]\n", "b.yaml:5", "no body 'pelvis' in robot 'icub'; valid: "),
     ("name: b\nbase: short.yaml\nmodes: [plan]\nvary:\n  pushes[0].force[1]: [10]\n", "b.yaml:5", "no item 0"),
     ("name: b\nbase: short.yaml\nmodes: [plan]\nvary:\n  reference.length: [0.08]\n  planner.t_min: [1.0, 1.2]\n",
      "b.yaml:6", "vary.planner.t_min"),

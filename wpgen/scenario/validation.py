@@ -10,6 +10,7 @@ previews no further than the planner plans) and points each problem at its YAML 
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +21,7 @@ from wpgen.mpc.backends import backend_chain
 from wpgen.mpc.rules import mpc_param_problems
 from wpgen.params import DT, ControllerParams, IkParams, MpcParams, PlannerParams, build_params, field_problems
 from wpgen.planner.rules import Problem, reference_problems
-from wpgen.robot import read_robot_yaml
+from wpgen.robot import read_robot_yaml, urdf_location
 from wpgen.scenario.messages import describe
 from wpgen.scenario.schema import Scenario, _FieldError
 from wpgen.scenario.yaml_lines import Lines, dotted, nearest_line, read_yaml
@@ -33,6 +34,35 @@ STAGES = {"planner": PlannerParams, "mpc": MpcParams, "ik": IkParams, "controlle
 
 def _path(field: str) -> tuple[Any, ...]:
     return tuple(int(p) if p.isdigit() else p for p in field.split("."))
+
+
+@functools.lru_cache(maxsize=8)
+def _urdf_bodies(urdf: Path, base: str, joints: tuple[str, ...]) -> tuple[str, ...]:
+    import xml.etree.ElementTree as ET
+
+    children = {j.get("name"): j.find("child") for j in ET.parse(urdf).getroot().iter("joint")}
+    bodies = [base] + [children[n].get("link") for n in joints if children.get(n) is not None]
+    return tuple(dict.fromkeys(b for b in bodies if b))
+
+
+def robot_bodies(spec: dict[str, Any]) -> tuple[str, ...]:
+    """The bodies a push can act on: the base link and the child link of each controlled joint (robot.yaml).
+
+    These are the simulated robot's bodies: the MuJoCo model keeps the moving links only and fuses every
+    other URDF link (a sensor frame, the head, a hand) into its parent. Read from the URDF text (a few
+    tens of ms, cached), without building the Pinocchio or MuJoCo model.
+    """
+    urdf, _share = urdf_location(spec)
+    return _urdf_bodies(urdf, str(spec["frames"]["base"]), tuple(spec.get("joints") or ()))
+
+
+def push_problems(scenario: Scenario, spec: dict[str, Any]) -> list[Problem]:
+    """A push on a body the simulated robot does not have (the message lists the valid names)."""
+    if not scenario.pushes:
+        return []
+    bodies = robot_bodies(spec)
+    return [(f"pushes.{i}.body", f"no body '{p.body}' in robot '{scenario.robot}'; valid: {', '.join(bodies)}")
+            for i, p in enumerate(scenario.pushes) if p.body not in bodies]
 
 
 def stage_problems(scenario: Scenario, spec: dict[str, Any]) -> list[Problem]:
@@ -56,7 +86,7 @@ def stage_problems(scenario: Scenario, spec: dict[str, Any]) -> list[Problem]:
             backend_chain(backend)
         except InputError as exc:
             problems.append(("mpc.backend", str(exc).removeprefix("mpc.backend: ")))
-    return problems
+    return problems + push_problems(scenario, spec)
 
 
 def _check_stages(scenario: Scenario, source: str, lines: Lines) -> None:
@@ -123,4 +153,5 @@ def stage_params(scenario: Scenario, robot_defaults: dict[str, dict[str, Any]]) 
     }
 
 
-__all__ = ["MAX_FILE_BYTES", "STAGES", "load_scenario", "parse_scenario", "stage_params", "stage_problems"]
+__all__ = ["MAX_FILE_BYTES", "STAGES", "load_scenario", "parse_scenario", "push_problems", "robot_bodies", "stage_params",
+           "stage_problems"]
