@@ -134,7 +134,7 @@ def test_another_scenarios_run_is_replaced_only_with_force(tmp_path: Path) -> No
     write_run(run, _files(2.0, scenario="straight"), force=True)
     assert read_run(run).meta["scenario"] == "straight"
     (run / "meta.json").write_text("{broken")
-    with pytest.raises(RunFolderError, match="a plan whose meta.json cannot be read"):
+    with pytest.raises(RunFolderError, match=r"meta.json: not valid JSON \(line 1: .*\); use --force"):
         check_replaceable(run, "straight")
     check_replaceable(run, "straight", force=True)
 

@@ -203,25 +203,29 @@ def plan(
 
     The planner, the ZMP MPC and the IK; the run folder (default runs/<name>/)
     is written atomically. It replaces a previous run folder of the same
-    scenario (wpgen's own files in it, simulation outputs included, belong to
-    the old plan and go), another scenario's only with --force, and never a
-    folder holding files wpgen did not write.
+    scenario, i.e. planned from the same file (edited since) or from the same
+    content (wpgen's own files in it, simulation outputs included, belong to
+    the old plan and go); another scenario's (another file with other content,
+    even of the same name) only with --force; and never a folder holding files
+    wpgen did not write.
     """
     with _errors():
-        from wpgen.io import check_replaceable, write_run
+        from wpgen.io import RunOwner, check_replaceable, write_run
         from wpgen.pipeline import plan_scenario, run_files
+        from wpgen.provenance import scenario_spec
         from wpgen.scenario import load_scenario
 
         spec = load_scenario(scenario)
         target = out_dir if out_dir is not None else Path("runs") / spec.name
-        check_replaceable(target, spec.name, force=force)  # before any work: a bad --out is bad input
+        owner = RunOwner.of(scenario_spec(spec), scenario)
+        check_replaceable(target, spec.name, force=force, owner=owner)  # before any work: a bad --out is bad input
         progress = StageProgress(quiet)
         started = time.perf_counter()
         try:
             result = plan_scenario(spec, on_progress=progress)
         finally:
             progress.close()
-        folder = write_run(target, run_files(result), force=force)
+        folder = write_run(target, run_files(result), force=force, source=scenario)
         wall = time.perf_counter() - started
         if not quiet:
             steps = sum(1 for f in result.plan.footholds if f.impact_time > 0)
@@ -246,12 +250,17 @@ class Feedback(str, Enum):
 
 
 def _parse_times(text: str | None) -> list[float]:
+    """The --snapshots times [s]: finite and >= 0 (the end of the walk is checked once the scenario is known)."""
+    import math
+
     if not text:
         return []
     try:
         times = [float(item) for item in text.split(",") if item.strip()]
     except ValueError:
         raise typer.BadParameter(f"--snapshots: expected times in seconds separated by commas, got {text!r}") from None
+    if not all(math.isfinite(t) for t in times):
+        raise typer.BadParameter(f"--snapshots: times must be finite numbers of seconds, got {text!r}")
     if any(t < 0 for t in times):
         raise typer.BadParameter("--snapshots: times must be >= 0 s")
     return times
@@ -266,18 +275,27 @@ def simulate(
                                                 help="Position-mode CoM loop: none | ik | mpc-blend (default controller.feedback)."),
     video: Optional[Path] = typer.Option(None, "--video", help="Also render an MP4 of the walk (30 fps, tracking camera)."),
     snapshots: Optional[str] = typer.Option(None, "--snapshots", help="Also write PNG stills at these times [s], e.g. 0,1,2,3."),
+    force: bool = typer.Option(False, "--force", help="Re-plan a run folder holding another scenario's plan, or one "
+                               "whose plan cannot be read (its simulations go with it)."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no summary (a fall is still said)."),
 ) -> None:
-    """Walk the scenario in MuJoCo, planner, MPC and controller in the loop; write sim_<mode>.*."""
+    """Walk the scenario in MuJoCo, planner, MPC and controller in the loop; write sim_<mode>.*.
+
+    A scenario file is planned into its run folder first unless the folder holds its current plan (see
+    `wpgen plan` for what may be replaced). An interrupted simulation (Ctrl-C) is written as
+    sim_<mode>.partial.*, beside a complete result, which it never replaces.
+    """
     with _errors():
         import signal
 
-        from wpgen.sim.session import prepare_run, simulate_into
+        from wpgen.sim.render import check_snapshot_times, check_video_path
+        from wpgen.sim.session import prepare_run, sim_name, simulate_into
 
-        if video is not None and video.suffix.lower() != ".mp4":
-            raise typer.BadParameter("--video: the file must end in .mp4")
+        if video is not None:
+            check_video_path(video)
         times = _parse_times(snapshots)
-        scenario, folder, reused = prepare_run(target, out_dir, quiet=quiet, progress=StageProgress(quiet))
+        scenario, folder, reused = prepare_run(target, out_dir, quiet=quiet, force=force, progress=StageProgress(quiet),
+                                               check=lambda s: check_snapshot_times(times, s.duration))
         received: list[int] = []
         previous = {sig: signal.signal(sig, lambda signum, _frame: received.append(signum))
                     for sig in (signal.SIGINT, signal.SIGTERM)}
@@ -300,11 +318,14 @@ def simulate(
                       f"{info['real_time_factor']:.1f}x real time"
                       + (f"; CoM RMS {1e3 * com:.2f} mm" if com is not None else "")
                       + (f", landing max {1e3 * landing:.1f} mm" if landing is not None else ""), soft_wrap=True)
-        out.print(str(folder / f"sim_{mode.value}.json"))
+        written = folder / f"{sim_name(mode.value, bool(info.get('interrupted')))}.json"
+        out.print(str(written))
         if received:
             signum = received[0]
+            kept = folder / f"{sim_name(mode.value)}.json"
             err.print(f"{'interrupted' if signum == signal.SIGINT else 'terminated'}: wrote the "
-                      f"{info['simulated_time']:.2f} s simulated so far (completed: false)")
+                      f"{info['simulated_time']:.2f} s simulated so far to {written.name} (completed: false)"
+                      + (f"; the complete {kept.name} is kept" if kept.is_file() else ""), soft_wrap=True)
             _exit_after_signal(130 if signum == signal.SIGINT else 143)
         if info["fell"] or info.get("failure"):
             raise typer.Exit(1)
@@ -335,14 +356,18 @@ class SimProgress(LateProgress):
 
 @app.command()
 def view(
-    run: Path = typer.Argument(..., help="Run folder with a simulation (sim_position.parquet or sim_torque.parquet)."),
+    run: Path = typer.Argument(..., help="Run folder with a simulation (sim_position.parquet or sim_torque.parquet), "
+                               "or a scenario file (its run folder, runs/<name>/)."),
     mode: SimMode = typer.Option(SimMode.position, "--mode", help="Which simulation to show."),
 ) -> None:
-    """Replay a simulated walk in MuJoCo's interactive viewer (needs a display)."""
-    with _errors():
-        from wpgen.sim.session import view_run
+    """Replay a simulated walk in MuJoCo's interactive viewer (needs a display).
 
-        view_run(run, mode.value)
+    MuJoCo's own log goes to the temporary folder, not to MUJOCO_LOG.TXT in the working directory.
+    """
+    with _errors():
+        from wpgen.sim.session import view_run, view_target
+
+        view_run(view_target(run), mode.value)
 
 
 class PushPhase(str, Enum):

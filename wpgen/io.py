@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import errno
 import fnmatch
+import hashlib
 import json
 import math
 import os
@@ -390,13 +391,68 @@ def _writable_reason(folder: Path) -> str | None:
     return None
 
 
-def check_replaceable(out_dir: Path, scenario: str | None = None, *, force: bool = False) -> Path:
+@dataclass(frozen=True)
+class RunOwner:
+    """What a run folder belongs to: the content of the scenario it was planned from and the file it was read from.
+
+    Attributes:
+        scenario: The scenario's name.
+        sha256: :func:`scenario_sha256` of the scenario as loaded (meta.json ``scenario_spec``).
+        file: The scenario file, resolved (None: not planned from a file).
+    """
+
+    scenario: str
+    sha256: str
+    file: str | None = None
+
+    @classmethod
+    def of(cls, spec: dict[str, Any], source: Path | str | None) -> "RunOwner":
+        """The owner of a plan of scenario `spec` (its JSON form) read from file `source`."""
+        resolved = str(Path(source).resolve()) if source is not None else None
+        return cls(str(spec.get("name")), scenario_sha256(spec), resolved)
+
+    def describe(self) -> str:
+        return f"{self.file} (scenario '{self.scenario}')" if self.file else f"scenario '{self.scenario}'"
+
+
+def scenario_sha256(spec: dict[str, Any]) -> str:
+    """SHA-256 of a scenario as loaded (its JSON form, keys sorted): equal for equal content, whatever the file's layout."""
+    text = json.dumps(spec, sort_keys=True, separators=(",", ":"), default=_json_default)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _owner_problem(meta: dict[str, Any], scenario: str | None, owner: RunOwner | None) -> str | None:
+    """Why a run folder of meta.json `meta` is not the plan of `owner` (or of scenario `scenario`), None when it is.
+
+    A folder planned from the same content (from any file, by any wpgen version) or from the same file (edited
+    since) is the same run's; a folder from an older wpgen that recorded no content hash is compared by name.
+    """
+    previous_sha = meta.get("scenario_sha256")
+    previous_file = meta.get("scenario_file")
+    previous_name = meta.get("scenario") if isinstance(meta.get("scenario"), str) else None
+    if owner is not None and isinstance(previous_sha, str):
+        if previous_sha == owner.sha256 or (previous_file and owner.file and previous_file == owner.file):
+            return None
+        made = f"{previous_file} (scenario '{previous_name}')" if previous_file else f"scenario '{previous_name}'"
+        return f"holds the plan of {made}, not of {owner.describe()}: another scenario's content"
+    wanted = owner.scenario if owner is not None else scenario
+    if wanted is None or previous_name == wanted:
+        return None
+    held = f"the plan of scenario '{previous_name}'" if previous_name else "a plan whose meta.json does not name its scenario"
+    return f"holds {held}, not of '{wanted}'"
+
+
+def check_replaceable(out_dir: Path, scenario: str | None = None, *, force: bool = False, owner: RunOwner | None = None,
+                      hint: str = "use --force to replace it, or choose another --out") -> Path:
     """Refuse to replace anything but a previous run folder (or an empty folder); returns the resolved path.
 
     `--out` may point anywhere: an existing file, a home folder or a source tree
     must never be moved aside and deleted by a run. A previous run folder is
     replaced only if it holds no file wpgen did not write and, unless `force`,
-    if its plan is of the same `scenario` (when given).
+    if it is the plan of the same scenario: of `owner` (same content, or the
+    same file) when given, else of the same `scenario` name (when given). A
+    run folder whose meta.json cannot be read is replaced only with `force`.
+    `hint` ends the refusal (what the user can do).
     """
     out_dir = Path(out_dir)
     if out_dir.is_symlink():
@@ -419,13 +475,14 @@ def check_replaceable(out_dir: Path, scenario: str | None = None, *, force: bool
                 f"{out_dir}: the run folder holds files wpgen did not write ({shown}); refusing to delete them: "
                 "move them out of the folder or choose another --out"
             )
-        if scenario is not None and not force:
-            previous = _meta_scenario(resolved)
-            if previous != scenario:
-                held = f"the plan of scenario '{previous}'" if previous else "a plan whose meta.json cannot be read"
-                raise RunFolderError(
-                    f"{out_dir}: holds {held}, not of '{scenario}'; use --force to replace it, or choose another --out"
-                )
+        if (scenario is not None or owner is not None) and not force:
+            try:
+                meta = read_meta(resolved)
+            except RunFolderError as exc:
+                raise RunFolderError(f"{exc}; {hint} (its simulations go with it)") from None
+            problem = _owner_problem(meta, scenario, owner)
+            if problem:
+                raise RunFolderError(f"{out_dir}: {problem}; {hint} (its simulations go with it)")
     ancestor = resolved.parent
     while not ancestor.exists():
         ancestor = ancestor.parent
@@ -437,31 +494,91 @@ def check_replaceable(out_dir: Path, scenario: str | None = None, *, force: bool
     return resolved
 
 
-def _meta_scenario(run: Path) -> str | None:
+def read_meta(run: Path) -> dict[str, Any]:
+    """meta.json of run folder `run`, checked: a JSON object of a format this wpgen reads.
+
+    Raises:
+        RunFolderError: naming the file: missing, unreadable, not JSON, not an object, or another format_version.
+    """
+    path = Path(run) / "meta.json"
     try:
-        name = json.loads((run / "meta.json").read_text()).get("scenario")
-    except (OSError, ValueError, AttributeError):
-        return None
-    return name if isinstance(name, str) else None
+        meta = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise RunFolderError(f"{path}: no such file (not a run folder; run `wpgen plan` first)") from None
+    except json.JSONDecodeError as exc:
+        raise RunFolderError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
+    except UnicodeDecodeError as exc:
+        raise RunFolderError(f"{path}: not UTF-8 text (byte {exc.start})") from None
+    except OSError as exc:
+        raise RunFolderError(f"{path}: cannot be read ({describe_os_error(exc)})") from None
+    if not isinstance(meta, dict):
+        raise RunFolderError(f"{path}: expected a JSON object, got {type(meta).__name__}")
+    check_format_version(path, meta)
+    return meta
 
 
-def write_run(out_dir: Path, files: RunFiles, *, force: bool = False) -> Path:
+def check_format_version(path: Path, data: dict[str, Any]) -> None:
+    """Refuse a run-folder file (meta.json, sim_*.json) whose ``format_version`` is not :data:`FORMAT_VERSION`.
+
+    A file without one (written by hand, or by a test) is read as the current format.
+    """
+    version = data.get("format_version", FORMAT_VERSION)
+    if version != FORMAT_VERSION or isinstance(version, bool):
+        import wpgen
+
+        raise RunFolderError(f"{path}: format_version {version!r} is not one this wpgen ({wpgen.__version__}) reads "
+                             f"(format {FORMAT_VERSION}); re-plan the scenario with this wpgen, or use the wpgen that wrote it")
+
+
+def check_plan_readable(run: Path) -> None:
+    """The plan files of run folder `run` can be read (meta.json checked, the CSV and the parquet parsed).
+
+    Raises:
+        RunFolderError: naming the first file that cannot be read, and why.
+    """
+    run = Path(run)
+    read_meta(run)
+    for name, reader in (("footsteps.csv", pd.read_csv), ("trajectory.parquet", pq.read_table)):
+        try:
+            reader(run / name)
+        except FileNotFoundError:
+            raise RunFolderError(f"{run / name}: no such file (not a complete run folder; run `wpgen plan` first)") from None
+        except (ValueError, OSError, pa.ArrowException, pd.errors.ParserError) as exc:
+            raise RunFolderError(f"{run / name}: cannot be read ({_short(exc)})") from None
+
+
+def _short(exc: BaseException) -> str:
+    """The first line of an exception's message, at most 200 characters."""
+    text = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+    return text[:200] + ("..." if len(text) > 200 else "")
+
+
+def write_run(out_dir: Path, files: RunFiles, *, force: bool = False, source: Path | str | None = None) -> Path:
     """Write a complete run folder atomically; returns its path.
+
+    When ``files.meta`` holds the scenario as loaded (``scenario_spec``), meta.json also records what the folder
+    belongs to (:class:`RunOwner`): ``scenario_sha256`` (its content) and ``scenario_file`` (`source`, resolved).
 
     Args:
         out_dir: The run folder.
         files: Its contents; ``files.meta["scenario"]`` names the scenario.
         force: Replace a previous run folder even if it holds another scenario's plan.
+        source: The scenario file the plan was read from (None: not from a file).
 
     Raises:
         RunFolderError: `out_dir` exists and may not be replaced (see :func:`check_replaceable`), or cannot be written.
     """
-    target = check_replaceable(out_dir, files.meta.get("scenario"), force=force)
+    meta = dict(files.meta)
+    owner = None
+    if isinstance(meta.get("scenario_spec"), dict):
+        owner = RunOwner.of(meta["scenario_spec"], source)
+        meta["scenario_sha256"], meta["scenario_file"] = owner.sha256, owner.file
+    target = check_replaceable(out_dir, files.meta.get("scenario"), force=force, owner=owner)
     try:
         with atomic_folder(target) as tmp:
             files.footsteps.to_csv(tmp / "footsteps.csv", index=False, float_format="%.6f")
             write_table(tmp / "trajectory.parquet", files.trajectory)
-            (tmp / "meta.json").write_text(dumps_json(files.meta))
+            (tmp / "meta.json").write_text(dumps_json(meta))
     except OSError as exc:
         raise RunFolderError(f"{out_dir}: cannot be written ({describe_os_error(exc)})") from None
     return Path(out_dir)
@@ -511,6 +628,22 @@ def write_into_run(folder: Path, name: str, data: Payload) -> Path:
     return path
 
 
+def remove_from_run(folder: Path, name: str) -> None:
+    """Remove the extra file `name` (``sim_*``) from run folder `folder`, if it is there.
+
+    Raises:
+        RunFolderError: The file cannot be removed.
+    """
+    if "/" in name or os.sep in name or not any(fnmatch.fnmatchcase(name, p) for p in EXTRA_FILE_PATTERNS):
+        raise ValueError(f"{name!r}: only files named {' or '.join(EXTRA_FILE_PATTERNS)} are removed from a run folder")
+    path = Path(folder) / name
+    try:
+        with _signals_deferred():
+            path.unlink(missing_ok=True)
+    except OSError as exc:
+        raise RunFolderError(f"{path}: cannot be removed ({describe_os_error(exc)})") from None
+
+
 def is_run_folder(path: Path) -> bool:
     return Path(path).is_dir() and all((Path(path) / name).is_file() for name in RUN_FILES)
 
@@ -523,15 +656,14 @@ def read_run(path: Path) -> RunFiles:
     missing = [name for name in RUN_FILES if not (path / name).is_file()]
     if missing:
         raise RunFolderError(f"{path}: not a complete run folder (missing {', '.join(missing)}); run `wpgen plan` first")
-    try:
-        meta = json.loads((path / "meta.json").read_text())
-        return RunFiles(
-            footsteps=pd.read_csv(path / "footsteps.csv"),
-            trajectory=pd.read_parquet(path / "trajectory.parquet"),
-            meta=meta,
-        )
-    except (ValueError, OSError, pa.ArrowException) as exc:
-        raise RunFolderError(f"{path}: cannot be read: {exc}") from None
+    meta = read_meta(path)
+    frames = {}
+    for name, reader in (("footsteps.csv", pd.read_csv), ("trajectory.parquet", pd.read_parquet)):
+        try:
+            frames[name] = reader(path / name)
+        except (ValueError, OSError, pa.ArrowException) as exc:
+            raise RunFolderError(f"{path / name}: cannot be read ({_short(exc)})") from None
+    return RunFiles(footsteps=frames["footsteps.csv"], trajectory=frames["trajectory.parquet"], meta=meta)
 
 
 __all__ = [
@@ -540,7 +672,10 @@ __all__ = [
     "RUN_FILES",
     "UNITS",
     "RunFiles",
+    "RunOwner",
     "atomic_folder",
+    "check_format_version",
+    "check_plan_readable",
     "check_replaceable",
     "clean_stale_siblings",
     "column_unit",
@@ -550,7 +685,10 @@ __all__ = [
     "foreign_entries",
     "is_run_folder",
     "parquet_bytes",
+    "read_meta",
     "read_run",
+    "remove_from_run",
+    "scenario_sha256",
     "stale_siblings",
     "write_file_atomically",
     "write_into_run",

@@ -7,6 +7,10 @@ Each run is simulated in up to three ways, the rows of the report's comparison t
 - ``open-loop``: the same without CoM feedback (``--feedback none``), in the sibling ``<runs>/<label>-open-loop/``;
 - ``torque``: the stack-of-tasks torque QP (paper Fig. 6). Where the torque simulation is not available (not
   built in this version, or it failed), the run records why and the report shows the sections it can.
+
+A simulation the user made in the run folder with other settings (``wpgen simulate --feedback none``) is never
+replaced: the report simulates in its own sibling ``<runs>/<label>-<mode>-<feedback>/``. A simulation that
+cannot be read is reported as missing, with the reason.
 """
 
 from __future__ import annotations
@@ -17,8 +21,9 @@ from pathlib import Path
 from typing import Any, Callable
 
 import pandas as pd
+import pyarrow as pa
 
-from wpgen.errors import WpgenError
+from wpgen.errors import RunFolderError, WpgenError
 
 MODES = ("position", "open-loop", "torque")
 """Simulations a report can show, in the order of its tables."""
@@ -78,68 +83,108 @@ Progress = Callable[[str], None]
 """Called with a one-line description of each step as it starts."""
 
 
-def _sim_is_current(folder: Path, sim_mode: str, feedback_none: bool) -> bool:
-    """``sim_<mode>.*`` are there, ran to the end (or fell) and, for open loop, without CoM feedback."""
+def wanted_feedback(scenario: Any, sim_mode: str, feedback: str | None) -> str:
+    """The CoM loop a simulation of the report runs with: `feedback`, else the mode's default (``wpgen simulate``'s)."""
+    if feedback is not None:
+        return feedback
+    if sim_mode == "torque":
+        return "none"
+    from wpgen.robot import load_robot
+    from wpgen.scenario import stage_params
+
+    return str(stage_params(scenario, load_robot(scenario.robot).defaults)["controller"].feedback)
+
+
+def _sim_state(folder: Path, sim_mode: str, feedback: str) -> tuple[str, str]:
+    """What ``sim_<mode>.*`` of `folder` is, for a simulation with CoM loop `feedback`, and why.
+
+    ``absent``; ``current`` (ran to the end or fell, with that loop); ``stale`` (the same settings, stopped by a
+    failure or older: re-simulating it loses nothing); ``other`` (a complete simulation made with other
+    settings: someone's, not to replace); ``unreadable`` (the reason names the file).
+    """
+    from wpgen.io import check_format_version
+
     path = folder / f"sim_{sim_mode}.json"
-    if not path.is_file() or not (folder / f"sim_{sim_mode}.parquet").is_file():
-        return False
+    table = folder / f"sim_{sim_mode}.parquet"
+    if not path.exists() and not table.exists():
+        return "absent", ""
     try:
         info = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return False
+        if not isinstance(info, dict):
+            raise ValueError(f"expected a JSON object, got {type(info).__name__}")
+        check_format_version(path, info)
+    except FileNotFoundError:
+        return "unreadable", f"{path}: no such file (beside {table.name})"
+    except RunFolderError as exc:
+        return "unreadable", str(exc)
+    except (OSError, ValueError) as exc:
+        return "unreadable", f"{path}: cannot be read ({_first_line(exc)})"
+    if info.get("feedback") is not None and info.get("feedback") != feedback:
+        return "other", f"{path} was made with --feedback {info.get('feedback')}"
     if not (info.get("completed") or info.get("fell")):
-        return False
-    return (info.get("feedback") == "none") == feedback_none or sim_mode == "torque"
+        return "stale", ""
+    return "current", ""
 
 
-def _ensure_plan(scenario: Any, folder: Path, progress: Progress, what: str) -> None:
-    """Plan `scenario` into `folder` unless the folder already holds its current plan."""
-    from wpgen.io import check_replaceable
-    from wpgen.pipeline import plan_to_folder
-    from wpgen.sim.session import run_is_current
+def _first_line(exc: BaseException) -> str:
+    return (str(exc).strip().splitlines() or [type(exc).__name__])[0][:200]
+
+
+def _ensure_plan(scenario: Any, folder: Path, progress: Progress, what: str, source: str | None) -> None:
+    """Plan `scenario` into `folder` unless the folder already holds its current plan (and it can be read)."""
+    from wpgen.io import check_plan_readable
+    from wpgen.sim.session import plan_into, run_is_current
 
     if run_is_current(folder, scenario):
-        return
-    check_replaceable(folder)
+        try:
+            check_plan_readable(folder)
+            return
+        except RunFolderError as exc:
+            raise RunFolderError(f"{exc}; re-plan it with `wpgen plan ... --out {folder}` or remove it") from None
     progress(f"plan {what}")
-    plan_to_folder(scenario, folder)
-
-
-def _simulate(scenario: Any, folder: Path, sim_mode: str, feedback: str | None, progress: Progress, label: str,
-              mode: str) -> None:
-    from wpgen.sim.session import simulate_into
-
-    if _sim_is_current(folder, sim_mode, feedback == "none"):
-        return
-    progress(f"simulate {label} ({mode})")
-    simulate_into(scenario, folder, sim_mode, feedback=feedback)
+    plan_into(scenario, folder, source, hint=f"choose another --runs folder, or move {folder} away")
 
 
 def _load_sim(folder: Path, sim_mode: str, mode: str) -> Simulation:
-    info = json.loads((folder / f"sim_{sim_mode}.json").read_text())
-    return Simulation(mode, pd.read_parquet(folder / f"sim_{sim_mode}.parquet"), info, folder)
+    """The simulation of `folder`; :class:`RunFolderError` naming the file that cannot be read."""
+    path = folder / f"sim_{sim_mode}.json"
+    info = json.loads(path.read_text())
+    table = folder / f"sim_{sim_mode}.parquet"
+    try:
+        frame = pd.read_parquet(table)
+    except (OSError, ValueError, pa.ArrowException) as exc:
+        raise RunFolderError(f"{table}: cannot be read ({_first_line(exc)})") from None
+    return Simulation(mode, frame, info, folder)
 
 
 def gather_run(target: Path, runs_dir: Path, modes: tuple[str, ...] = MODES,
                progress: Progress = lambda _line: None) -> Run:
     """Plan (unless current) and simulate (unless current) one target in `modes`; load everything.
 
-    A simulation that cannot run (the stage is not built, or it failed) is recorded in ``Run.missing`` with
-    its reason; bad input (scenario, run folder) is raised.
+    A simulation is made where the report expects it: ``position`` and ``torque`` in the run folder,
+    ``open-loop`` in the sibling ``<runs>/<label>-open-loop/``. A simulation already there that was made
+    with other settings (``wpgen simulate --feedback ...``) is someone's and is kept: the report simulates in
+    the sibling ``<runs>/<label>-<mode>-<feedback>/`` instead. A simulation that cannot run (the stage is not
+    built, or it failed) or cannot be read is recorded in ``Run.missing`` with its reason, and the rest is
+    reported; bad input (scenario, run folder) is raised.
 
     Raises:
-        InputError: The target is neither a scenario file nor a run folder, or a run folder cannot be written.
+        InputError: The target is neither a scenario file nor a run folder, a run folder cannot be read or written.
     """
+    from wpgen.io import check_plan_readable, read_meta
     from wpgen.scenario import load_scenario
-    from wpgen.sim.session import scenario_of_run
+    from wpgen.sim.session import scenario_of_run, simulate_into
 
     target = Path(target)
     if target.is_dir():
         scenario, folder = scenario_of_run(target), target
+        check_plan_readable(folder)
+        source = read_meta(folder).get("scenario_file")
     else:
         scenario = load_scenario(target)
         folder = Path(runs_dir) / scenario.name
-        _ensure_plan(scenario, folder, progress, scenario.name)
+        source = str(target)
+        _ensure_plan(scenario, folder, progress, scenario.name, source)
     label = folder.name
     sims: dict[str, Simulation] = {}
     missing: dict[str, str] = {}
@@ -147,25 +192,45 @@ def gather_run(target: Path, runs_dir: Path, modes: tuple[str, ...] = MODES,
         sim_folder, sim_mode, feedback = folder, mode, None
         if mode == "open-loop":
             sim_folder, sim_mode, feedback = Path(runs_dir) / f"{label}{OPEN_LOOP_SUFFIX}", "position", "none"
-            _ensure_plan(scenario, sim_folder, progress, f"{label} (open-loop copy)")
-        try:
-            _simulate(scenario, sim_folder, sim_mode, feedback, progress, label, mode)
-        except WpgenError as exc:
-            if exc.exit_code == 2:
-                raise
-            missing[mode] = f"{mode} simulation not available: {exc}"
+            _ensure_plan(scenario, sim_folder, progress, f"{label} (open-loop copy)", source)
+        loop = wanted_feedback(scenario, sim_mode, feedback)
+        state, why = _sim_state(sim_folder, sim_mode, loop)
+        if state == "other" and mode != "open-loop":
+            progress(f"{why}: kept; the report simulates {label} ({mode}, {loop}) in {label}-{mode}-{loop}/")
+            sim_folder = Path(runs_dir) / f"{label}-{mode}-{loop}"
+            _ensure_plan(scenario, sim_folder, progress, f"{label} ({mode} copy)", source)
+            state, why = _sim_state(sim_folder, sim_mode, loop)
+        if state == "unreadable":
+            missing[mode] = f"{mode} simulation not readable: {why}"
             continue
-        sims[mode] = _load_sim(sim_folder, sim_mode, mode)
+        if state != "current":
+            if state == "other":
+                progress(f"replacing the report's own {why}")
+            progress(f"simulate {label} ({mode})")
+            try:
+                simulate_into(scenario, sim_folder, sim_mode, feedback=feedback)
+            except WpgenError as exc:
+                if exc.exit_code == 2:
+                    raise
+                missing[mode] = f"{mode} simulation not available: {exc}"
+                continue
+        try:
+            sims[mode] = _load_sim(sim_folder, sim_mode, mode)
+        except (RunFolderError, OSError, ValueError) as exc:
+            missing[mode] = f"{mode} simulation not readable: {exc}"
+    from wpgen.io import read_run
+
+    plan = read_run(folder)
     return Run(
         label=label,
         folder=folder,
         scenario=scenario,
-        meta=json.loads((folder / "meta.json").read_text()),
-        footsteps=pd.read_csv(folder / "footsteps.csv"),
-        trajectory=pd.read_parquet(folder / "trajectory.parquet"),
+        meta=plan.meta,
+        footsteps=plan.footsteps,
+        trajectory=plan.trajectory,
         sims=sims,
         missing=missing,
     )
 
 
-__all__ = ["MODES", "OPEN_LOOP_SUFFIX", "Progress", "Run", "Simulation", "gather_run"]
+__all__ = ["MODES", "OPEN_LOOP_SUFFIX", "Progress", "Run", "Simulation", "gather_run", "wanted_feedback"]

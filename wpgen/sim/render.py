@@ -8,14 +8,16 @@ shadows and reflections (6x cheaper on a CPU); stills keep them.
 
 from __future__ import annotations
 
+import math
 import os
+import tempfile
 from pathlib import Path
 from typing import Iterable
 
 import numpy as np
 import pandas as pd
 
-from wpgen.errors import WpgenError
+from wpgen.errors import InputError, WpgenError
 from wpgen.robot import Robot
 from wpgen.sim.mjcf_names import CAMERA
 
@@ -28,6 +30,47 @@ STILL_SIZE = (960, 540)
 
 class RenderError(WpgenError):
     """Offscreen rendering is not available (no OpenGL context)."""
+
+
+def check_video_path(path: Path) -> Path:
+    """Refuse, before any simulation, a video path that cannot be written (an .mp4 file in a writable folder).
+
+    The folder is probed by creating (and removing) a temporary file in it, as the video is written: a
+    temporary sibling renamed into place.
+
+    Raises:
+        InputError: One line naming the path and why.
+    """
+    from wpgen.io import describe_os_error
+
+    path = Path(path)
+    if path.suffix.lower() != ".mp4":
+        raise InputError(f"--video {path}: the file must end in .mp4")
+    if path.is_dir():
+        raise InputError(f"--video {path}: is a folder; give the .mp4 file to write")
+    folder = path.parent
+    if not folder.is_dir():
+        raise InputError(f"--video {path}: no such folder {folder}")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=f".{path.stem}.probe-", suffix=path.suffix, dir=folder)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise InputError(f"--video {path}: cannot write into {folder} ({describe_os_error(exc)})") from None
+    if path.exists() and not os.access(path, os.W_OK) and not os.access(folder, os.W_OK):
+        raise InputError(f"--video {path}: cannot be replaced (permission denied)")
+    return path
+
+
+def check_snapshot_times(times: Iterable[float], duration: float) -> list[float]:
+    """The still times [s], each finite and within the walk (0 to `duration`); raises :class:`InputError` otherwise."""
+    times = list(times)
+    for t in times:
+        if not math.isfinite(t):
+            raise InputError(f"--snapshots: {t} is not a time; give finite times in seconds, e.g. 0,1,2")
+        if not 0.0 <= t <= duration + 1e-9:
+            raise InputError(f"--snapshots: {t:g} s is outside the walk (0 to {duration:g} s)")
+    return times
 
 
 def _renderer(robot: Robot, width: int, height: int):
@@ -118,4 +161,4 @@ def render_stills(robot: Robot, frame: pd.DataFrame, times: list[float], folder:
     return paths
 
 
-__all__ = ["CAMERA", "RenderError", "render_stills", "render_video"]
+__all__ = ["CAMERA", "RenderError", "check_snapshot_times", "check_video_path", "render_stills", "render_video"]
