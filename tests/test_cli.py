@@ -236,3 +236,190 @@ def test_sigterm_handler_is_restored_after_a_command() -> None:
     before = signal.getsignal(signal.SIGTERM)
     assert runner.invoke(app, ["validate", "scenarios/straight.yaml"]).exit_code == 0
     assert signal.getsignal(signal.SIGTERM) is before
+
+
+# ---------------------------------------------------------------------------------------------------------------------
+# Nothing lost (issue 16): each test reproduces a defect found by a new-user trial.
+
+SHORT_WALK = Path("tests/regress/short_walk.yaml")
+
+
+@pytest.fixture(scope="module")
+def planned(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """tests/regress/short_walk.yaml planned once (2 s); copy it with :func:`_run_copy` before changing it."""
+    out = tmp_path_factory.mktemp("planned") / "short_walk"
+    result = runner.invoke(app, ["plan", str(SHORT_WALK), "--out", str(out), "--quiet"])
+    assert result.exit_code == 0, result.output
+    return out
+
+
+def _run_copy(planned: Path, folder: Path) -> Path:
+    import shutil
+
+    shutil.copytree(planned, folder)
+    return folder
+
+
+def _fake_sim(folder: Path, mode: str = "position", **info: object) -> None:
+    """A small complete simulation in `folder`, as `wpgen simulate` writes it."""
+    import pandas as pd
+
+    from wpgen.sim.outputs import write_sim
+
+    write_sim(folder, mode, pd.DataFrame({"t": [0.0, 0.01], "com_x": [0.0, 0.0]}),
+              {"format_version": 1, "mode": mode, "feedback": "ik" if mode == "position" else "none",
+               "completed": True, "interrupted": False, "fell": False, "simulated_time": 6.5, **info})
+
+
+def _fake_simulate(interrupted: bool):
+    """A stand-in for wpgen.sim.runner.simulate: a result in no time, stopped (Ctrl-C) or complete."""
+    import pandas as pd
+
+    from wpgen.sim.runner import SimResult
+
+    def simulate(scenario, mode, **_kwargs):
+        info = {"format_version": 1, "mode": mode, "feedback": "ik", "completed": not interrupted,
+                "interrupted": interrupted, "fell": False, "failure": None, "simulated_time": 0.5 if interrupted else 6.5,
+                "timings": {}}
+        return SimResult(pd.DataFrame({"t": [0.0, 0.01], "com_x": [0.0, 0.0]}), info, None)
+
+    return simulate
+
+
+def test_an_interrupted_simulation_never_replaces_the_complete_one(planned: Path, tmp_path: Path,
+                                                                    monkeypatch: pytest.MonkeyPatch) -> None:
+    from wpgen.sim.session import scenario_of_run, simulate_into
+
+    run = _run_copy(planned, tmp_path / "short_walk")
+    _fake_sim(run, "torque")
+    complete = {name: (run / name).read_bytes() for name in ("sim_torque.json", "sim_torque.parquet")}
+    scenario = scenario_of_run(run)
+    monkeypatch.setattr("wpgen.sim.runner.simulate", _fake_simulate(interrupted=True))
+    for _ in range(2):  # a partial replaces a partial
+        simulate_into(scenario, run, "torque")
+        assert {name: (run / name).read_bytes() for name in complete} == complete
+        partial = json.loads((run / "sim_torque.partial.json").read_text())
+        assert partial["completed"] is False and partial["interrupted"] is True
+        assert (run / "sim_torque.partial.parquet").is_file()
+    monkeypatch.setattr("wpgen.sim.runner.simulate", _fake_simulate(interrupted=False))
+    simulate_into(scenario, run, "torque")  # a complete run replaces both
+    assert json.loads((run / "sim_torque.json").read_text())["simulated_time"] == 6.5
+    assert not list(run.glob("sim_torque.partial*"))
+
+
+def test_report_keeps_a_simulation_made_with_other_settings(planned: Path, tmp_path: Path,
+                                                             monkeypatch: pytest.MonkeyPatch) -> None:
+    from wpgen.report.runs import gather_run
+
+    runs = tmp_path / "runs"
+    run = _run_copy(planned, runs / "short_walk")
+    _run_copy(planned, runs / "short_walk-position-ik")  # the report's own sibling, already planned (saves 2 s)
+    _fake_sim(run, "position", feedback="none")  # the user's `wpgen simulate --feedback none`
+    mine = (run / "sim_position.json").read_bytes()
+    made: list[Path] = []
+
+    def simulate_into(scenario, folder, sim_mode, feedback=None, **_kwargs):
+        made.append(Path(folder))
+        _fake_sim(Path(folder), sim_mode)
+
+    monkeypatch.setattr("wpgen.sim.session.simulate_into", simulate_into)
+    lines: list[str] = []
+    result = gather_run(run, runs, ("position",), lines.append)
+    assert (run / "sim_position.json").read_bytes() == mine
+    assert made == [runs / "short_walk-position-ik"]
+    assert result.sims["position"].folder == runs / "short_walk-position-ik"
+    assert any("made with --feedback none: kept" in line for line in lines), lines
+
+
+def test_a_same_named_scenario_of_other_content_does_not_replace_the_run(planned: Path, tmp_path: Path) -> None:
+    run = _run_copy(planned, tmp_path / "short_walk")
+    _fake_sim(run)
+    tweaked = tmp_path / "short_walk_longer.yaml"
+    tweaked.write_text(SHORT_WALK.read_text().replace("length: 0.08", "length: 0.09"))
+    for command in ("plan", "simulate"):
+        result = runner.invoke(app, [command, str(tweaked), "--out", str(run), "--quiet"])
+        assert result.exit_code == 2, result.output
+        assert (f"holds the plan made from {SHORT_WALK.resolve()} (scenario 'short_walk'), whose content differs from "
+                f"{tweaked.resolve()}") in result.output
+        assert "use --force" in result.output and "Traceback" not in result.output
+        assert (run / "sim_position.json").is_file()
+    assert "--force" in runner.invoke(app, ["simulate", "--help"]).output
+
+
+@pytest.mark.parametrize("video", ["/nonexistent/v.mp4", "/sys/v.mp4", "{tmp}", "{tmp}/v.avi"])
+def test_an_unwritable_video_is_refused_before_simulating(planned: Path, tmp_path: Path, video: str) -> None:
+    if video.startswith("/sys") and not Path("/sys").is_dir():
+        pytest.skip("no /sys here")
+    run = _run_copy(planned, tmp_path / "short_walk")
+    result = runner.invoke(app, ["simulate", str(run), "--video", video.format(tmp=tmp_path), "--quiet"])
+    assert result.exit_code == 2, result.output
+    assert result.stderr.count("\n") == 1 and result.stderr.startswith("error: --video "), result.stderr
+    assert not list(run.glob("sim_*"))
+
+
+@pytest.mark.parametrize(("times", "words"), [("100,nan", "finite"), ("1,100", "100 s is outside the walk (0 to 6.5 s)"),
+                                             ("inf", "finite"), ("-1", ">= 0")])
+def test_snapshot_times_outside_the_walk_are_refused(planned: Path, tmp_path: Path, times: str, words: str) -> None:
+    run = _run_copy(planned, tmp_path / "short_walk")
+    result = runner.invoke(app, ["simulate", str(run), "--snapshots", times, "--quiet"])
+    assert result.exit_code == 2, result.output
+    assert words in result.stderr and result.stderr.count("\n") == 1, result.stderr
+    assert not list(run.glob("sim_*"))
+
+
+def _truncate(path: Path) -> None:
+    path.write_bytes(path.read_bytes()[: len(path.read_bytes()) // 3])
+
+
+@pytest.mark.parametrize(("damage", "words"), [
+    (lambda run: (run / "meta.json").write_text('{"scenario": "short_walk",'), "meta.json: not valid JSON (line 1"),
+    (lambda run: _truncate(run / "trajectory.parquet"), "trajectory.parquet: cannot be read"),
+    (lambda run: (run / "meta.json").write_text((run / "meta.json").read_text().replace(
+        '"format_version": 1', '"format_version": 2')), "meta.json: format_version 2 is not one this wpgen"),
+])
+def test_a_corrupted_run_folder_is_named_not_simulated(planned: Path, tmp_path: Path, damage, words: str) -> None:
+    run = _run_copy(planned, tmp_path / "short_walk")
+    damage(run)
+    before = {p.name: p.read_bytes() for p in run.iterdir()}
+    for target in (run, SHORT_WALK):  # the run folder, or the scenario file whose run folder it is
+        result = runner.invoke(app, ["simulate", str(target), "--out", str(run), "--quiet"][: 2 if target == run else 4])
+        assert result.exit_code == 2, result.output
+        assert f"{run}/" in result.stderr and words in result.stderr, result.stderr
+        assert result.stderr.count("\n") == 1 and "Traceback" not in result.output
+        assert {p.name: p.read_bytes() for p in run.iterdir()} == before
+
+
+def test_report_shows_an_unreadable_simulation_as_missing(planned: Path, tmp_path: Path) -> None:
+    from wpgen.report.runs import gather_run
+
+    runs = tmp_path / "runs"
+    run = _run_copy(planned, runs / "short_walk")
+    _fake_sim(run)
+    _truncate(run / "sim_position.parquet")
+    result = gather_run(run, runs, ("position",))
+    assert "position" not in result.sims
+    assert f"{run / 'sim_position.parquet'}: cannot be read" in result.missing["position"], result.missing
+    assert len(result.trajectory) > 0
+
+
+def test_view_of_a_scenario_file_replays_its_run(planned: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import mujoco
+
+    _fake_sim(_run_copy(planned, tmp_path / "runs" / "short_walk"))
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    scenario = str(Path(__file__).parent / "regress" / "short_walk.yaml")
+    result = runner.invoke(app, ["view", scenario])
+    assert result.exit_code == 1 and "needs a display" in result.stderr, result.output  # not "run simulate first"
+    config = mujoco.MjLogConfig.get()
+    logfile = config.logfile
+    try:
+        monkeypatch.setenv("DISPLAY", ":77")  # no X server there: MuJoCo's viewer would log into the cwd
+        result = runner.invoke(app, ["view", scenario])
+        assert result.exit_code == 1 and "cannot open a window on display :77" in result.stderr, result.output
+        assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+        assert Path(mujoco.MjLogConfig.get().logfile).parent == Path(tempfile.gettempdir())
+    finally:
+        config.logfile = logfile
+        config.set()

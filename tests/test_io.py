@@ -20,13 +20,16 @@ import pytest
 from wpgen.errors import RunFolderError, Terminated
 from wpgen.io import (
     RunFiles,
+    RunOwner,
     atomic_folder,
     check_replaceable,
     clean_stale_siblings,
     column_unit,
     column_units,
     dumps_json,
+    read_meta,
     read_run,
+    scenario_sha256,
     write_into_run,
     write_run,
 )
@@ -348,3 +351,50 @@ def test_unnamed_siblings_of_older_versions_are_stale_after_an_hour(tmp_path: Pa
     os.utime(old, (time.time() - 7200, time.time() - 7200))
     write_run(tmp_path / "run", _files(1.0))
     assert sorted(p.name for p in tmp_path.iterdir()) == [fresh.name, "run"]
+
+
+def _planned(spec: dict, scenario: str = "walk") -> RunFiles:
+    files = _files(1.0, scenario)
+    return RunFiles(files.footsteps, files.trajectory, {**files.meta, "scenario_spec": spec})
+
+
+def test_a_run_folder_belongs_to_one_scenario_content_or_file(tmp_path: Path) -> None:
+    """Same name, other file, other content: refused without --force, naming the file that made the folder."""
+    spec, tweaked = {"name": "walk", "duration": 6.5}, {"name": "walk", "duration": 7.0}
+    first, second = tmp_path / "walk.yaml", tmp_path / "walk_tweaked.yaml"
+    run = write_run(tmp_path / "run", _planned(spec), source=first)
+    meta = read_meta(run)
+    assert meta["scenario_sha256"] == scenario_sha256(spec) == scenario_sha256(dict(reversed(spec.items())))
+    assert meta["scenario_file"] == str(first.resolve())
+    write_into_run(run, "sim_position.json", {"completed": True})
+    with pytest.raises(RunFolderError, match=rf"holds the plan made from {first.resolve()} \(scenario 'walk'\), whose "
+                                             rf"content differs from {second.resolve()} .*use --force"):
+        write_run(run, _planned(tweaked), source=second)
+    assert (run / "sim_position.json").is_file()
+    check_replaceable(run, owner=RunOwner.of(spec, tmp_path / "copy.yaml"))  # the same content from another path
+    check_replaceable(run, owner=RunOwner.of(tweaked, first))  # the same file, edited
+    check_replaceable(run, owner=RunOwner.of(tweaked, None), force=True)
+    write_run(run, _planned(tweaked), source=second, force=True)
+    assert read_meta(run)["scenario_file"] == str(second.resolve())
+
+
+def test_run_folders_of_older_wpgen_are_compared_by_name(tmp_path: Path) -> None:
+    run = write_run(tmp_path / "run", _files(1.0, "walk"))  # no scenario_spec: no content hash recorded
+    assert "scenario_sha256" not in read_meta(run)
+    check_replaceable(run, owner=RunOwner.of({"name": "walk"}, tmp_path / "walk.yaml"))
+    with pytest.raises(RunFolderError, match="holds the plan of scenario 'walk', not of 'run'"):
+        check_replaceable(run, owner=RunOwner.of({"name": "run"}, tmp_path / "walk.yaml"))
+
+
+@pytest.mark.parametrize(("text", "words"), [
+    ('{"scenario": "walk",', "meta.json: not valid JSON (line 1"),
+    ("[1, 2]", "meta.json: expected a JSON object, got list"),
+    ('{"format_version": 2, "scenario": "walk"}', "meta.json: format_version 2 is not one this wpgen"),
+])
+def test_unreadable_meta_is_named(tmp_path: Path, text: str, words: str) -> None:
+    run = write_run(tmp_path / "run", _files(1.0))
+    (run / "meta.json").write_text(text)
+    for read in (read_meta, read_run):
+        with pytest.raises(RunFolderError) as info:
+            read(run)
+        assert words in str(info.value) and "\n" not in str(info.value)

@@ -69,7 +69,9 @@ def test_meta_keeps_the_scenario_and_replanning_it_gives_the_same_files(runs: tu
     c = _plan(again, tmp_path / "c")
     for name in ("trajectory.parquet", "footsteps.csv"):
         assert (a / name).read_bytes() == (c / name).read_bytes(), name
-    assert _without_timings(a) == _without_timings(c)
+    meta_a, meta_c = _without_timings(a), _without_timings(c)
+    assert meta_c.pop("scenario_file") == str(again.resolve()) != meta_a.pop("scenario_file")  # the file it was read from
+    assert meta_a == meta_c  # scenario_sha256 included: the same content
 
 
 def test_meta_names_version_and_commit(runs: tuple[Path, Path]) -> None:

@@ -159,9 +159,10 @@ def test_sigterm_writes_a_valid_partial_output(tmp_path: Path) -> None:
     finally:
         child.kill()
     assert child.returncode == 143, stderr
-    info = json.loads((run / "sim_position.json").read_text())
+    assert not (run / "sim_position.json").exists()  # an interrupted run is written beside a complete one, never over it
+    info = json.loads((run / "sim_position.partial.json").read_text())
     assert info["completed"] is False and info["interrupted"] is True
-    frame = pd.read_parquet(run / "sim_position.parquet")
+    frame = pd.read_parquet(run / "sim_position.partial.parquet")
     assert 1 <= len(frame) < 6001 and math.isclose(frame["t"].iloc[-1], info["simulated_time"])
 
 

@@ -258,11 +258,11 @@ def _parse_times(text: str | None) -> list[float]:
     try:
         times = [float(item) for item in text.split(",") if item.strip()]
     except ValueError:
-        raise typer.BadParameter(f"--snapshots: expected times in seconds separated by commas, got {text!r}") from None
+        raise InputError(f"--snapshots: expected times in seconds separated by commas, got {text!r}") from None
     if not all(math.isfinite(t) for t in times):
-        raise typer.BadParameter(f"--snapshots: times must be finite numbers of seconds, got {text!r}")
+        raise InputError(f"--snapshots: times must be finite numbers of seconds, got {text!r}")
     if any(t < 0 for t in times):
-        raise typer.BadParameter("--snapshots: times must be >= 0 s")
+        raise InputError(f"--snapshots: times must be >= 0 s, got {text!r}")
     return times
 
 

@@ -434,7 +434,7 @@ def _owner_problem(meta: dict[str, Any], scenario: str | None, owner: RunOwner |
         if previous_sha == owner.sha256 or (previous_file and owner.file and previous_file == owner.file):
             return None
         made = f"{previous_file} (scenario '{previous_name}')" if previous_file else f"scenario '{previous_name}'"
-        return f"holds the plan of {made}, not of {owner.describe()}: another scenario's content"
+        return f"holds the plan made from {made}, whose content differs from {owner.describe()}"
     wanted = owner.scenario if owner is not None else scenario
     if wanted is None or previous_name == wanted:
         return None
@@ -544,12 +544,13 @@ def check_plan_readable(run: Path) -> None:
         except FileNotFoundError:
             raise RunFolderError(f"{run / name}: no such file (not a complete run folder; run `wpgen plan` first)") from None
         except (ValueError, OSError, pa.ArrowException, pd.errors.ParserError) as exc:
-            raise RunFolderError(f"{run / name}: cannot be read ({_short(exc)})") from None
+            raise RunFolderError(f"{run / name}: cannot be read ({short_reason(exc)})") from None
 
 
-def _short(exc: BaseException) -> str:
+def short_reason(exc: BaseException) -> str:
     """The first line of an exception's message, at most 200 characters."""
     text = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+    text = re.sub(r"^Could not open Parquet input source '[^']*': ", "", text)
     return text[:200] + ("..." if len(text) > 200 else "")
 
 
@@ -662,7 +663,7 @@ def read_run(path: Path) -> RunFiles:
         try:
             frames[name] = reader(path / name)
         except (ValueError, OSError, pa.ArrowException) as exc:
-            raise RunFolderError(f"{path / name}: cannot be read ({_short(exc)})") from None
+            raise RunFolderError(f"{path / name}: cannot be read ({short_reason(exc)})") from None
     return RunFiles(footsteps=frames["footsteps.csv"], trajectory=frames["trajectory.parquet"], meta=meta)
 
 
@@ -689,6 +690,7 @@ __all__ = [
     "read_run",
     "remove_from_run",
     "scenario_sha256",
+    "short_reason",
     "stale_siblings",
     "write_file_atomically",
     "write_into_run",

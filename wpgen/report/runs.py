@@ -24,6 +24,7 @@ import pandas as pd
 import pyarrow as pa
 
 from wpgen.errors import RunFolderError, WpgenError
+from wpgen.io import short_reason
 
 MODES = ("position", "open-loop", "torque")
 """Simulations a report can show, in the order of its tables."""
@@ -118,16 +119,12 @@ def _sim_state(folder: Path, sim_mode: str, feedback: str) -> tuple[str, str]:
     except RunFolderError as exc:
         return "unreadable", str(exc)
     except (OSError, ValueError) as exc:
-        return "unreadable", f"{path}: cannot be read ({_first_line(exc)})"
+        return "unreadable", f"{path}: cannot be read ({short_reason(exc)})"
     if info.get("feedback") is not None and info.get("feedback") != feedback:
         return "other", f"{path} was made with --feedback {info.get('feedback')}"
     if not (info.get("completed") or info.get("fell")):
         return "stale", ""
     return "current", ""
-
-
-def _first_line(exc: BaseException) -> str:
-    return (str(exc).strip().splitlines() or [type(exc).__name__])[0][:200]
 
 
 def _ensure_plan(scenario: Any, folder: Path, progress: Progress, what: str, source: str | None) -> None:
@@ -153,7 +150,7 @@ def _load_sim(folder: Path, sim_mode: str, mode: str) -> Simulation:
     try:
         frame = pd.read_parquet(table)
     except (OSError, ValueError, pa.ArrowException) as exc:
-        raise RunFolderError(f"{table}: cannot be read ({_first_line(exc)})") from None
+        raise RunFolderError(f"{table}: cannot be read ({short_reason(exc)})") from None
     return Simulation(mode, frame, info, folder)
 
 

@@ -19,6 +19,7 @@ from wpgen.io import (
     read_meta,
     remove_from_run,
     scenario_sha256,
+    short_reason,
 )
 from wpgen.provenance import scenario_spec
 
@@ -158,7 +159,7 @@ def simulate_into(scenario: Any, folder: Path, mode: str, *, feedback: str | Non
     info = result.info
     partial = bool(info.get("interrupted"))
     stem = sim_name(mode, partial)
-    robot = load_robot(scenario.robot)
+    robot = load_robot(scenario.robot) if snapshots or video is not None else None
     if snapshots:
         from wpgen.sim.render import render_stills
 
@@ -191,7 +192,7 @@ def planned_zmp_shift(folder: Path):
     except (OSError, ValueError, pa.ArrowException) as exc:
         if "zmp_shift" in str(exc) and "not" in str(exc):  # a column missing (pyarrow's wording)
             return None
-        raise RunFolderError(f"{path}: cannot be read ({str(exc).splitlines()[0][:200]})") from None
+        raise RunFolderError(f"{path}: cannot be read ({short_reason(exc)})") from None
     return frame.to_numpy()
 
 
@@ -276,12 +277,13 @@ def view_run(folder: Path, mode: str) -> None:
     try:
         frame = pd.read_parquet(table)
     except (OSError, ValueError, pa.ArrowException) as exc:
-        raise RunFolderError(f"{table}: cannot be read ({str(exc).splitlines()[0][:200]})") from None
+        raise RunFolderError(f"{table}: cannot be read ({short_reason(exc)})") from None
     scenario = scenario_of_run(folder)
     import mujoco
 
     log = mujoco_log_file()
     point_mujoco_log(log)
+    _check_display(log)
     import mujoco.viewer
 
     from wpgen.robot import load_robot
@@ -292,7 +294,6 @@ def view_run(folder: Path, mode: str) -> None:
     model = load_scene(robot)
     data = mujoco.MjData(model)
     index = mujoco_index(robot, model)
-    _check_display(log)
     with mujoco.viewer.launch_passive(model, data) as viewer:
         while viewer.is_running():
             for _, row in frame.iterrows():
