@@ -48,7 +48,8 @@ from wpgen.errors import RunFolderError
 FORMAT_VERSION = 1
 RUN_FILES = ("footsteps.csv", "trajectory.parquet", "meta.json")
 EXTRA_FILE_PATTERNS = ("sim_*",)
-"""Files other wpgen commands add into a run folder (`wpgen simulate`: sim_<mode>.parquet|json, videos, figures).
+"""Files other wpgen commands add into a run folder (`wpgen simulate`: sim_<mode>.parquet|json, an interrupted
+run's sim_<mode>.partial.parquet|json, stills).
 
 They belong to the plan of the folder: a re-plan that replaces the folder drops them.
 :func:`write_into_run` writes only names matching these patterns.
@@ -443,7 +444,7 @@ def _owner_problem(meta: dict[str, Any], scenario: str | None, owner: RunOwner |
 
 
 def check_replaceable(out_dir: Path, scenario: str | None = None, *, force: bool = False, owner: RunOwner | None = None,
-                      hint: str = "use --force to replace it, or choose another --out") -> Path:
+                      hint: str = "use --force to replace it (its simulations go with it), or choose another --out") -> Path:
     """Refuse to replace anything but a previous run folder (or an empty folder); returns the resolved path.
 
     `--out` may point anywhere: an existing file, a home folder or a source tree
@@ -479,10 +480,10 @@ def check_replaceable(out_dir: Path, scenario: str | None = None, *, force: bool
             try:
                 meta = read_meta(resolved)
             except RunFolderError as exc:
-                raise RunFolderError(f"{exc}; {hint} (its simulations go with it)") from None
+                raise RunFolderError(f"{exc}; {hint}") from None
             problem = _owner_problem(meta, scenario, owner)
             if problem:
-                raise RunFolderError(f"{out_dir}: {problem}; {hint} (its simulations go with it)")
+                raise RunFolderError(f"{out_dir}: {problem}; {hint}")
     ancestor = resolved.parent
     while not ancestor.exists():
         ancestor = ancestor.parent

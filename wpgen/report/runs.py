@@ -109,13 +109,13 @@ def _sim_state(folder: Path, sim_mode: str, feedback: str) -> tuple[str, str]:
     table = folder / f"sim_{sim_mode}.parquet"
     if not path.exists() and not table.exists():
         return "absent", ""
+    if not path.exists() or not table.exists():  # half of one (a killed run between its two files): nothing to keep
+        return "stale", ""
     try:
         info = json.loads(path.read_text())
         if not isinstance(info, dict):
             raise ValueError(f"expected a JSON object, got {type(info).__name__}")
         check_format_version(path, info)
-    except FileNotFoundError:
-        return "unreadable", f"{path}: no such file (beside {table.name})"
     except RunFolderError as exc:
         return "unreadable", str(exc)
     except (OSError, ValueError) as exc:

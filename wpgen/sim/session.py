@@ -73,7 +73,7 @@ def run_is_current(folder: Path, scenario: Any) -> bool:
 
 def plan_into(scenario: Any, folder: Path, source: Path | str | None, *, force: bool = False,
               progress: Callable[[str, float], None] | None = None,
-              hint: str = "use --force to replace it, or choose another --out") -> None:
+              hint: str = "use --force to replace it (its simulations go with it), or choose another --out") -> None:
     """Plan `scenario` (read from file `source`) into run folder `folder`, atomically.
 
     Raises:
