@@ -40,9 +40,12 @@ def _path(field: str) -> tuple[Any, ...]:
 def _urdf_bodies(urdf: Path, base: str, joints: tuple[str, ...]) -> tuple[str, ...]:
     import xml.etree.ElementTree as ET
 
-    children = {j.get("name"): j.find("child") for j in ET.parse(urdf).getroot().iter("joint")}
-    bodies = [base] + [children[n].get("link") for n in joints if children.get(n) is not None]
-    return tuple(dict.fromkeys(b for b in bodies if b))
+    children: dict[str, str] = {}
+    for joint in ET.parse(urdf).getroot().iter("joint"):
+        child = joint.find("child")
+        if joint.get("name") and child is not None and child.get("link"):
+            children[str(joint.get("name"))] = str(child.get("link"))
+    return tuple(dict.fromkeys([base] + [children[n] for n in joints if n in children]))
 
 
 def robot_bodies(spec: dict[str, Any]) -> tuple[str, ...]:

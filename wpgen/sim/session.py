@@ -3,7 +3,6 @@ simulate, write the outputs, render pictures, replay."""
 
 from __future__ import annotations
 
-import json
 import os
 import time
 from pathlib import Path
@@ -90,7 +89,7 @@ def plan_into(scenario: Any, folder: Path, source: Path | str | None, *, force: 
 
 def prepare_run(target: Path, out_dir: Path | None, *, quiet: bool = True, force: bool = False,
                 progress: Callable[[str, float], None] | None = None,
-                check: Callable[[Any], None] | None = None) -> tuple[Any, Path, bool]:
+                check: Callable[[Any], object] | None = None) -> tuple[Any, Path, bool]:
     """(scenario, run folder, reused) for ``wpgen simulate TARGET``: plans the scenario unless its run is current.
 
     A run folder given as TARGET whose plan cannot be read is refused, naming the file. For a scenario file,
@@ -159,12 +158,11 @@ def simulate_into(scenario: Any, folder: Path, mode: str, *, feedback: str | Non
     info = result.info
     partial = bool(info.get("interrupted"))
     stem = sim_name(mode, partial)
-    robot = load_robot(scenario.robot) if snapshots or video is not None else None
     if snapshots:
         from wpgen.sim.render import render_stills
 
         started = time.perf_counter()
-        paths = render_stills(robot, result.frame, snapshots, folder, f"{stem}_snapshot")
+        paths = render_stills(load_robot(scenario.robot), result.frame, snapshots, folder, f"{stem}_snapshot")
         info["snapshots"] = [p.name for p in paths]
         info["timings"]["render_stills"] = {"total": (time.perf_counter() - started) * 1e3}
     write_sim(folder, stem.removeprefix("sim_"), result.frame, info)
@@ -174,7 +172,7 @@ def simulate_into(scenario: Any, folder: Path, mode: str, *, feedback: str | Non
     if video is not None and len(result.frame) > 1 and not partial:
         from wpgen.sim.render import render_video
 
-        render_video(robot, result.frame, video)
+        render_video(load_robot(scenario.robot), result.frame, video)
     return info
 
 
