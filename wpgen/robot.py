@@ -4,6 +4,9 @@ A robot is a folder ``models/<name>/`` holding ``robot.yaml`` (joints, frames,
 nominal posture, stage defaults) and the MuJoCo files built from the same URDF.
 The URDF itself comes from an installed package (``icub-models`` for iCub),
 never from a hand-written copy.
+
+In the checkout (and its editable install) the robot folders are ``models/`` beside the
+package; a wheel carries a copy in ``wpgen/_data/models/`` (setup.py), found the same way.
 """
 
 from __future__ import annotations
@@ -22,8 +25,20 @@ import yaml
 from wpgen.errors import ModelError, UnknownRobotError
 from wpgen.yaml12 import safe_load
 
-MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
-"""Folder holding one sub-folder per robot."""
+PACKAGED_MODELS_DIR = Path(__file__).resolve().parent / "_data" / "models"
+"""The robot folders inside an installed wheel (copied from ``models/`` at build time by setup.py)."""
+
+SOURCE_MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
+"""The robot folders of the checkout (source tree, editable install)."""
+
+
+def _models_dir() -> Path:
+    """Where the robots are: the wheel's packaged copy when there is one, else ``models/`` of the checkout."""
+    return PACKAGED_MODELS_DIR if PACKAGED_MODELS_DIR.is_dir() else SOURCE_MODELS_DIR
+
+
+MODELS_DIR = _models_dir()
+"""Folder holding one sub-folder per robot (``models/`` of the checkout, or the copy a wheel ships)."""
 
 ROBOT_NAME_PATTERN = re.compile(r"^[a-z0-9_-]+$")
 
