@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 WPGEN := $(VENV)/bin/wpgen
 STAMP := $(VENV)/.installed
 
-.PHONY: install test demo clean models bench
+.PHONY: install assets test demo clean models bench wheel
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -13,12 +13,17 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e ".[test]"
 	touch $(STAMP)
 
-install: $(STAMP)
+install: $(STAMP) assets
+
+# models/<robot>/assets/: links to the installed icub-models meshes, so that plain MuJoCo loads
+# models/icub/scene.xml (python -m mujoco.viewer --mjcf models/icub/scene.xml); git ignores the folder.
+assets: $(STAMP)
+	$(WPGEN) models assets > /dev/null
 
 test: $(STAMP)
 	$(PY) -m pytest -q
 
-demo: $(STAMP)
+demo: install
 	$(WPGEN) validate scenarios/*.yaml
 	$(WPGEN) plan scenarios/turn_right.yaml
 	MUJOCO_GL=$${MUJOCO_GL:-egl} $(WPGEN) simulate runs/turn_right --mode position
@@ -28,8 +33,13 @@ demo: $(STAMP)
 models: $(STAMP)
 	$(WPGEN) models build
 
+# the wheel `pip install .` builds (robot descriptions included as package data: setup.py)
+wheel: $(STAMP)
+	rm -rf build  # setuptools would ship stale modules left in build/lib
+	$(PY) -m pip wheel --no-deps -w dist .
+
 bench: $(STAMP)
 	$(WPGEN) bench all
 
 clean:
-	rm -rf $(VENV) runs .pytest_cache
+	rm -rf $(VENV) runs .pytest_cache dist build models/*/assets

@@ -11,11 +11,13 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from wpgen.errors import ModelError
+from wpgen.errors import InputError, ModelError
 from wpgen.params import ControllerParams, build_params
 from wpgen.robot import MODELS_DIR, load_robot
 from wpgen.models import build_mjcf
+from wpgen.models.assets import install_assets, mesh_files
 from wpgen.models.mjcf_settings import MjcfSettings
+from wpgen.sim.mjcf_names import ASSETS_DIR
 from wpgen.sim.mujoco_model import (
     STAND_KEY,
     load_mjcf,
@@ -257,9 +259,57 @@ def test_committed_mjcf_is_what_models_build_generates(robot, tmp_path) -> None:
         text = path.read_text()
         assert str(robot.package_dir) not in text and str(robot.folder) not in text  # no machine paths
     assert committed.names == fresh.names, "names differ: run `wpgen models build`"
+    # meshdir and the mesh file names do not show in the compiled models (load_mjcf resolves the meshes)
+    files = mjcf_files_section(robot.folder / f"{robot.name}.xml")
+    assert files == mjcf_files_section(tmp_path / f"{robot.name}.xml"), "compiler/meshes differ: run `wpgen models build`"
+    assert files[0].get("meshdir") == ASSETS_DIR and files[1]
+    assert all("/" not in file for _, file in files[1])  # bare names, found in assets/ beside the XML
     for name in dir(fresh):
         value = getattr(fresh, name)
         if isinstance(value, np.ndarray) and value.dtype.kind in "fiub":
             np.testing.assert_allclose(
                 getattr(committed, name), value, rtol=1e-9, atol=1e-12, err_msg=f"{name}: run `wpgen models build`"
             )
+
+
+def mjcf_files_section(path: Path) -> tuple[dict[str, str], list[tuple[str, str]]]:
+    """(compiler attributes, [(mesh name, file)]) of an MJCF file: what the compiled model does not show."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(path).getroot()
+    compiler = root.find("compiler")
+    meshes = sorted((m.get("name", ""), m.get("file", "")) for m in root.iter("mesh"))
+    return (dict(compiler.attrib) if compiler is not None else {}), meshes
+
+
+def test_plain_mujoco_loads_the_scene_after_the_set_up(robot, model) -> None:
+    """`make install` runs `wpgen models assets`; then MuJoCo alone loads models/<robot>/scene.xml, meshes included."""
+    assets = install_assets(robot.name)  # what the set-up does (idempotent; models/*/assets/ is ignored by git)
+    assert assets.folder == robot.folder / ASSETS_DIR and len(assets.files) == model.nmesh
+    plain = mujoco.MjModel.from_xml_path(str(robot.folder / "scene.xml"))
+    assert plain.names == model.names
+    for name in ("mesh_vert", "mesh_face", "body_mass", "geom_size", "actuator_gainprm", "key_qpos"):
+        np.testing.assert_array_equal(getattr(plain, name), getattr(model, name), err_msg=name)
+
+
+def test_assets_are_refreshed_and_can_be_copies(robot, tmp_path) -> None:
+    for name in (f"{robot.name}.xml", "scene.xml"):
+        (tmp_path / name).write_bytes((robot.folder / name).read_bytes())
+    with pytest.raises(ValueError, match="Error opening file"):  # what a MuJoCo user met before the set-up
+        mujoco.MjModel.from_xml_path(str(tmp_path / "scene.xml"))
+    (tmp_path / ASSETS_DIR).mkdir()
+    first = mesh_files(tmp_path / f"{robot.name}.xml")[0]
+    (tmp_path / ASSETS_DIR / first).symlink_to(tmp_path / "removed-venv" / first)  # dangling, as after `make clean`
+    linked = install_assets(robot.name, tmp_path)
+    assert not linked.copied and all((linked.folder / f).is_symlink() for f in linked.files)
+    assert mujoco.MjModel.from_xml_path(str(tmp_path / "scene.xml")).nmesh == len(linked.files)
+    copied = install_assets(robot.name, tmp_path, copy=True)
+    assert copied.copied and not any((copied.folder / f).is_symlink() for f in copied.files)
+    assert (copied.folder / first).read_bytes() == (copied.source / first).read_bytes()
+    assert mujoco.MjModel.from_xml_path(str(tmp_path / "scene.xml")).nmesh == len(copied.files)
+    assert not [p for p in copied.folder.iterdir() if p.name.startswith(".")]  # no temporary left
+
+
+def test_assets_of_a_folder_without_mjcf_is_bad_input(tmp_path) -> None:
+    with pytest.raises(InputError, match="no such MJCF file"):
+        install_assets("icub", tmp_path)

@@ -683,13 +683,34 @@ def models_build(
     robot: str = typer.Option("icub", "--robot", help="Robot folder under models/."),
     out_dir: Optional[Path] = typer.Option(None, "--out", help="Where to write (default models/<robot>/)."),
 ) -> None:
-    """Generate the MuJoCo robot and scene XML from the robot's URDF."""
+    """Generate the MuJoCo robot and scene XML from the robot's URDF (and link their meshes into assets/)."""
     with _errors():
         from wpgen.robot import load_robot
         from wpgen.models import build_mjcf
+        from wpgen.models.assets import install_assets
 
-        for path in build_mjcf(load_robot(robot), out_dir):
+        written = build_mjcf(load_robot(robot), out_dir)
+        for path in written:
             typer.echo(str(path))
+        typer.echo(str(install_assets(robot, written[0].parent).folder))
+
+
+@models_app.command("assets")
+def models_assets(
+    robot: str = typer.Option("icub", "--robot", help="Robot folder under models/."),
+    folder: Optional[Path] = typer.Option(None, "--dir", help="Folder holding <robot>.xml (default models/<robot>/)."),
+    copy: bool = typer.Option(False, "--copy", help="Copy the mesh files instead of linking them."),
+) -> None:
+    """Link the robot's meshes from the installed package into models/<robot>/assets/ (plain MuJoCo loads the scene).
+
+    After it, `python -m mujoco.viewer --mjcf models/icub/scene.xml` and
+    `mujoco.MjModel.from_xml_path("models/icub/scene.xml")` find every mesh. `make install` runs it.
+    """
+    with _errors():
+        from wpgen.models.assets import install_assets
+
+        assets = install_assets(robot, folder, copy=copy)
+        typer.echo(str(assets.folder))
 
 
 def main() -> None:

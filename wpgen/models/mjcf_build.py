@@ -27,7 +27,7 @@ from wpgen.sim.mujoco_index import (
     standing_state,
 )
 from wpgen.models.urdf_to_mjcf import fused_tree
-from wpgen.sim.mjcf_names import CAMERA, STAND_KEY
+from wpgen.sim.mjcf_names import ASSETS_DIR, CAMERA, STAND_KEY
 
 
 def controller_params(robot: Robot) -> ControllerParams:
@@ -99,10 +99,14 @@ def robot_spec(robot: Robot, settings: MjcfSettings) -> mujoco.MjSpec:
 
 
 def robot_xml(robot: Robot, spec: mujoco.MjSpec) -> str:
-    """Text of the robot file: ``spec.to_xml()`` without the machine's mesh folder (bare mesh file names)."""
+    """Text of the robot file: ``spec.to_xml()`` with ``meshdir="assets"`` instead of the machine's mesh folder.
+
+    Mesh file names stay bare; ``assets/`` beside the XML is filled by ``wpgen models assets``
+    (:data:`wpgen.sim.mjcf_names.ASSETS_DIR`).
+    """
     root = ET.fromstring(spec.to_xml())
     for compiler in root.iter("compiler"):
-        compiler.attrib.pop("meshdir", None)
+        compiler.set("meshdir", ASSETS_DIR)
     ET.indent(root, space="  ")
     return HEADER.format(urdf=urdf_label(robot)) + ET.tostring(root, encoding="unicode") + "\n"
 

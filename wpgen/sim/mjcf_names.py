@@ -10,6 +10,14 @@ from wpgen.robot import Robot
 MESH_SUBDIR = Path("iCub") / "meshes" / "simmechanics"
 """Folder of the iCub meshes inside ``robot.package_dir`` (``package://iCub/meshes/simmechanics/...``)."""
 
+ASSETS_DIR = "assets"
+"""``<compiler meshdir>`` of the generated MJCF: the robot folder's ``assets/`` (mujoco_menagerie's layout).
+
+The meshes are not committed; ``wpgen models assets`` links them there from the installed package, so
+that plain MuJoCo (``mujoco.MjModel.from_xml_path``, ``python -m mujoco.viewer``) loads the scene.
+wpgen's own loader does not need the folder: it resolves every mesh in the installed package.
+"""
+
 FREE_JOINT = "root"
 """Name of the free joint of the base body."""
 
@@ -28,4 +36,4 @@ def mesh_dir(robot: Robot) -> Path:
     return folder
 
 
-__all__ = ["CAMERA", "FREE_JOINT", "MESH_SUBDIR", "STAND_KEY", "mesh_dir"]
+__all__ = ["ASSETS_DIR", "CAMERA", "FREE_JOINT", "MESH_SUBDIR", "STAND_KEY", "mesh_dir"]

@@ -4,8 +4,11 @@
 robot: free joint on the base, the 23 controlled joints, position and torque
 actuators, foot boxes, sole/chest sites, tracking camera, ``stand`` keyframe)
 and ``scene.xml`` (floor, light, sky; includes the robot). Both are committed;
-they hold mesh *file names* only, resolved at load time by :func:`load_mjcf`
-against the installed icub-models package.
+they hold mesh *file names* only under ``<compiler meshdir="assets"/>`` (mujoco_menagerie's
+layout: plain MuJoCo loads ``scene.xml`` once ``wpgen models assets`` has linked the meshes
+into ``models/<robot>/assets/``, which ``make install`` does). :func:`load_mjcf` does not need
+that folder: it resolves every mesh file name in the installed icub-models package, so an
+installed wheel loads the scene as the checkout does.
 
 Actuators: for every joint a position actuator ``<joint>_position`` (group 0,
 robot.yaml ``controller.position_kp`` / ``position_kv``) and a motor
@@ -33,6 +36,9 @@ from wpgen.sim.mujoco_index import MOTOR_GROUP, POSITION_GROUP, MujocoIndex, muj
 
 def load_mjcf(robot: Robot, path: Path) -> mujoco.MjModel:
     """Compile an MJCF file of the robot, resolving its mesh file names in the installed package.
+
+    Each mesh becomes the absolute path of the installed file, which MuJoCo takes as it is
+    (``meshdir`` and ``assets/`` are not used); a name the package does not hold is left to ``meshdir``.
 
     Raises:
         ModelError: if the file is missing or does not compile.
