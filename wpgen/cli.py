@@ -52,7 +52,8 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
 )
-models_app = typer.Typer(cls=_Group, help="Robot models: build the MuJoCo files from the URDF.", no_args_is_help=True)
+models_app = typer.Typer(cls=_Group, help="Robot models: build the MuJoCo files from the URDF, link their meshes.",
+                        no_args_is_help=True)
 app.add_typer(models_app, name="models")
 
 err = Console(stderr=True, highlight=False)
@@ -676,6 +677,29 @@ def validate(
                 typer.echo(f"ok  {path} ({spec.reference.kind}, {spec.duration:g} s)")
         if bad:
             raise typer.Exit(2)
+
+
+@app.command()
+def export(
+    run: Path = typer.Argument(..., metavar="RUN", help="Run folder (written by `wpgen plan`)."),
+    rate: Optional[str] = typer.Option(None, "--rate", metavar="HZ",
+                                       help="Resample at this rate [Hz] (default: the plan's 100 Hz samples)."),
+    fmt: Optional[str] = typer.Option(None, "--format", metavar="csv|npz|json",
+                                      help="File format (default: the suffix of --out, else csv)."),
+    degrees: bool = typer.Option(False, "--degrees", help="Angles (joints, their rates, foot yaws) in degrees, not radians."),
+    out_file: Optional[Path] = typer.Option(None, "--out", help="File to write (default <RUN>_joints.<format> beside RUN)."),
+) -> None:
+    """Write a run's joint trajectory for a robot: positions, velocities, accelerations, base, CoM and contacts.
+
+    Positions are linear between the plan's 10 ms samples, as the simulator's position mode plays
+    the set-points; velocities are each segment's slope and accelerations the change of slope over
+    a sample (q_(k+1) = q_k + dt dq_k, dq_k = dq_(k-1) + dt ddq_k). Units are in the file (csv: a
+    `# units:` line; npz, json: a `units` entry). Written atomically; prints the file.
+    """
+    with _errors():
+        from wpgen.export import export_run
+
+        typer.echo(str(export_run(run, out_file, fmt=fmt, rate=rate, degrees=degrees)))
 
 
 @models_app.command("build")
