@@ -38,8 +38,10 @@ class BuildPyWithModels(build_py):
         super().run()
         if getattr(self, "editable_mode", False):
             return  # the editable install reads models/ of the checkout
+        packaged = Path(self.build_lib) / PACKAGED_MODELS
+        shutil.rmtree(packaged, ignore_errors=True)  # no robot of an earlier build left in build/lib
         for relative in robot_files():
-            target = Path(self.build_lib) / PACKAGED_MODELS / relative
+            target = packaged / relative
             target.parent.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(MODELS / relative, target)
 
