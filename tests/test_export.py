@@ -71,7 +71,7 @@ def test_export_at_the_plans_samples_round_trips(run: Path, fmt: str) -> None:
     assert units["lfoot_contact"] == "1" and set(units) == set(frame.columns)
     assert info["joints"] == JOINTS
     if fmt != "csv":
-        assert info["rate"] == pytest.approx(100.0) and not info["resampled"] and info["scenario"] == "synthetic"
+        assert info["rate"] == 100.0 and not info["resampled"] and info["scenario"] == "synthetic"
 
 
 @pytest.mark.parametrize("fmt", FORMATS)
@@ -177,7 +177,7 @@ def test_default_output_is_beside_the_run_folder(run: Path) -> None:
     (["--rate", "nan"], "--rate: must be a finite rate > 0 Hz"),
     (["--rate", "inf"], "--rate: must be a finite rate > 0 Hz"),
     (["--rate", "fast"], "--rate: expected a rate in Hz"),
-    (["--rate", "1e6"], "--rate: at most"),
+    (["--rate", "1001"], "--rate: at most 1000 Hz"),
     (["--out", "x.npz", "--format", "json"], "contradicts --format json"),
     (["--out", "RUN/joints.csv"], "inside the run folder"),
     (["--out", "NOWHERE/joints.csv"], "no such folder"),

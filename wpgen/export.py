@@ -61,8 +61,8 @@ FORMATS = ("csv", "npz", "json")
 EXPORT_FORMAT_VERSION = 1
 """Version of the exported file layout (``info.format_version``)."""
 
-MAX_RATE = 10_000.0
-"""Largest ``--rate`` [Hz] (10x the physics rate; a 30 s walk is then 300 001 rows)."""
+MAX_RATE = 1000.0
+"""Largest ``--rate`` [Hz]: the physics rate and iCub's joint loops (a 30 s walk is then 30 001 rows, ~50 MB of csv)."""
 
 TIME_TOLERANCE = 1e-9
 """[s] an export time this close to a sample counts as that sample."""
@@ -281,8 +281,8 @@ def build_export(run: Path, rate: str | float | None = None, degrees: bool = Fal
         "robot": meta.get("robot"),
         "plan_wpgen_version": meta.get("wpgen_version"),
         "joints": list(joints),
-        "plan_dt": dt,
-        "rate": hz if hz is not None else 1.0 / dt,
+        "plan_dt": round(dt, 12),
+        "rate": hz if hz is not None else round(1.0 / dt, 9),
         "resampled": hz is not None,
         "samples": len(frame),
         "degrees": bool(degrees),
