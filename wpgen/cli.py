@@ -709,9 +709,9 @@ def models_build(
 ) -> None:
     """Generate the MuJoCo robot and scene XML from the robot's URDF (and link their meshes into assets/)."""
     with _errors():
-        from wpgen.robot import load_robot
         from wpgen.models import build_mjcf
         from wpgen.models.assets import install_assets
+        from wpgen.robot import load_robot
 
         written = build_mjcf(load_robot(robot), out_dir)
         for path in written:

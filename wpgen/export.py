@@ -317,15 +317,14 @@ def _arrays(export: Export) -> dict[str, np.ndarray]:
 
 def _npz_bytes(export: Export) -> bytes:
     buffer = io.BytesIO()
-    arrays = _arrays(export)
-    np.savez_compressed(
-        buffer,
-        **arrays,
+    arrays: dict[str, Any] = dict(_arrays(export))
+    arrays.update(
         joints=np.array(export.info["joints"]),
         units=np.array(json.dumps(export.units)),
         columns=np.array(json.dumps({k: list(v) for k, v in export.groups.items()})),
         info=np.array(json.dumps(export.info)),
     )
+    np.savez_compressed(buffer, **arrays)
     return buffer.getvalue()
 
 
@@ -402,9 +401,9 @@ def read_export(path: Path) -> tuple[pd.DataFrame, dict[str, str], dict[str, Any
                 lines.append(line[1:].strip())
         frame = pd.read_csv(path, comment="#")
         unit_line = next(line for line in lines if line.startswith("units:"))
-        units = dict(zip(frame.columns, unit_line.split(":", 1)[1].strip().split(",")))
+        csv_units = dict(zip(frame.columns, unit_line.split(":", 1)[1].strip().split(","), strict=True))
         joints_line = next(line for line in lines if line.startswith("joints:"))
-        return frame, units, {"header": lines[0], "joints": joints_line.split(":", 1)[1].split()}
+        return frame, csv_units, {"header": lines[0], "joints": joints_line.split(":", 1)[1].split()}
     if suffix == ".npz":
         with np.load(path, allow_pickle=False) as data:
             groups = json.loads(str(data["columns"]))
