@@ -1,7 +1,8 @@
 """MJCF generation from the URDF (``wpgen models build``): build time only, never on the simulation's path.
 
 ``build_mjcf`` writes ``models/<robot>/<robot>.xml`` and ``scene.xml``; the simulator loads the committed
-files (:mod:`wpgen.sim.mujoco_model`).
+files (:mod:`wpgen.sim.mujoco_model`). :mod:`wpgen.models.assets` (``wpgen models assets``, run by
+``make install``) links the meshes they name into ``models/<robot>/assets/`` for plain MuJoCo.
 """
 
 from __future__ import annotations
