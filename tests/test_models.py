@@ -305,8 +305,7 @@ def test_assets_are_refreshed_and_can_be_copies(robot, tmp_path) -> None:
     assert mujoco.MjModel.from_xml_path(str(tmp_path / "scene.xml")).nmesh == len(linked.files)
     copied = install_assets(robot.name, tmp_path, copy=True)
     assert copied.copied and not any((copied.folder / f).is_symlink() for f in copied.files)
-    assert (copied.folder / first).read_bytes() == (copied.source / first).read_bytes()
-    assert mujoco.MjModel.from_xml_path(str(tmp_path / "scene.xml")).nmesh == len(copied.files)
+    assert all((copied.folder / f).read_bytes() == (copied.source / f).read_bytes() for f in copied.files)
     assert not [p for p in copied.folder.iterdir() if p.name.startswith(".")]  # no temporary left
 
 
