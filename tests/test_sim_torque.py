@@ -5,15 +5,18 @@ from __future__ import annotations
 
 import dataclasses
 
+import mujoco
 import numpy as np
 import pytest
 
+from wpgen.control.state import pinocchio_state
 from wpgen.control.torque_qp import TORQUE_LIMIT_TOLERANCE, TorqueQp
 from wpgen.control.torque_types import FootReference, TorqueReference
 from wpgen.params import ControllerParams, build_params
 from wpgen.robot import load_robot
 from wpgen.scenario import parse_scenario
-from wpgen.sim.mujoco_model import load_scene, standing_state, use_actuators
+from wpgen.sim.measure import Sensors
+from wpgen.sim.mujoco_model import load_scene, mujoco_index, standing_state, use_actuators
 from wpgen.sim.runner import simulate
 from wpgen.timing import CONTROLLER_MODULES
 
@@ -65,8 +68,10 @@ def test_a_qp_without_its_torque_rows_is_counted_as_clipped(monkeypatch: pytest.
     model = load_scene(robot)
     use_actuators(model, "torque")
     params = dataclasses.replace(build_params(ControllerParams, robot.defaults["controller"]), torque_max=5.0)
-    qp = TorqueQp(robot, params, model)
-    q, v = qp.state_map.to_pinocchio(standing_state(robot, model), np.zeros(model.nv))
+    qp = TorqueQp(robot, params)
+    data = mujoco.MjData(model)
+    data.qpos[:] = standing_state(robot, model)
+    q, v = pinocchio_state(Sensors(model, data, mujoco_index(robot, model)).read())
     terms = qp.dynamics.compute(q, v)
     depth = np.array([0.0, 0.0, qp.dynamics.depth])
     feet = {}
