@@ -1,0 +1,232 @@
+"""Floating-base estimator: legged odometry fused with the IMU by a complementary filter on SO(3).
+
+Each tick, from an :class:`~wpgen.observation.Observation` only (equations numbered as in the code):
+
+1. Kinematics with the base at the origin (encoders through Pinocchio): ``T_base_sole`` of each foot, the
+   soles' twists relative to the base, ``com_base`` and the joints' share of the CoM velocity.
+2. Each foot's contact wrench from its F/T, the foot link's weight removed, in the sole frame; the normal
+   force feeds a Schmitt trigger (:mod:`wpgen.estimation.contacts`).
+3. A foot that makes contact is pinned in the world where the estimate puts it (``T_world_sole =
+   T_world_base T_base_sole``; with ``flat_floor``: roll and pitch 0, z the initial feet's); it stays there
+   while in contact (legged odometry, BLF's ``LeggedOdometry``); a foot that breaks contact is released.
+4. Orientation: the gyro's integral ``R- = R Exp(omega_gyro dt)`` pulled towards each pinned foot's
+   ``R_kin = R_world_sole R_base_sole^T``: ``R = R- Exp(k sum_i w_i Log(R-^T R_kin,i))``, ``k = dt / tau``,
+   weights ``w_i`` the feet's shares of the normal force; optionally towards the IMU filter's tilt.
+5. Position: ``p = sum_i w_i (p_world_sole,i - R p_base_sole,i)`` (in flight: the last velocity).
+6. Twist from pinned feet not moving: angular ``omega_kin = -R_base_sole omega_rel`` blended with the
+   bias-corrected gyro; linear (base axes) ``v = -omega x p_base_sole - R_base_sole v_rel``.
+7. CoM ``com_world = p + R com_base``, ``com_vel = R (v + omega x com_base + vcom_rel)``; feet in the world.
+
+The IMU must be rigid on the base link (iCub's waist IMU is).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from wpgen.errors import ModelError
+from wpgen.estimation.contacts import ContactDetector
+from wpgen.estimation.params import EstimatorParams
+from wpgen.estimation.state import EstimatedContact, EstimatedState
+from wpgen.observation import Observation
+from wpgen.params import DT, GRAVITY
+from wpgen.robot import Robot
+from wpgen.robot_sensors import sensor_frames
+
+FEET = ("left", "right")
+COP_FORCE_MIN = 1.0
+"""Below this normal force [N] a foot's centre of pressure is NaN."""
+E_Z = np.array([0.0, 0.0, 1.0])
+
+
+def _rz(yaw: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _yaw(R: np.ndarray) -> float:
+    return math.atan2(R[1, 0], R[0, 0])
+
+
+def _quat_wxyz(R: np.ndarray) -> np.ndarray:
+    x, y, z, w = pin.Quaternion(R).coeffs()
+    return np.array([w, x, y, z])
+
+
+class FloatingBaseEstimator:
+    """Base pose and twist, CoM, feet and contacts from encoders, IMU and feet F/T (module docstring).
+
+    Args:
+        robot: The robot (Pinocchio model with a free-flyer; its URDF's sensor frames).
+        params: Contact detection and filter settings.
+        dt: Tick period [s].
+
+    Raises:
+        ModelError: An IMU not rigid on the base, or an F/T sensor on another joint than its sole.
+    """
+
+    def __init__(self, robot: Robot, params: EstimatorParams | None = None, dt: float = DT) -> None:
+        self.robot, self.params, self.dt = robot, params or EstimatorParams(), dt
+        model = robot.model
+        self.model, self.data = model, model.createData()
+        frames = sensor_frames(robot)
+        imu = model.frames[robot.frame_id(frames.imu)]
+        if imu.parentJoint != 1:
+            raise ModelError(f"IMU frame '{frames.imu}' is not rigid on the base link")
+        self._R_base_imu = np.array(imu.placement.rotation)
+        self._sole_id, self._R_sole_ft, self._p_sole_ft, self._ft_mass, self._ft_com = {}, {}, {}, {}, {}
+        for foot, ft in frames.feet.items():
+            sole = model.frames[robot.frame_id(ft.sole)]
+            sensor = model.frames[robot.frame_id(ft.frame)]
+            if sole.parentJoint != sensor.parentJoint:
+                raise ModelError(f"F/T '{ft.frame}' and sole '{ft.sole}' are not on the same joint")
+            T_sole_ft = sole.placement.actInv(sensor.placement)
+            self._sole_id[foot] = robot.frame_id(ft.sole)
+            self._R_sole_ft[foot] = np.array(T_sole_ft.rotation)
+            self._p_sole_ft[foot] = np.array(T_sole_ft.translation)
+            self._ft_mass[foot], self._ft_com[foot] = ft.mass, ft.com_sensor
+        self.detector = ContactDetector(self.params)
+        self._q0 = pin.neutral(model)
+        self._v0 = np.zeros(model.nv)
+        self._k_kin = min(1.0, dt / self.params.kinematic_orientation_time) if self.params.kinematic_orientation_time else 1.0
+        self._k_imu = min(1.0, dt / self.params.imu_tilt_time) if self.params.imu_tilt_time else 0.0
+        self._k_bias = min(1.0, dt / self.params.gyro_bias_time) if self.params.gyro_bias_time else 0.0
+        self.R = np.eye(3)
+        self.p = np.zeros(3)
+        self.v_world = np.zeros(3)
+        self.gyro_bias = np.zeros(3)
+        self.pinned: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        self.floor_z = 0.0
+        self.state: EstimatedState | None = None
+
+    # --- public ---------------------------------------------------------------------------------------------
+
+    def reset(self, obs: Observation, lfoot: np.ndarray, rfoot: np.ndarray) -> EstimatedState:
+        """Start standing on both feet at known poses (x, y, z, yaw) [m, rad] in the world (CONTRACT.md: at
+        t = 0 the soles' midpoint is the origin); both feet in contact since ``obs.t``."""
+        self.detector.reset(obs.t, active=True)
+        self.pinned = {foot: (_rz(float(pose[3])), np.array(pose[:3], float)) for foot, pose in (("left", lfoot), ("right", rfoot))}
+        self.floor_z = 0.5 * float(lfoot[2] + rfoot[2])
+        self.gyro_bias = np.zeros(3)
+        self.v_world = np.zeros(3)
+        self.R = np.eye(3)
+        return self._tick(obs, first=True)
+
+    def update(self, obs: Observation) -> EstimatedState:
+        """The estimate after one more observation (call :meth:`reset` first)."""
+        if self.state is None:
+            raise RuntimeError("FloatingBaseEstimator.update before reset")
+        return self._tick(obs, first=False)
+
+    # --- one tick -------------------------------------------------------------------------------------------
+
+    def _tick(self, obs: Observation, first: bool) -> EstimatedState:
+        model, data, prm, dt = self.model, self.data, self.params, self.dt
+        # (1) kinematics, base at the origin and at rest
+        q0, v0 = self._q0, self._v0
+        q0[7:] = obs.q
+        v0[6:] = obs.dq
+        com_base = np.array(pin.centerOfMass(model, data, q0, v0, False))
+        vcom_rel = np.array(data.vcom[0])
+        R_bs, p_bs, v_rel, w_rel = {}, {}, {}, {}
+        for foot in FEET:
+            T = pin.updateFramePlacement(model, data, self._sole_id[foot])
+            R_bs[foot], p_bs[foot] = np.array(T.rotation), np.array(T.translation)
+            twist = pin.getFrameVelocity(model, data, self._sole_id[foot], pin.LOCAL)
+            v_rel[foot], w_rel[foot] = np.array(twist.linear), np.array(twist.angular)
+        # (2) contact wrenches in the sole frames (the foot link's weight removed, with the last orientation)
+        R_prev = self.R
+        wrench = {}
+        for foot in FEET:
+            raw = obs.foot_wrench(foot)
+            R_w_ft = R_prev @ R_bs[foot] @ self._R_sole_ft[foot]
+            lift = self._ft_mass[foot] * GRAVITY * (R_w_ft.T @ E_Z)  # -m f_c at rest: the link's weight, reversed
+            f_ft = raw[:3] + lift
+            t_ft = raw[3:] + np.cross(self._ft_com[foot], lift)
+            f_sole = self._R_sole_ft[foot] @ f_ft
+            t_sole = self._R_sole_ft[foot] @ t_ft + np.cross(self._p_sole_ft[foot], f_sole)
+            wrench[foot] = (f_sole, t_sole)
+        contacts = self.detector.update(obs.t, {foot: float(wrench[foot][0][2]) for foot in FEET})
+        if first:
+            contacts = {foot: self.detector.triggers[foot].state for foot in FEET}
+        # (4) orientation predicted by the gyro
+        gyro_base = self._R_base_imu @ obs.imu_gyro
+        omega_gyro = gyro_base - self.gyro_bias
+        for foot in [f for f in self.pinned if not contacts[f].active]:
+            del self.pinned[foot]
+        held = [f for f in FEET if f in self.pinned]
+        if first:  # the first foot's kinematics: the filter's error below stays small (no Log near pi)
+            R_pred = self.pinned[held[0]][0] @ R_bs[held[0]].T
+        else:
+            R_pred = self.R @ pin.exp3(omega_gyro * dt)
+        weights = self._weights(held, wrench)
+        if held:
+            error = sum(w * pin.log3(R_pred.T @ (self.pinned[f][0] @ R_bs[f].T)) for f, w in zip(held, weights))
+            R = R_pred @ pin.exp3((1.0 if first else self._k_kin) * error)
+        else:
+            R = R_pred
+        if self._k_imu and not first:
+            w, x, y, z = obs.imu_quat_wxyz
+            R_imuworld_imu = pin.Quaternion(w, x, y, z).toRotationMatrix()
+            up_imu = self._R_base_imu @ (R_imuworld_imu.T @ E_Z)
+            R = R @ pin.exp3(self._k_imu * np.cross(up_imu, R.T @ E_Z))
+        # (5) position
+        if held:
+            p = sum(w * (self.pinned[f][1] - R @ p_bs[f]) for f, w in zip(held, weights))
+        else:
+            p = self.p + self.v_world * dt
+        # (3) feet that make contact are pinned where the estimate puts them
+        for foot in FEET:
+            if contacts[foot].active and foot not in self.pinned:
+                R_ws, p_ws = R @ R_bs[foot], p + R @ p_bs[foot]
+                if prm.flat_floor:
+                    R_ws, p_ws = _rz(_yaw(R_ws)), np.array([p_ws[0], p_ws[1], self.floor_z])
+                self.pinned[foot] = (R_ws, p_ws)
+        # (6) twist
+        if held:
+            omega_kin = sum(w * (-R_bs[f] @ w_rel[f]) for f, w in zip(held, weights))
+            omega = prm.gyro_weight * omega_gyro + (1.0 - prm.gyro_weight) * omega_kin
+            if self._k_bias and not first:
+                self.gyro_bias = self.gyro_bias + self._k_bias * (gyro_base - omega_kin - self.gyro_bias)
+            v_base = sum(w * (-np.cross(omega, p_bs[f]) - R_bs[f] @ v_rel[f]) for f, w in zip(held, weights))
+        else:
+            omega = omega_gyro
+            v_base = R.T @ self.v_world
+        self.R, self.p, self.v_world = R, p, R @ v_base
+        # (7) CoM, feet, contacts in the world
+        com = p + R @ com_base
+        com_vel = R @ (v_base + np.cross(omega, com_base) + vcom_rel)
+        feet, out_contacts = {}, {}
+        for foot in FEET:
+            R_ws, p_ws = R @ R_bs[foot], p + R @ p_bs[foot]
+            feet[foot] = np.array([p_ws[0], p_ws[1], p_ws[2], _yaw(R_ws)])
+            f_sole, t_sole = wrench[foot]
+            if f_sole[2] > COP_FORCE_MIN:
+                cop = (p_ws + R_ws @ np.array([-t_sole[1] / f_sole[2], t_sole[0] / f_sole[2], 0.0]))[:2]
+            else:
+                cop = np.full(2, np.nan)
+            out_contacts[foot] = EstimatedContact(contacts[foot].active, contacts[foot].switch_time,
+                                                  R_ws @ f_sole, R_ws @ t_sole, cop)
+        quat = _quat_wxyz(R)
+        q_pin = np.concatenate([p, quat[[1, 2, 3, 0]], obs.q])
+        v_pin = np.concatenate([v_base, omega, obs.dq])
+        self.state = EstimatedState(
+            t=obs.t, base_position=p.copy(), base_quat_wxyz=quat, base_velocity=np.concatenate([R @ v_base, omega]),
+            q=obs.q, v=obs.dq, com=com, com_vel=com_vel, lfoot=feet["left"], rfoot=feet["right"],
+            contacts=out_contacts, tau=obs.tau, q_pinocchio=q_pin, v_pinocchio=v_pin, gyro_bias=self.gyro_bias.copy())
+        return self.state
+
+    @staticmethod
+    def _weights(held: list[str], wrench: dict[str, tuple[np.ndarray, np.ndarray]]) -> list[float]:
+        """Shares of the pinned feet in the odometry: their normal forces' (equal when none pushes)."""
+        forces = [max(float(wrench[f][0][2]), 0.0) for f in held]
+        total = sum(forces)
+        if total <= 0.0:
+            return [1.0 / len(held)] * len(held) if held else []
+        return [f / total for f in forces]
+
+
+__all__ = ["FloatingBaseEstimator"]
