@@ -42,6 +42,13 @@ COP_FORCE_MIN = 1.0
 E_Z = np.array([0.0, 0.0, 1.0])
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b of two 3-vectors (``numpy.cross`` costs 10 times more on 3-vectors)."""
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
 def _rz(yaw: float) -> np.ndarray:
     c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
@@ -145,9 +152,9 @@ class FloatingBaseEstimator:
             R_w_ft = R_prev @ R_bs[foot] @ self._R_sole_ft[foot]
             lift = self._ft_mass[foot] * GRAVITY * (R_w_ft.T @ E_Z)  # -m f_c at rest: the link's weight, reversed
             f_ft = raw[:3] + lift
-            t_ft = raw[3:] + np.cross(self._ft_com[foot], lift)
+            t_ft = raw[3:] + _cross(self._ft_com[foot], lift)
             f_sole = self._R_sole_ft[foot] @ f_ft
-            t_sole = self._R_sole_ft[foot] @ t_ft + np.cross(self._p_sole_ft[foot], f_sole)
+            t_sole = self._R_sole_ft[foot] @ t_ft + _cross(self._p_sole_ft[foot], f_sole)
             wrench[foot] = (f_sole, t_sole)
         contacts = self.detector.update(obs.t, {foot: float(wrench[foot][0][2]) for foot in FEET})
         if first:
@@ -172,7 +179,7 @@ class FloatingBaseEstimator:
             w, x, y, z = obs.imu_quat_wxyz
             R_imuworld_imu = pin.Quaternion(w, x, y, z).toRotationMatrix()
             up_imu = self._R_base_imu @ (R_imuworld_imu.T @ E_Z)
-            R = R @ pin.exp3(self._k_imu * np.cross(up_imu, R.T @ E_Z))
+            R = R @ pin.exp3(self._k_imu * _cross(up_imu, R.T @ E_Z))
         # (5) position
         if held:
             p = sum(w * (self.pinned[f][1] - R @ p_bs[f]) for f, w in zip(held, weights))
@@ -191,14 +198,14 @@ class FloatingBaseEstimator:
             omega = prm.gyro_weight * omega_gyro + (1.0 - prm.gyro_weight) * omega_kin
             if self._k_bias and not first:
                 self.gyro_bias = self.gyro_bias + self._k_bias * (gyro_base - omega_kin - self.gyro_bias)
-            v_base = sum(w * (-np.cross(omega, p_bs[f]) - R_bs[f] @ v_rel[f]) for f, w in zip(held, weights))
+            v_base = sum(w * (-_cross(omega, p_bs[f]) - R_bs[f] @ v_rel[f]) for f, w in zip(held, weights))
         else:
             omega = omega_gyro
             v_base = R.T @ self.v_world
         self.R, self.p, self.v_world = R, p, R @ v_base
         # (7) CoM, feet, contacts in the world
         com = p + R @ com_base
-        com_vel = R @ (v_base + np.cross(omega, com_base) + vcom_rel)
+        com_vel = R @ (v_base + _cross(omega, com_base) + vcom_rel)
         feet, out_contacts = {}, {}
         for foot in FEET:
             R_ws, p_ws = R @ R_bs[foot], p + R @ p_bs[foot]

@@ -9,14 +9,13 @@ body frame is its URDF joint frame, tested).
 Exact quantities, all of the current ``qpos``/``qvel`` (kinematics and body velocities recomputed first):
 
 - IMU orientation ``R_world_imu = R_world_body R_body_imu``; gyro = the body's angular velocity in the IMU
-  frame; specific force at the IMU origin ``f = a_o + alpha x r + omega x (omega x r) - g`` from MuJoCo's
-  body acceleration (``mj_rnePostConstraint`` / ``mj_objectAcceleration``: the last physics step's
-  accelerations, 1 ms old at most, as the contact forces of :mod:`wpgen.sim.measure`).
+  frame; specific force at the IMU origin ``f = a - g``, ``a`` the mean acceleration of that point since
+  the previous read (its velocity difference over the time: see :meth:`SensorModel._point_motion`).
 - Foot F/T: the wrench the foot link below the sensor exerts on the leg, in the sensor frame:
   ``F = F_contact - m f_c``, ``tau_s = tau_contact(about the sensor) + (c - s) x (-m f_c)``, with the floor's
   wrench on the foot from :meth:`wpgen.sim.measure.Sensors.foot_contacts`, the foot link's mass ``m`` and
-  CoM ``c`` from the URDF and ``f_c`` the specific force at ``c`` (the foot link's rate of angular momentum
-  is neglected: below 0.05 N m in swing, zero in stance).
+  CoM ``c`` from the URDF and ``f_c`` the specific force at ``c`` (mean since the previous read, as the
+  IMU's; the foot link's rate of angular momentum is neglected: below 0.05 N m in swing, zero in stance).
 """
 
 from __future__ import annotations
@@ -96,7 +95,8 @@ class SensorModel:
         self._ft_mass = {foot: ft.mass for foot, ft in frames.feet.items()}
         self._ft_com = {foot: ft.com_sensor for foot, ft in frames.feet.items()}
         self._gravity = np.array(model.opt.gravity)
-        self._acc6 = np.zeros(6)
+        self._vel6 = np.zeros(6)
+        self._tracks: dict[str, tuple[float, np.ndarray, np.ndarray]] = {}
         self.reset(seed)
 
     def reset(self, seed: int) -> None:
@@ -123,32 +123,45 @@ class SensorModel:
         mujoco.mj_comPos(m, d)
         mujoco.mj_comVel(m, d)
 
-    def _point_motion(self, body: int, p_world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(angular velocity (3,) [rad/s], specific force (3,) [m/s^2]) of a point fixed on `body`, world axes."""
+    def _point_motion(self, key: str, body: int, p_world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(angular velocity (3,) [rad/s], specific force (3,) [m/s^2]) of a point fixed on `body`, world axes.
+
+        The acceleration is the mean over the time since the previous read, ``(v_now - v_then) / dt``, of
+        the point's velocity: the velocity change the integrator realised (with ``implicitfast`` the
+        forward dynamics' ``qacc`` is not it: the servos' damping acts implicitly), and what a 100 Hz IMU
+        averaging over its period reports. At the first read (or two reads at one time) the previous value.
+        """
         m, d = self.model, self.data
-        mujoco.mj_objectAcceleration(m, d, mujoco.mjtObj.mjOBJ_BODY, body, self._acc6, 0)
-        alpha, f_origin = self._acc6[:3], self._acc6[3:]
-        vel = np.zeros(6)
-        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_BODY, body, vel, 0)
+        vel = self._vel6
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_XBODY, body, vel, 0)
         omega = vel[:3].copy()
-        r = p_world - d.xpos[body]
-        return omega, f_origin + np.cross(alpha, r) + np.cross(omega, np.cross(omega, r))
+        v_point = vel[3:] + np.cross(omega, p_world - d.xpos[body])
+        t = float(d.time)
+        last = self._tracks.get(key)
+        if last is None:
+            acc = np.zeros(3)
+        elif t > last[0]:
+            acc = (v_point - last[1]) / (t - last[0])
+        else:
+            acc = last[2]
+        self._tracks[key] = (t, v_point, acc)
+        return omega, acc - self._gravity
 
     def _imu_exact(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(R_world_imu (3, 3), gyro (3,) [rad/s], specific force (3,) [m/s^2]) in the IMU frame."""
         R_wi, p_wi = self._imu.pose(self.data)
-        omega, f = self._point_motion(self._imu.body, p_wi)
+        omega, f = self._point_motion("imu", self._imu.body, p_wi)
         return R_wi, R_wi.T @ omega, R_wi.T @ f
 
     def _ft_exact(self) -> dict[str, np.ndarray]:
         """(6,) F/T reading per foot, exact (see the module docstring)."""
         d, ix = self.data, self.index
-        contacts = self.sensors.foot_contacts()  # runs mj_rnePostConstraint: cacc for the accelerations below
+        contacts = self.sensors.foot_contacts()
         out = {}
         for foot, ft in self._ft.items():
             R_ws, p_ws = ft.pose(d)
             c = p_ws + R_ws @ self._ft_com[foot]
-            _, f_c = self._point_motion(ft.body, c)
+            _, f_c = self._point_motion(foot, ft.body, c)
             inertial = -self._ft_mass[foot] * f_c  # weight less the foot link's inertial force
             contact = contacts[foot]
             p_sole = d.site_xpos[ix.sole_sites[foot]]
