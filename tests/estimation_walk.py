@@ -54,13 +54,18 @@ class Recording:
 
 
 @functools.lru_cache(maxsize=4)
-def record_walk(scenario_text: str = STRAIGHT, presets: tuple[str, ...] = ("ideal", "icub"), seed: int = 0) -> Recording:
+def record_walk(scenario_text: str = STRAIGHT, presets: tuple[str, ...] = ("ideal", "icub", "icub:1"), seed: int = 0
+                ) -> Recording:
+    """Play the scenario's plan back; observations per preset, ``"name:seed"`` for another seed than `seed`."""
     result = plan_scenario(parse_scenario(scenario_text))
     joints, robot = result.joints, result.robot
     plant = MujocoPlant(robot, "position", result.params["controller"])
     plant.start(joints.base_position[0], joints.base_quat_wxyz[0], joints.q[0], result.params["controller"].settle_time)
-    models = {name: SensorModel(robot, plant.model, plant.data, plant.index, sensor_params(name), seed,
-                                sensors=plant.sensors) for name in presets}
+    models = {}
+    for name in presets:
+        preset, _, own_seed = name.partition(":")
+        models[name] = SensorModel(robot, plant.model, plant.data, plant.index, sensor_params(preset),
+                                   int(own_seed) if own_seed else seed, sensors=plant.sensors)
     truth: list[Measurement] = []
     observations: dict[str, list[Observation]] = {name: [] for name in presets}
     fell = None

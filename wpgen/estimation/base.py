@@ -188,7 +188,14 @@ class FloatingBaseEstimator:
         # (3) feet that make contact are pinned where the estimate puts them
         for foot in FEET:
             if contacts[foot].active and foot not in self.pinned:
-                R_ws, p_ws = R @ R_bs[foot], p + R @ p_bs[foot]
+                if held and prm.pin_from_kinematics:  # T_world_new = T_world_old T_old_new (BLF's switch)
+                    i = held[int(np.argmax(weights))]
+                    R_wi, p_wi = self.pinned[i]
+                    R_ws = R_wi @ R_bs[i].T @ R_bs[foot]
+                    p_ws = sum(w * (self.pinned[f][1] + self.pinned[f][0] @ R_bs[f].T @ (p_bs[foot] - p_bs[f]))
+                               for f, w in zip(held, weights))
+                else:
+                    R_ws, p_ws = R @ R_bs[foot], p + R @ p_bs[foot]
                 if prm.flat_floor:
                     R_ws, p_ws = _rz(_yaw(R_ws)), np.array([p_ws[0], p_ws[1], self.floor_z])
                 self.pinned[foot] = (R_ws, p_ws)

@@ -43,6 +43,9 @@ class EstimatorParams:
     gyro_bias_time: float = param(2.0, "s", "time constant of the gyroscope bias estimate (gyro minus legged "
                                   "odometry's angular velocity while a foot stands); 0: no bias estimate",
                                   bounds=(0.0, 1e4, True))
+    pin_from_kinematics: bool = param(True, "-", "a foot making contact is pinned through the legs from the most "
+                                      "loaded pinned foot (T_world_new = T_world_old T_old_new, BLF's switch); false: "
+                                      "from the fused base estimate (the gyro's noise then enters the new foot's yaw)")
     flat_floor: bool = param(True, "-", "a foot making contact is put flat (roll = pitch = 0) at the floor height of "
                              "the initial feet (the scenes' floor is flat); false: its pose from odometry as it is")
 

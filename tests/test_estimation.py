@@ -1,0 +1,161 @@
+"""Floating-base estimation (wpgen/estimation/) on a logged walk, contact detection, the delay line."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from wpgen.errors import InputError
+from wpgen.estimation import EstimatedState, SchmittTrigger
+from wpgen.loop.delay import DelayLine, delay_ticks
+from wpgen.sim.measure import Measurement
+
+from estimation_walk import TURN, record_walk, run_estimator
+
+DEG = math.pi / 180.0
+
+
+def test_estimation_imports_neither_mujoco_nor_sim():
+    code = ("import sys, wpgen.estimation, wpgen.observation, wpgen.robot_sensors, wpgen.loop.delay; "
+            "bad = [m for m in sys.modules if m == 'mujoco' or m.startswith(('mujoco.', 'wpgen.sim'))]; "
+            "print(bad); sys.exit(1 if bad else 0)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+
+
+# --- contacts ------------------------------------------------------------------------------------------------
+
+def test_schmitt_trigger_dwell_and_hysteresis():
+    trigger = SchmittTrigger(100.0, 50.0, make_time=0.05, break_time=0.02)
+    times = np.arange(0.0, 0.2, 0.01)
+    states = [trigger.update(t, 120.0) for t in times[:10]]
+    # above the make threshold from t = 0: on once 0.05 s have passed, at t = 0.05
+    assert [s.active for s in states] == [False] * 5 + [True] * 5
+    assert states[5].switch_time == pytest.approx(0.05)
+    # between the thresholds: stays on; below break for 0.01 s then back: stays on (the dip restarts the dwell)
+    assert trigger.update(0.10, 70.0).active
+    assert trigger.update(0.11, 40.0).active
+    assert trigger.update(0.12, 70.0).active
+    assert trigger.update(0.13, 40.0).active and trigger.update(0.14, 40.0).active
+    off = trigger.update(0.15, 40.0)
+    assert not off.active and off.switch_time == pytest.approx(0.15)
+    # a bounce above make shorter than the make time does not make contact
+    assert not any(trigger.update(t, 150.0).active for t in (0.16, 0.17, 0.18))
+    assert not trigger.update(0.19, 0.0).active
+
+
+def test_schmitt_trigger_zero_dwell_switches_at_once():
+    trigger = SchmittTrigger(100.0, 50.0, 0.0, 0.0)
+    assert trigger.update(0.0, 100.0).active and not trigger.update(0.01, 49.0).active
+    with pytest.raises(ValueError):
+        SchmittTrigger(50.0, 100.0, 0.0, 0.0)
+
+
+def test_contact_detector_on_the_walk():
+    """Flags follow the true load, one make and one break per step, no chatter."""
+    rec = record_walk()
+    run = run_estimator(rec, "icub")
+    flags = np.array([[s.contacts[f].active for f in ("left", "right")] for s in run["states"]])
+    true_fz = np.array([[m.contacts[f].fz for f in ("left", "right")] for m in rec.truth])
+    assert flags.any(axis=1).all()  # a foot always stands
+    switches = np.abs(np.diff(flags.astype(int), axis=0)).sum(axis=0)
+    swings = []
+    for foot in range(2):  # air phases longer than 0.2 s (the open-loop landing bounces once, for 80 ms)
+        air = np.r_[False, true_fz[:, foot] < 1.0, False].astype(int)
+        starts, ends = np.flatnonzero(np.diff(air) == 1), np.flatnonzero(np.diff(air) == -1)
+        swings.append(int(np.sum(ends - starts > 20)))
+    assert swings == [3, 3]  # five steps and the closing one
+    assert switches.tolist() == [2 * n for n in swings]  # the bounce is not a contact
+    for k in range(6, len(flags)):  # the flags lag the true load by the dwell times at most (0.02 s / 0.05 s)
+        for foot in range(2):
+            if flags[k, foot]:
+                assert true_fz[k - 2 : k + 1, foot].max() >= 50.0, (k, foot)
+            else:
+                assert true_fz[k - 5 : k + 1, foot].min() < 100.0, (k, foot)
+
+
+# --- the estimator on a logged walk --------------------------------------------------------------------------
+
+@pytest.mark.parametrize("preset", ["ideal", "icub"])
+def test_estimator_tracks_a_straight_walk(preset):
+    """Issue 17's goals: drift <= 1 cm and <= 1 deg per metre walked, CoM RMS <= 2 mm (iCub-like sensors)."""
+    rec = record_walk()
+    assert rec.fell is None
+    r = run_estimator(rec, preset)
+    assert r["distance"] > 0.45
+    assert r["position_drift_per_m"] <= 0.01, r["position_drift_per_m"]
+    assert r["yaw_drift_per_m"] <= 1.0 * DEG, r["yaw_drift_per_m"]
+    assert r["com_rms"] <= 0.002, r["com_rms"]
+    assert r["com_vel_rms"] <= 0.02, r["com_vel_rms"]
+    assert r["position_error_max"] <= 0.01 and r["yaw_error_max"] <= 1.0 * DEG
+
+
+def test_estimator_tracks_a_turning_walk():
+    rec = record_walk(TURN, ("icub",))
+    assert rec.fell is None
+    r = run_estimator(rec, "icub")
+    truth_yaw = [m.lfoot[3] for m in rec.truth]
+    assert truth_yaw[-1] > 0.5  # it turned
+    assert r["position_drift_per_m"] <= 0.01 and r["yaw_drift_per_m"] <= 1.0 * DEG
+    assert r["com_rms"] <= 0.002
+    final, true = r["states"][-1], rec.truth[-1]
+    for foot in ("lfoot", "rfoot"):
+        est, tru = getattr(final, foot), getattr(true, foot)
+        assert np.linalg.norm(est[:3] - tru[:3]) < 0.005 and abs(math.remainder(est[3] - tru[3], math.tau)) < 1 * DEG
+
+
+def test_estimator_seeds_differ_but_all_track():
+    rec = record_walk()
+    other, again = run_estimator(rec, "icub:1"), run_estimator(rec, "icub")
+    assert other["com_rms"] != again["com_rms"]
+    assert other["com_rms"] <= 0.002 and other["position_drift_per_m"] <= 0.01
+    assert other["yaw_drift_per_m"] <= 1.0 * DEG
+
+
+def test_estimated_state_offers_what_measurement_offers():
+    """A controller reading a Measurement reads an EstimatedState: the overlapping fields and methods."""
+    shared = {f.name for f in dataclasses.fields(Measurement)} - {"qpos", "qvel"}
+    assert shared <= {f.name for f in dataclasses.fields(EstimatedState)}
+    rec = record_walk()
+    state = run_estimator(rec, "icub")["states"][300]
+    truth = rec.truth[300]
+    for foot in ("left", "right"):
+        c, t = state.contacts[foot], truth.contacts[foot]
+        assert c.loaded == (t.fz > 50.0)
+        assert c.fz == pytest.approx(t.fz, abs=5.0)
+        if c.loaded:
+            np.testing.assert_allclose(c.cop, t.cop, atol=0.002)
+    assert set(state.feet_xy_yaw()) == {"left", "right"}
+    np.testing.assert_allclose(state.cop(), truth.cop(), atol=0.002)
+    assert state.q_pinocchio.shape == (30,) and state.v_pinocchio.shape == (29,)
+
+
+def test_estimator_before_reset_refuses():
+    from wpgen.estimation import FloatingBaseEstimator
+    from wpgen.robot import load_robot
+
+    with pytest.raises(RuntimeError, match="before reset"):
+        FloatingBaseEstimator(load_robot()).update(record_walk().observations["ideal"][0])
+
+
+# --- the delay line ------------------------------------------------------------------------------------------
+
+def test_delay_line_shifts_by_d_ticks():
+    line = DelayLine(2, initial="hold")
+    assert [line.push(k) for k in range(5)] == ["hold", "hold", 0, 1, 2]
+    assert line.pending() == [3, 4]
+    zero = DelayLine(0, initial="hold")
+    assert [zero.push(k) for k in range(3)] == [0, 1, 2]
+
+
+def test_delay_ticks():
+    assert delay_ticks(0.0) == 0 and delay_ticks(0.01) == 1 and delay_ticks(0.02) == 2
+    with pytest.raises(InputError, match="whole number"):
+        delay_ticks(0.005)
+    with pytest.raises(InputError):
+        delay_ticks(-0.01)
