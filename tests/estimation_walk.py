@@ -75,7 +75,7 @@ def record_walk(scenario_text: str = STRAIGHT, presets: tuple[str, ...] = ("idea
         measured = plant.measure()
         truth.append(measured)
         for name, model in models.items():
-            observations[name].append(model.observe())
+            observations[name].append(model.observe(measured))
         fell = plant.fall(measured)
         if fell:
             break

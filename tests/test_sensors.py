@@ -62,11 +62,13 @@ def test_sensor_frames_of_icub():
 
 def test_ideal_observation_is_the_truth(walking_plant):
     plant, j = walking_plant
-    ideal, truth = _model(plant, sensor_params("ideal")), _model(plant, sensor_params("ideal"))
+    ideal, truth, reusing = (_model(plant, sensor_params("ideal")) for _ in range(3))
     for k in range(141, 171):
         observed, exact = ideal.observe(), truth.truth()
+        given = reusing.observe(plant.measure())  # the plant's Measurement reused: the same readings
         for f in dataclasses.fields(observed):
             np.testing.assert_array_equal(getattr(observed, f.name), getattr(exact, f.name), err_msg=f.name)
+            np.testing.assert_array_equal(getattr(given, f.name), getattr(exact, f.name), err_msg=f.name)
         plant.step_position(j.q[k - 1], j.q[k])
 
 

@@ -10,7 +10,7 @@ Exact quantities, all of the current ``qpos``/``qvel`` (kinematics and body velo
 
 - IMU orientation ``R_world_imu = R_world_body R_body_imu``; gyro = the body's angular velocity in the IMU
   frame; specific force at the IMU origin ``f = a - g``, ``a`` the mean acceleration of that point since
-  the previous read (its velocity difference over the time: see :meth:`SensorModel._point_motion`).
+  the previous read (its velocity difference over the time: see :meth:`SensorModel._exact`).
 - Foot F/T: the wrench the foot link below the sensor exerts on the leg, in the sensor frame:
   ``F = F_contact - m f_c``, ``tau_s = tau_contact(about the sensor) + (c - s) x (-m f_c)``, with the floor's
   wrench on the foot from :meth:`wpgen.sim.measure.Sensors.foot_contacts`, the foot link's mass ``m`` and
@@ -29,23 +29,32 @@ from wpgen.observation import Observation
 from wpgen.params import DT
 from wpgen.robot import Robot
 from wpgen.robot_sensors import sensor_frames
-from wpgen.sim.measure import Sensors
+from wpgen.sim.measure import Measurement, Sensors
 from wpgen.sim.mujoco_index import MujocoIndex
 from wpgen.sim.sensor_params import SensorParams
 
 HOLD_TOLERANCE = 1e-9
 """A sensor due at t samples at every read with time >= t - this [s] (float time of the physics clock)."""
 
-STREAMS = ("encoders", "imu", "gyro", "acc", "ft", "tau")
-"""One random stream per sensor (``SeedSequence.spawn``): changing one sensor's noise leaves the others'."""
+STREAMS = ("constants", "joints", "imu", "ft")
+"""One random stream per sensor group (``SeedSequence.spawn``), each drawing a fixed count per sample: changing
+one sensor's noise or rate leaves the other groups' noise as it was; the per-run constants have their own."""
 
 
-def _rot(axis: int, angle: float) -> np.ndarray:
-    c, s = math.cos(angle), math.sin(angle)
-    i, j = [(1, 2), (2, 0), (0, 1)][axis]
-    R = np.eye(3)
-    R[i, i], R[i, j], R[j, i], R[j, j] = c, -s, s, c
-    return R
+_YZX, _ZXY = np.array([1, 2, 0]), np.array([2, 0, 1])
+
+
+def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise a x b of (k, 3) arrays (``numpy.cross`` costs several times more on small arrays)."""
+    return a[:, _YZX] * b[:, _ZXY] - a[:, _ZXY] * b[:, _YZX]
+
+
+def _tilt_yaw(yaw: float, roll: float, pitch: float) -> np.ndarray:
+    """Rz(yaw) Rx(roll) Ry(pitch)."""
+    cy, sy, cr, sr, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    Rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
+    Rxy = np.array([[cp, 0.0, sp], [sr * sp, cr, -sr * cp], [-cr * sp, sr, cr * cp]])
+    return Rz @ Rxy
 
 
 def _quat_wxyz(R: np.ndarray) -> np.ndarray:
@@ -67,11 +76,6 @@ class _Attached:
         self.R_body_frame = np.array(pin_frame.placement.rotation)
         self.p_body_frame = np.array(pin_frame.placement.translation)
 
-    def pose(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
-        """(R_world_frame (3, 3), p_world_frame (3,) [m])."""
-        R_wb = data.xmat[self.body].reshape(3, 3)
-        return R_wb @ self.R_body_frame, data.xpos[self.body] + R_wb @ self.p_body_frame
-
 
 class SensorModel:
     """iCub's sensors on a MuJoCo model: exact readings and noisy, held ones.
@@ -90,159 +94,175 @@ class SensorModel:
         self.model, self.data, self.index, self.params, self.dt = model, data, index, params, dt
         self.sensors = sensors or Sensors(model, data, index)
         frames = sensor_frames(robot)
-        self._imu = _Attached(robot, model, index, frames.imu)
-        self._ft = {foot: _Attached(robot, model, index, ft.frame) for foot, ft in frames.feet.items()}
-        self._ft_mass = {foot: ft.mass for foot, ft in frames.feet.items()}
-        self._ft_com = {foot: ft.com_sensor for foot, ft in frames.feet.items()}
+        attached = [_Attached(robot, model, index, frame)
+                    for frame in (frames.imu, frames.feet["left"].frame, frames.feet["right"].frame)]
+        self._bodies = np.array([a.body for a in attached])
+        self._roots = model.body_rootid[self._bodies]
+        self._R_body_frame = np.array([a.R_body_frame for a in attached])
+        self._p_body_frame = np.array([a.p_body_frame for a in attached])[:, :, None]
+        self._point_offset = np.array([np.zeros(3), frames.feet["left"].com_sensor, frames.feet["right"].com_sensor])[:, :, None]
+        self._ft_mass = np.array([frames.feet["left"].mass, frames.feet["right"].mass])
+        self._soles = np.array([index.sole_sites["left"], index.sole_sites["right"]])
         self._gravity = np.array(model.opt.gravity)
-        self._vel6 = np.zeros(6)
-        self._tracks: dict[str, tuple[float, np.ndarray, np.ndarray]] = {}
+        self._last: tuple[float, np.ndarray, np.ndarray] | None = None
         self.reset(seed)
 
     def reset(self, seed: int) -> None:
         """New random streams and per-run constants (offsets, turn-on biases); sample-and-hold restarts."""
         p = self.params
         self._rng = dict(zip(STREAMS, (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(len(STREAMS)))))
-        self._tilt_offset = self._rng["imu"].normal(0.0, 1.0, 2) * p.imu_orientation_offset
+        constants = self._rng["constants"]
+        draw = constants.standard_normal(2 + 3 + 3 + 12)
+        self._tilt_offset = draw[0:2] * p.imu_orientation_offset
+        self._gyro_bias = draw[2:5] * p.gyro_bias
+        self._acc_bias = draw[5:8] * p.acc_bias
+        offset = draw[8:20] * np.repeat([p.ft_force_offset, p.ft_torque_offset, p.ft_force_offset, p.ft_torque_offset], 3)
+        self._ft_offset = {"left": offset[:6], "right": offset[6:]}
         self._yaw = p.imu_yaw_offset
-        self._gyro_bias = self._rng["gyro"].normal(0.0, 1.0, 3) * p.gyro_bias
-        self._acc_bias = self._rng["acc"].normal(0.0, 1.0, 3) * p.acc_bias
-        self._ft_offset = {foot: np.concatenate([self._rng["ft"].normal(0.0, 1.0, 3) * p.ft_force_offset,
-                                                 self._rng["ft"].normal(0.0, 1.0, 3) * p.ft_torque_offset])
-                           for foot in ("left", "right")}
+        n = len(self.index.joints)
+        joint = np.repeat([p.encoder_noise, p.joint_velocity_noise, p.joint_torque_noise], n)
+        self._joint_sigma = joint if joint.any() else None
+        ft = np.repeat([p.ft_force_noise, p.ft_torque_noise, p.ft_force_noise, p.ft_torque_noise], 3)
+        self._ft_sigma = ft if ft.any() else None
+        period = p.imu_period or self.dt
+        imu = np.concatenate([[p.imu_orientation_noise] * 2, [p.gyro_noise_density / math.sqrt(period)] * 3,
+                              [p.acc_noise_density / math.sqrt(period)] * 3, [p.gyro_bias_walk] * 3,
+                              [p.acc_bias_walk] * 3, [p.imu_yaw_drift]])
+        stationary = not (self._yaw or self._tilt_offset.any() or self._gyro_bias.any() or self._acc_bias.any())
+        self._imu_sigma = None if (stationary and not imu.any()) else imu
         self._imu_due = self._ft_due = -math.inf
         self._imu_last = math.nan
+        self._last = None
         self._held_imu: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self._held_ft: tuple[np.ndarray, np.ndarray] | None = None
 
     # --- exact readings -----------------------------------------------------------------------------------
 
-    def _update(self) -> None:
+    def _update(self, kinematics: bool = True) -> None:
+        """Kinematics of the current qpos (unless ``Sensors.read`` just did them) and the bodies' velocities."""
         m, d = self.model, self.data
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)
+        if kinematics:
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
         mujoco.mj_comVel(m, d)
 
-    def _point_motion(self, key: str, body: int, p_world: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(angular velocity (3,) [rad/s], specific force (3,) [m/s^2]) of a point fixed on `body`, world axes.
+    def _exact(self, measured: Measurement | None) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Exact readings: (R_world_imu (3, 3), gyro (3,) [rad/s], specific force (3,) [m/s^2] in the IMU
+        frame, F/T wrenches (2, 6) left then right in their sensor frames), see the module docstring.
 
-        The acceleration is the mean over the time since the previous read, ``(v_now - v_then) / dt``, of
-        the point's velocity: the velocity change the integrator realised (with ``implicitfast`` the
+        Vectorised over three points: the IMU origin and the two foot links' CoMs, each fixed on a body.
+        A point's velocity is MuJoCo's ``cvel`` of its body (a spatial velocity at the subtree CoM, world
+        axes) moved to the point; its acceleration is the mean over the time since the previous read,
+        ``(v_now - v_then) / dt``: the velocity change the integrator realised (with ``implicitfast`` the
         forward dynamics' ``qacc`` is not it: the servos' damping acts implicitly), and what a 100 Hz IMU
-        averaging over its period reports. At the first read (or two reads at one time) the previous value.
+        averaging over its period reports. At the first read the acceleration is 0 (the robot at rest).
         """
-        m, d = self.model, self.data
-        vel = self._vel6
-        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_XBODY, body, vel, 0)
-        omega = vel[:3].copy()
-        v_point = vel[3:] + np.cross(omega, p_world - d.xpos[body])
+        d = self.data
+        R_wb = d.xmat[self._bodies].reshape(3, 3, 3)
+        R_wf = R_wb @ self._R_body_frame
+        p_wf = d.xpos[self._bodies] + (R_wb @ self._p_body_frame)[:, :, 0]
+        points = p_wf + (R_wf @ self._point_offset)[:, :, 0]
+        cvel = d.cvel[self._bodies]
+        omega = cvel[:, :3]
+        velocity = cvel[:, 3:] + _cross_rows(omega, points - d.subtree_com[self._roots])
         t = float(d.time)
-        last = self._tracks.get(key)
-        if last is None:
-            acc = np.zeros(3)
-        elif t > last[0]:
-            acc = (v_point - last[1]) / (t - last[0])
+        if self._last is None:
+            acc = np.zeros((3, 3))
+        elif t > self._last[0]:
+            acc = (velocity - self._last[1]) / (t - self._last[0])
         else:
-            acc = last[2]
-        self._tracks[key] = (t, v_point, acc)
-        return omega, acc - self._gravity
+            acc = self._last[2]
+        self._last = (t, velocity, acc)
+        specific = acc - self._gravity
+        R_wi = R_wf[0]
+        # F/T: the floor's wrench on the foot (moment about the sole origin) plus the foot link's -m f_c
+        if measured is not None:
+            contacts = measured.contacts
+        else:
+            contacts = self.sensors.foot_contacts()
+        left, right = contacts["left"], contacts["right"]
+        force_contact = np.array([left.force, right.force])
+        torque_sole = np.array([left.torque, right.torque])
+        inertial = -self._ft_mass[:, None] * specific[1:]
+        p_ws, R_ws = p_wf[1:], R_wf[1:]
+        force = force_contact + inertial
+        torque = (torque_sole + _cross_rows(d.site_xpos[self._soles] - p_ws, force_contact)
+                  + _cross_rows(points[1:] - p_ws, inertial))
+        R_sw = R_ws.transpose(0, 2, 1)
+        wrench = np.concatenate([(R_sw @ force[:, :, None])[:, :, 0], (R_sw @ torque[:, :, None])[:, :, 0]], axis=1)
+        return R_wi, R_wi.T @ omega[0], R_wi.T @ specific[0], wrench
 
-    def _imu_exact(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(R_world_imu (3, 3), gyro (3,) [rad/s], specific force (3,) [m/s^2]) in the IMU frame."""
-        R_wi, p_wi = self._imu.pose(self.data)
-        omega, f = self._point_motion("imu", self._imu.body, p_wi)
-        return R_wi, R_wi.T @ omega, R_wi.T @ f
+    def truth(self, measured: Measurement | None = None) -> Observation:
+        """What perfect sensors read now (no noise, no bias, no hold): the ``ideal`` preset's observation.
 
-    def _ft_exact(self) -> dict[str, np.ndarray]:
-        """(6,) F/T reading per foot, exact (see the module docstring)."""
+        Args:
+            measured: The plant's :class:`Measurement` of this instant, if the caller has it: its contact
+                wrenches are reused (and its kinematics, recomputed by ``Sensors.read``), saving their cost.
+        """
         d, ix = self.data, self.index
-        contacts = self.sensors.foot_contacts()
-        out = {}
-        for foot, ft in self._ft.items():
-            R_ws, p_ws = ft.pose(d)
-            c = p_ws + R_ws @ self._ft_com[foot]
-            _, f_c = self._point_motion(foot, ft.body, c)
-            inertial = -self._ft_mass[foot] * f_c  # weight less the foot link's inertial force
-            contact = contacts[foot]
-            p_sole = d.site_xpos[ix.sole_sites[foot]]
-            force = contact.force + inertial
-            torque = contact.torque + np.cross(p_sole - p_ws, contact.force) + np.cross(c - p_ws, inertial)
-            out[foot] = np.concatenate([R_ws.T @ force, R_ws.T @ torque])
-        return out
-
-    def truth(self) -> Observation:
-        """What perfect sensors read now (no noise, no bias, no hold): the ``ideal`` preset's observation."""
-        d, ix = self.data, self.index
-        self._update()
-        ft = self._ft_exact()
-        R_wi, gyro, acc = self._imu_exact()
+        self._update(measured is None)
+        R_wi, gyro, acc, wrench = self._exact(measured)
         return Observation(t=float(d.time), q=d.qpos[ix.qpos].copy(), dq=d.qvel[ix.qvel].copy(),
                            imu_quat_wxyz=_quat_wxyz(R_wi), imu_gyro=gyro, imu_acc=acc,
-                           lfoot_wrench=ft["left"], rfoot_wrench=ft["right"], tau=d.qfrc_actuator[ix.qvel].copy())
+                           lfoot_wrench=wrench[0], rfoot_wrench=wrench[1], tau=d.qfrc_actuator[ix.qvel].copy())
 
     # --- the robot's readings -----------------------------------------------------------------------------
 
-    def observe(self) -> Observation:
-        """The sensors' readings now: noise, biases and offsets added, IMU and F/T held between their samples."""
-        p, d, ix, rng = self.params, self.data, self.index, self._rng
+    def observe(self, measured: Measurement | None = None) -> Observation:
+        """The sensors' readings now: noise, biases and offsets added, IMU and F/T held between their samples.
+
+        Args:
+            measured: The plant's :class:`Measurement` of this instant (the truth channel), as :meth:`truth`.
+        """
+        d, ix = self.data, self.index
         t = float(d.time)
-        self._update()
+        self._update(measured is None)
         q, dq, tau = d.qpos[ix.qpos].copy(), d.qvel[ix.qvel].copy(), d.qfrc_actuator[ix.qvel].copy()
-        n = q.size
-        if p.encoder_noise:
-            q += rng["encoders"].normal(0.0, p.encoder_noise, n)
-        if p.joint_velocity_noise:
-            dq += rng["encoders"].normal(0.0, p.joint_velocity_noise, n)
-        if p.joint_torque_noise:
-            tau += rng["tau"].normal(0.0, p.joint_torque_noise, n)
+        if self._joint_sigma is not None:
+            n = q.size
+            noise = self._rng["joints"].standard_normal(3 * n) * self._joint_sigma
+            q += noise[:n]
+            dq += noise[n : 2 * n]
+            tau += noise[2 * n :]
+        exact = self._exact(measured)  # every read: the accelerations are means since the previous read
         if self._held_ft is None or t >= self._ft_due - HOLD_TOLERANCE:
-            self._held_ft = self._sample_ft()
-            self._ft_due = t + p.ft_period if p.ft_period else t
+            self._held_ft = self._sample_ft(exact[3])
+            self._ft_due = t + self.params.ft_period if self.params.ft_period else t
         if self._held_imu is None or t >= self._imu_due - HOLD_TOLERANCE:
-            self._held_imu = self._sample_imu(t)
-            self._imu_due = t + p.imu_period if p.imu_period else t
+            self._held_imu = self._sample_imu(t, *exact[:3])
+            self._imu_due = t + self.params.imu_period if self.params.imu_period else t
         quat, gyro, acc = self._held_imu
         lfoot, rfoot = self._held_ft
         return Observation(t=t, q=q, dq=dq, imu_quat_wxyz=quat.copy(), imu_gyro=gyro.copy(), imu_acc=acc.copy(),
                            lfoot_wrench=lfoot.copy(), rfoot_wrench=rfoot.copy(), tau=tau)
 
-    def _sample_ft(self) -> tuple[np.ndarray, np.ndarray]:
-        p, rng = self.params, self._rng["ft"]
-        exact = self._ft_exact()
-        out = []
-        for foot in ("left", "right"):
-            wrench = exact[foot] + self._ft_offset[foot]
-            if p.ft_force_noise or p.ft_torque_noise:
-                wrench[:3] += rng.normal(0.0, p.ft_force_noise, 3)
-                wrench[3:] += rng.normal(0.0, p.ft_torque_noise, 3)
-            out.append(wrench)
-        return out[0], out[1]
+    def _sample_ft(self, wrench: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        left, right = wrench[0] + self._ft_offset["left"], wrench[1] + self._ft_offset["right"]
+        if self._ft_sigma is not None:
+            noise = self._rng["ft"].standard_normal(12) * self._ft_sigma
+            left += noise[:6]
+            right += noise[6:]
+        return left, right
 
-    def _sample_imu(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """One IMU sample: the biases and the yaw walk advance by the time since the previous sample."""
-        p, rng = self.params, self._rng
+    def _sample_imu(self, t: float, R_wi: np.ndarray, gyro: np.ndarray, acc: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One IMU sample: the biases and the yaw walk advance by the time since the previous sample.
+
+        One draw of 15 normals per sample: tilt noise (2), gyro (3) and accelerometer (3) white noise, then
+        the gyro bias (3), accelerometer bias (3) and yaw (1) random walks.
+        """
+        if self._imu_sigma is None:
+            return _quat_wxyz(R_wi), gyro, acc
         elapsed = 0.0 if math.isnan(self._imu_last) else max(t - self._imu_last, 0.0)
         self._imu_last = t
-        period = p.imu_period or self.dt
-        if elapsed > 0.0:
-            if p.gyro_bias_walk:
-                self._gyro_bias = self._gyro_bias + rng["gyro"].normal(0.0, p.gyro_bias_walk * math.sqrt(elapsed), 3)
-            if p.acc_bias_walk:
-                self._acc_bias = self._acc_bias + rng["acc"].normal(0.0, p.acc_bias_walk * math.sqrt(elapsed), 3)
-            if p.imu_yaw_drift:
-                self._yaw += float(rng["imu"].normal(0.0, p.imu_yaw_drift * math.sqrt(elapsed)))
-        R_wi, gyro, acc = self._imu_exact()
-        tilt = self._tilt_offset
-        if p.imu_orientation_noise:
-            tilt = tilt + rng["imu"].normal(0.0, p.imu_orientation_noise, 2)
-        R = _rot(2, self._yaw) @ _rot(0, tilt[0]) @ _rot(1, tilt[1]) @ R_wi if (self._yaw or tilt.any()) else R_wi
-        gyro = gyro + self._gyro_bias
-        if p.gyro_noise_density:
-            gyro += rng["gyro"].normal(0.0, p.gyro_noise_density / math.sqrt(period), 3)
-        acc = acc + self._acc_bias
-        if p.acc_noise_density:
-            acc += rng["acc"].normal(0.0, p.acc_noise_density / math.sqrt(period), 3)
-        return _quat_wxyz(R), gyro, acc
+        noise = self._rng["imu"].standard_normal(15) * self._imu_sigma
+        root = math.sqrt(elapsed)
+        self._gyro_bias = self._gyro_bias + root * noise[8:11]
+        self._acc_bias = self._acc_bias + root * noise[11:14]
+        self._yaw += root * float(noise[14])
+        tilt = self._tilt_offset + noise[0:2]
+        R = _tilt_yaw(self._yaw, float(tilt[0]), float(tilt[1])) @ R_wi
+        return _quat_wxyz(R), gyro + self._gyro_bias + noise[2:5], acc + self._acc_bias + noise[5:8]
 
 
 __all__ = ["SensorModel", "STREAMS"]
