@@ -159,3 +159,40 @@ def test_delay_ticks():
         delay_ticks(0.005)
     with pytest.raises(InputError):
         delay_ticks(-0.01)
+
+
+def test_estimator_without_contact_integrates_the_imu_and_pins_again():
+    """Feet unloaded for 0.2 s (F/T reads nothing): no contact, the base moves on the accelerometer; then back."""
+    from wpgen.estimation import FloatingBaseEstimator
+    from wpgen.robot import load_robot
+
+    rec = record_walk()
+    observations = rec.observations["icub"]
+    estimator = FloatingBaseEstimator(load_robot())
+    state = estimator.reset(observations[0], rec.lfoot0, rec.rfoot0)
+    for k, obs in enumerate(observations[1:300], start=1):
+        if 100 <= k < 120:
+            obs = dataclasses.replace(obs, lfoot_wrench=np.zeros(6), rfoot_wrench=np.zeros(6))
+        state = estimator.update(obs)
+        if k == 119:
+            assert not state.contacts["left"].active and not state.contacts["right"].active
+            assert np.all(np.isfinite(state.com)) and np.linalg.norm(state.com - rec.truth[k].com) < 0.01
+    assert state.contacts["left"].active or state.contacts["right"].active
+    assert np.linalg.norm(state.com - rec.truth[299].com) < 0.01
+
+
+def test_gyro_bias_is_estimated_while_standing():
+    """The estimated bias (base axes) approaches the sensor's turn-on bias: 0.005 rad/s class, within 1 mrad/s."""
+    from wpgen.robot import load_robot
+    from wpgen.robot_sensors import sensor_frames
+    from wpgen.sim.sensor_params import sensor_params
+
+    rec = record_walk()
+    state = run_estimator(rec, "icub")["states"][-1]
+    robot = load_robot()
+    R_bi = robot.model.frames[robot.frame_id(sensor_frames(robot).imu)].placement.rotation
+    ideal = np.array([o.imu_gyro for o in rec.observations["ideal"]])
+    icub = np.array([o.imu_gyro for o in rec.observations["icub"]])
+    true_bias = R_bi @ np.mean((icub - ideal)[-200:], axis=0)  # the last 2 s: bias + averaged white noise
+    assert np.linalg.norm(true_bias) > 3e-3 and sensor_params("icub").gyro_bias > 0
+    assert np.linalg.norm(state.gyro_bias - true_bias) < 1e-3

@@ -12,7 +12,8 @@ Each tick, from an :class:`~wpgen.observation.Observation` only (equations numbe
 4. Orientation: the gyro's integral ``R- = R Exp(omega_gyro dt)`` pulled towards each pinned foot's
    ``R_kin = R_world_sole R_base_sole^T``: ``R = R- Exp(k sum_i w_i Log(R-^T R_kin,i))``, ``k = dt / tau``,
    weights ``w_i`` the feet's shares of the normal force; optionally towards the IMU filter's tilt.
-5. Position: ``p = sum_i w_i (p_world_sole,i - R p_base_sole,i)`` (in flight: the last velocity).
+5. Position: ``p = sum_i w_i (p_world_sole,i - R p_base_sole,i)``; with no foot in contact (a jump, a fall)
+   the accelerometer's ``R R_base_imu f + g`` integrated from the last velocity.
 6. Twist from pinned feet not moving: angular ``omega_kin = -R_base_sole omega_rel`` blended with the
    bias-corrected gyro; linear (base axes) ``v = -omega x p_base_sole - R_base_sole v_rel``.
 7. CoM ``com_world = p + R com_base``, ``com_vel = R (v + omega x com_base + vcom_rel)``; feet in the world.
@@ -183,8 +184,9 @@ class FloatingBaseEstimator:
         # (5) position
         if held:
             p = sum(w * (self.pinned[f][1] - R @ p_bs[f]) for f, w in zip(held, weights))
-        else:
-            p = self.p + self.v_world * dt
+        else:  # no foot stands: the accelerometer integrated (its lever arm to the base origin neglected)
+            v_flight = self.v_world + (R @ (self._R_base_imu @ obs.imu_acc) - GRAVITY * E_Z) * dt
+            p = self.p + 0.5 * (self.v_world + v_flight) * dt
         # (3) feet that make contact are pinned where the estimate puts them
         for foot in FEET:
             if contacts[foot].active and foot not in self.pinned:
@@ -208,7 +210,7 @@ class FloatingBaseEstimator:
             v_base = sum(w * (-_cross(omega, p_bs[f]) - R_bs[f] @ v_rel[f]) for f, w in zip(held, weights))
         else:
             omega = omega_gyro
-            v_base = R.T @ self.v_world
+            v_base = R.T @ v_flight
         self.R, self.p, self.v_world = R, p, R @ v_base
         # (7) CoM, feet, contacts in the world
         com = p + R @ com_base
