@@ -118,7 +118,7 @@ def run_estimator(recording: Recording, preset: str, params: EstimatorParams | N
     pos_err = np.array([s.base_position - m.base_position for s, m in zip(states, truth)])
     yaw_err = np.array([math.remainder(_yaw(s.base_quat_wxyz) - _yaw(m.base_quat_wxyz), math.tau)
                         for s, m in zip(states, truth)])
-    rms = lambda e: float(np.sqrt(np.mean(np.sum(e ** 2, axis=1))))  # noqa: E731
+    rms = lambda e: float(np.sqrt(np.mean(np.sum(e ** 2, axis=1))))
     return {
         "distance": distance,
         "position_drift": float(np.linalg.norm(pos_err[-1])),

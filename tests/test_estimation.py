@@ -9,13 +9,12 @@ import sys
 
 import numpy as np
 import pytest
+from estimation_walk import TURN, record_walk, run_estimator
 
 from wpgen.errors import InputError
 from wpgen.estimation import EstimatedState, SchmittTrigger
 from wpgen.loop.delay import DelayLine, delay_ticks
 from wpgen.sim.measure import Measurement
-
-from estimation_walk import TURN, record_walk, run_estimator
 
 DEG = math.pi / 180.0
 
@@ -24,7 +23,7 @@ def test_estimation_imports_neither_mujoco_nor_sim():
     code = ("import sys, wpgen.estimation, wpgen.observation, wpgen.robot_sensors, wpgen.loop.delay; "
             "bad = [m for m in sys.modules if m == 'mujoco' or m.startswith(('mujoco.', 'wpgen.sim'))]; "
             "print(bad); sys.exit(1 if bad else 0)")
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
     assert done.returncode == 0, done.stdout + done.stderr
 
 
@@ -133,6 +132,15 @@ def test_estimated_state_offers_what_measurement_offers():
     assert set(state.feet_xy_yaw()) == {"left", "right"}
     np.testing.assert_allclose(state.cop(), truth.cop(), atol=0.002)
     assert state.q_pinocchio.shape == (30,) and state.v_pinocchio.shape == (29,)
+    # Pinocchio's conventions: quaternion x, y, z, w; base linear velocity in base axes
+    np.testing.assert_array_equal(state.q_pinocchio[:3], state.base_position)
+    np.testing.assert_array_equal(state.q_pinocchio[3:7], state.base_quat_wxyz[[1, 2, 3, 0]])
+    w, x, y, z = state.base_quat_wxyz
+    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                  [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                  [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+    np.testing.assert_allclose(R @ state.v_pinocchio[:3], state.base_velocity[:3], atol=1e-12)
+    np.testing.assert_allclose(state.base_velocity, truth.base_velocity, atol=0.05)
 
 
 def test_estimator_before_reset_refuses():

@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
+from estimation_walk import STRAIGHT, record_walk
 
 from wpgen.errors import InputError
 from wpgen.robot import load_robot
@@ -15,8 +16,6 @@ from wpgen.robot_sensors import sensor_frames
 from wpgen.sim.plant import MujocoPlant
 from wpgen.sim.sensor_params import SensorParams, sensor_params
 from wpgen.sim.sensors import SensorModel
-
-from estimation_walk import STRAIGHT, record_walk
 
 
 @pytest.fixture(scope="module")

@@ -67,9 +67,9 @@ def _link_inertial(root: ET.Element, link: str) -> tuple[float, np.ndarray]:
             inertial = element.find("inertial")
             if inertial is None:
                 return 0.0, np.zeros(3)
-            origin = inertial.find("origin")
+            origin, mass = inertial.find("origin"), inertial.find("mass")
             xyz = np.array([float(v) for v in (origin.get("xyz", "0 0 0") if origin is not None else "0 0 0").split()])
-            return float(inertial.find("mass").get("value")), xyz
+            return float(mass.get("value", "0") if mass is not None else 0.0), xyz
     raise ModelError(f"URDF has no link '{link}'")
 
 
@@ -91,7 +91,10 @@ def sensor_frames(robot: Robot, imu: str = IMU_FRAME, feet_ft: tuple[tuple[str, 
         joint = joints.get(frame)
         if joint is None or joint.get("type") != "fixed":
             raise ModelError(f"F/T sensor '{frame}' is not a fixed joint of {robot.urdf_path}")
-        link = joint.find("child").get("link")
+        child = joint.find("child")
+        link = child.get("link") if child is not None else None
+        if link is None:
+            raise ModelError(f"F/T sensor joint '{frame}' has no child link in {robot.urdf_path}")
         mass, com_link = _link_inertial(root, link)
         # The child link frame is the joint frame: the sensor frame (URDF convention).
         feet[foot] = FootFt(frame=frame, link=link, mass=mass, com_sensor=com_link, sole=soles[foot])

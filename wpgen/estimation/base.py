@@ -192,7 +192,7 @@ class FloatingBaseEstimator:
             if contacts[foot].active and foot not in self.pinned:
                 if held and prm.pin_from_kinematics:  # T_world_new = T_world_old T_old_new (BLF's switch)
                     i = held[int(np.argmax(weights))]
-                    R_wi, p_wi = self.pinned[i]
+                    R_wi = self.pinned[i][0]
                     R_ws = R_wi @ R_bs[i].T @ R_bs[foot]
                     p_ws = sum(w * (self.pinned[f][1] + self.pinned[f][0] @ R_bs[f].T @ (p_bs[foot] - p_bs[f]))
                                for f, w in zip(held, weights))

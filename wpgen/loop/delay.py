@@ -28,7 +28,7 @@ def delay_ticks(delay_s: float, dt: float = DT) -> int:
     ticks = delay_s / dt
     if delay_s < 0.0 or abs(ticks - round(ticks)) > TICK_TOLERANCE / dt:
         raise InputError(f"controller.delay: {delay_s * 1e3:g} ms is not a whole number of {dt * 1e3:g} ms ticks")
-    return int(round(ticks))
+    return round(ticks)
 
 
 class DelayLine(Generic[C]):

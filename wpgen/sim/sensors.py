@@ -265,4 +265,4 @@ class SensorModel:
         return _quat_wxyz(R), gyro + self._gyro_bias + noise[2:5], acc + self._acc_bias + noise[5:8]
 
 
-__all__ = ["SensorModel", "STREAMS"]
+__all__ = ["STREAMS", "SensorModel"]
