@@ -135,3 +135,23 @@ def run_estimator(recording: Recording, preset: str, params: EstimatorParams | N
         "states": states,
         "tick_times": np.array(times),
     }
+
+
+def main() -> None:
+    """Print the estimator's errors on both logged walks, ``ideal`` and ``icub`` seeds 0-4 (the issue's table):
+    ``PYTHONPATH=. python tests/estimation_walk.py``."""
+    presets = ("ideal",) + tuple(f"icub:{seed}" for seed in range(5))
+    for name, text in (("straight 0.5 m", STRAIGHT), ("turn 5 x 0.15 rad", TURN)):
+        recording = record_walk(text, presets)
+        print(f"{name}: fell={recording.fell}")
+        for preset in presets:
+            r = run_estimator(recording, preset)
+            print(f"  {preset:7s} distance {r['distance']:.3f} m | drift {r['position_drift_per_m'] * 1e3:4.1f} mm/m, "
+                  f"yaw {math.degrees(r['yaw_drift_per_m']):5.3f} deg/m | CoM RMS {r['com_rms'] * 1e3:4.2f} mm "
+                  f"(max {r['com_max'] * 1e3:3.1f}) | CoM vel RMS {r['com_vel_rms'] * 1e3:4.1f} mm/s | base vel RMS "
+                  f"{r['base_vel_rms'] * 1e3:4.1f} mm/s, {r['omega_rms']:.4f} rad/s | tick p50 "
+                  f"{np.median(r['tick_times']) * 1e3:.3f} ms")
+
+
+if __name__ == "__main__":
+    main()

@@ -204,3 +204,24 @@ def test_gyro_bias_is_estimated_while_standing():
     true_bias = R_bi @ np.mean((icub - ideal)[-200:], axis=0)  # the last 2 s: bias + averaged white noise
     assert np.linalg.norm(true_bias) > 3e-3 and sensor_params("icub").gyro_bias > 0
     assert np.linalg.norm(state.gyro_bias - true_bias) < 1e-3
+
+
+def test_contact_wrench_from_the_ft_is_the_floors():
+    """Ideal sensors: F/T less the foot link's weight, moved to the sole = MuJoCo's floor wrench (stance feet)."""
+    rec = record_walk()
+    run = run_estimator(rec, "ideal")
+    checked, cop_errors = 0, []
+    for state, truth in list(zip(run["states"], rec.truth))[::10]:
+        for foot in ("left", "right"):
+            c, t = state.contacts[foot], truth.contacts[foot]
+            if c.loaded and t.fz > 100.0:
+                # 1 N of the foot link's inertia; 1 N of 322 N rotated by a 0.2 deg tilt the flat estimate lacks
+                np.testing.assert_allclose(c.force, t.force, atol=2.0)
+                np.testing.assert_allclose(c.torque, t.torque, atol=0.1)
+                sole_est, sole_true = getattr(state, foot[0] + "foot"), getattr(truth, foot[0] + "foot")
+                # the CoP relative to the sole (the estimate's sole is 1-3 mm off in the world); a foot rolling on
+                # an edge (the true CoP on it) reads 1-4 mm inside: its tilt is not in the flat-foot estimate
+                cop_errors.append(np.linalg.norm((c.cop - sole_est[:2]) - (t.cop - sole_true[:2])))
+                checked += 1
+    assert np.median(cop_errors) < 2e-3 and max(cop_errors) < 5e-3
+    assert checked > 100

@@ -85,7 +85,7 @@ class FloatingBaseEstimator:
         if imu.parentJoint != 1:
             raise ModelError(f"IMU frame '{frames.imu}' is not rigid on the base link")
         self._R_base_imu = np.array(imu.placement.rotation)
-        self._sole_id, self._R_sole_ft, self._p_sole_ft, self._ft_mass, self._ft_com = {}, {}, {}, {}, {}
+        self._sole_id, self._X_sole_ft, self._K_lift = {}, {}, {}
         for foot, ft in frames.feet.items():
             sole = model.frames[robot.frame_id(ft.sole)]
             sensor = model.frames[robot.frame_id(ft.frame)]
@@ -93,9 +93,15 @@ class FloatingBaseEstimator:
                 raise ModelError(f"F/T '{ft.frame}' and sole '{ft.sole}' are not on the same joint")
             T_sole_ft = sole.placement.actInv(sensor.placement)
             self._sole_id[foot] = robot.frame_id(ft.sole)
-            self._R_sole_ft[foot] = np.array(T_sole_ft.rotation)
-            self._p_sole_ft[foot] = np.array(T_sole_ft.translation)
-            self._ft_mass[foot], self._ft_com[foot] = ft.mass, ft.com_sensor
+            # (2) W_sole = X (W_ft + L lift): X moves a wrench from the sensor to the sole frame (moments about
+            # the sole origin); lift = m g R_ft_world e_z (the link's weight, reversed), L = [I; com_ft x]
+            R, p = np.array(T_sole_ft.rotation), np.array(T_sole_ft.translation)
+            X = np.zeros((6, 6))
+            X[:3, :3], X[3:, 3:], X[3:, :3] = R, R, pin.skew(p) @ R
+            L = np.vstack([np.eye(3), pin.skew(ft.com_sensor)])
+            self._X_sole_ft[foot] = X
+            # lift = m g (e_z^T R_world_base R_base_sole R_sole_ft)^T: K maps (e_z^T R_world_base R_base_sole)^T
+            self._K_lift[foot] = ft.mass * GRAVITY * (X @ L @ R.T)
         self.detector = ContactDetector(self.params)
         self._q0 = pin.neutral(model)
         self._v0 = np.zeros(model.nv)
@@ -137,26 +143,20 @@ class FloatingBaseEstimator:
         q0, v0 = self._q0, self._v0
         q0[7:] = obs.q
         v0[6:] = obs.dq
-        com_base = np.array(pin.centerOfMass(model, data, q0, v0, False))
-        vcom_rel = np.array(data.vcom[0])
+        com_base = pin.centerOfMass(model, data, q0, v0, False).copy()
+        vcom_rel = data.vcom[0].copy()
         R_bs, p_bs, v_rel, w_rel = {}, {}, {}, {}
         for foot in FEET:
             T = pin.updateFramePlacement(model, data, self._sole_id[foot])
-            R_bs[foot], p_bs[foot] = np.array(T.rotation), np.array(T.translation)
+            R_bs[foot], p_bs[foot] = T.rotation, T.translation
             twist = pin.getFrameVelocity(model, data, self._sole_id[foot], pin.LOCAL)
-            v_rel[foot], w_rel[foot] = np.array(twist.linear), np.array(twist.angular)
+            v_rel[foot], w_rel[foot] = twist.linear, twist.angular
         # (2) contact wrenches in the sole frames (the foot link's weight removed, with the last orientation)
-        R_prev = self.R
+        up_base = self.R[2]  # e_z^T R_world_base with the last orientation
         wrench = {}
         for foot in FEET:
-            raw = obs.foot_wrench(foot)
-            R_w_ft = R_prev @ R_bs[foot] @ self._R_sole_ft[foot]
-            lift = self._ft_mass[foot] * GRAVITY * (R_w_ft.T @ E_Z)  # -m f_c at rest: the link's weight, reversed
-            f_ft = raw[:3] + lift
-            t_ft = raw[3:] + _cross(self._ft_com[foot], lift)
-            f_sole = self._R_sole_ft[foot] @ f_ft
-            t_sole = self._R_sole_ft[foot] @ t_ft + _cross(self._p_sole_ft[foot], f_sole)
-            wrench[foot] = (f_sole, t_sole)
+            w = self._X_sole_ft[foot] @ obs.foot_wrench(foot) + self._K_lift[foot] @ (up_base @ R_bs[foot])
+            wrench[foot] = (w[:3], w[3:])
         contacts = self.detector.update(obs.t, {foot: float(wrench[foot][0][2]) for foot in FEET})
         if first:
             contacts = {foot: self.detector.triggers[foot].state for foot in FEET}
