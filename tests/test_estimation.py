@@ -94,6 +94,7 @@ def test_estimator_tracks_a_straight_walk(preset):
     assert r["position_error_max"] <= 0.01 and r["yaw_error_max"] <= 1.0 * DEG
 
 
+@pytest.mark.slow
 def test_estimator_tracks_a_turning_walk():
     rec = record_walk(TURN, ("icub",))
     assert rec.fell is None
