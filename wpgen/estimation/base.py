@@ -14,8 +14,9 @@ Each tick, from an :class:`~wpgen.observation.Observation` only (equations numbe
    weights ``w_i`` the feet's shares of the normal force; optionally towards the IMU filter's tilt.
 5. Position: ``p = sum_i w_i (p_world_sole,i - R p_base_sole,i)``; with no foot in contact (a jump, a fall)
    the accelerometer's ``R R_base_imu f + g`` integrated from the last velocity.
-6. Twist from pinned feet not moving: angular ``omega_kin = -R_base_sole omega_rel`` blended with the
-   bias-corrected gyro; linear (base axes) ``v = -omega x p_base_sole - R_base_sole v_rel``.
+6. Twist from pinned feet not moving: angular ``omega_kin = -omega_rel`` (the sole's angular velocity
+   relative to the base, base axes) blended with the bias-corrected gyro; linear (base axes)
+   ``v = -omega x p_base_sole - v_rel``.
 7. CoM ``com_world = p + R com_base``, ``com_vel = R (v + omega x com_base + vcom_rel)``; feet in the world.
 
 The IMU must be rigid on the base link (iCub's waist IMU is).
@@ -149,7 +150,8 @@ class FloatingBaseEstimator:
         for foot in FEET:
             T = pin.updateFramePlacement(model, data, self._sole_id[foot])
             R_bs[foot], p_bs[foot] = T.rotation, T.translation
-            twist = pin.getFrameVelocity(model, data, self._sole_id[foot], pin.LOCAL)
+            # base at the origin: world-aligned = base axes; the sole's velocity relative to the base
+            twist = pin.getFrameVelocity(model, data, self._sole_id[foot], pin.LOCAL_WORLD_ALIGNED)
             v_rel[foot], w_rel[foot] = twist.linear, twist.angular
         # (2) contact wrenches in the sole frames (the foot link's weight removed, with the last orientation)
         up_base = self.R[2]  # e_z^T R_world_base with the last orientation
@@ -203,11 +205,11 @@ class FloatingBaseEstimator:
                 self.pinned[foot] = (R_ws, p_ws)
         # (6) twist
         if held:
-            omega_kin = sum(w * (-R_bs[f] @ w_rel[f]) for f, w in zip(held, weights))
+            omega_kin = -sum(w * w_rel[f] for f, w in zip(held, weights))
             omega = prm.gyro_weight * omega_gyro + (1.0 - prm.gyro_weight) * omega_kin
             if self._k_bias and not first:
                 self.gyro_bias = self.gyro_bias + self._k_bias * (gyro_base - omega_kin - self.gyro_bias)
-            v_base = sum(w * (-_cross(omega, p_bs[f]) - R_bs[f] @ v_rel[f]) for f, w in zip(held, weights))
+            v_base = -sum(w * (_cross(omega, p_bs[f]) + v_rel[f]) for f, w in zip(held, weights))
         else:
             omega = omega_gyro
             v_base = R.T @ v_flight
