@@ -9,6 +9,11 @@ parallel to the other at nominal width, and the robot stands. Every step lasts
 the robot first stands ``steps_lead_in`` seconds (so that the CoM can start moving before
 the first switch: with short double supports a start at t = 0 cannot be balanced), then
 the first switch, from standing, lasts half of a double support.
+
+In a closed loop that measures the feet (torque control, paper Fig. 8) the remaining footholds are
+corrected at each merge point (:func:`corrected_timeline`): both feet are reset to the measured ones
+and the rest of the sequence keeps its step lengths and turns relative to the measured stance foot
+(the planned remaining footholds moved rigidly with it); the timing does not change.
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ import math
 from typing import Any
 
 from wpgen.params import PlannerParams
+from wpgen.planner.angles import yaw_difference
 from wpgen.planner.foot_offset import foot_offset, lateral_offset
 from wpgen.planner.segment import MIDDLE_LOAD, GaitSamples, MergeState
 from wpgen.planner.timeline import MergePoint, SolePose, Step, Timeline, Transfer, full_load, other
@@ -93,4 +99,52 @@ def fixed_steps_timeline(
     )
 
 
-__all__ = ["fixed_steps_timeline", "last_impact_sample", "step_targets"]
+def moved_with(pose: SolePose, planned: SolePose, measured: SolePose) -> SolePose:
+    """`pose` carried by the rigid planar motion that takes `planned` to `measured` (positions [m], yaws [rad])."""
+    turn = yaw_difference(measured.yaw, planned.yaw)
+    c, s = math.cos(turn), math.sin(turn)
+    dx, dy = pose.x - planned.x, pose.y - planned.y
+    return SolePose(measured.x + c * dx - s * dy, measured.y + s * dx + c * dy, pose.yaw + turn)
+
+
+def corrected_timeline(timeline: Timeline, k: int, planned: dict[Foot, SolePose],
+                       measured: dict[Foot, SolePose]) -> Timeline:
+    """The rest of a fixed walk from merge sample `k`, restarted from measured feet (closed loop, Fig. 8).
+
+    Args:
+        timeline: The walk in force (its steps that land after `k` are the remaining ones).
+        k: A merge point of it (both feet on the ground).
+        planned: The sole poses it plans at `k`.
+        measured: The measured sole poses at `k` (yaws on the planned branch).
+
+    Returns:
+        A timeline from `k` with the same lift-offs, impacts, transfers and merge points; both feet start
+        measured, and every remaining foothold is the planned one moved rigidly with the stance foot of the
+        next step (the foot that does not lift next), so the sequence's step lengths and turns are kept
+        relative to where that foot really is.
+    """
+    remaining = [s for s in timeline.steps if s.impact > k]
+    stance: Foot = other(remaining[0].foot) if remaining else "left"
+    feet = dict(measured)
+    steps = []
+    for step in remaining:
+        target = moved_with(step.target, planned[stance], measured[stance])
+        steps.append(Step(step.foot, feet[step.foot], target, step.lift, step.impact, step.from_standing))
+        feet[step.foot] = target
+    impacts = dict(timeline.impacts)
+    for step in timeline.steps:
+        if step.impact <= k:
+            impacts[step.foot] = step.impact
+    return Timeline(
+        start=k,
+        end=timeline.end,
+        feet=dict(measured),
+        impacts=impacts,
+        initial_load=timeline.initial_load,
+        steps=tuple(steps),
+        transfers=timeline.transfers,
+        merges=tuple(m for m in timeline.merges if m.k > k),
+    )
+
+
+__all__ = ["corrected_timeline", "fixed_steps_timeline", "last_impact_sample", "moved_with", "step_targets"]

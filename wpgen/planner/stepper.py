@@ -2,8 +2,11 @@
 
 :class:`RecedingPlanner` holds the active replan and replans at its next merge point when
 the loop reaches it, from the planned state at that instant or from measured feet (torque
-control corrects foot misplacements this way, end of III-A, Fig. 8). ``plan_walk`` is its
-offline special case: every replan starts from the predicted state.
+control corrects foot misplacements this way, end of III-A, Fig. 8). A fixed ``steps`` walk is
+one plan cut at its merge points; given measured feet at a merge point its remaining footholds are
+corrected the same way (the sequence's step lengths and turns kept relative to the measured stance
+foot, the timing unchanged). ``plan_walk`` is the offline special case: every replan starts from the
+predicted state.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ import numpy as np
 
 from wpgen.errors import InfeasibleError
 from wpgen.params import DT, PlannerParams
-from wpgen.planner.fixed_steps import fixed_steps_timeline
+from wpgen.planner.fixed_steps import corrected_timeline, fixed_steps_timeline
 from wpgen.planner.interpolation import concatenate, interpolate, load_profile, slice_schedule
 from wpgen.planner.lag import lag_metrics, stitch_unicycles
 from wpgen.planner.references import reference_kind
@@ -93,13 +96,17 @@ def step_stats(footholds: tuple[Foothold, ...], steps: list[Step], dt: float) ->
     return summary
 
 
-def fixed_walk(reference: Any, state: MergeState, params: PlannerParams, n: int, dt: float) -> WalkPlan:
-    """A ``steps`` reference: one plan for the whole walk, cut at its merge points into segments."""
-    timeline = fixed_steps_timeline(reference, state, params, k_end=n, dt=dt)
+def fixed_segments(schedule: ContactSchedule, starts: list[int], n: int, horizon: int, dt: float) -> list[PlanSegment]:
+    """The segments of a fixed walk's schedule (rows 0..n) that start at samples `starts`, `horizon` samples long."""
+    return [PlanSegment(k * dt, slice_schedule(schedule, k, min(k + horizon, n) + 1)) for k in starts]
+
+
+def fixed_walk(timeline: Timeline, params: PlannerParams, n: int, dt: float) -> WalkPlan:
+    """A ``steps`` reference's timeline (``fixed_steps_timeline``): one plan for the whole walk, cut at its merge
+    points into segments."""
     schedule = interpolate(timeline, params, dt)
-    horizon = round(params.horizon / dt)
     starts = [0] + [m.k for m in timeline.merges if m.k < n]
-    segments = tuple(PlanSegment(k * dt, slice_schedule(schedule, k, min(k + horizon, n) + 1)) for k in starts)
+    segments = tuple(fixed_segments(schedule, starts, n, round(params.horizon / dt), dt))
     footholds = footholds_of(timeline.feet, list(timeline.steps), dt)
     stats = {"replans": len(segments), **step_stats(footholds, list(timeline.steps), dt)}
     return WalkPlan(footholds, schedule, segments, "steps", lag={}, stats=stats)
@@ -116,7 +123,9 @@ class RecedingPlanner:
         measured_feet: Optional sole poses at t = 0, {"left": (x, y, yaw), "right": (x, y, yaw)} [m, rad].
         timings: Receives ``"planner"`` [s] per replan.
 
-    A fixed ``steps`` walk is one plan cut at its merge points: it never replans, measured feet or not.
+    A fixed ``steps`` walk is one plan cut at its merge points. It is not replanned from the reference, but
+    at a merge point given measured feet its remaining footholds are moved with the measured stance foot
+    (:func:`~wpgen.planner.fixed_steps.corrected_timeline`): step lengths, turns and timing are kept.
     """
 
     def __init__(
@@ -149,6 +158,8 @@ class RecedingPlanner:
         self._timeline: Timeline | None = None
         self._merge: MergePoint | None = None
         self._fixed: WalkPlan | None = None
+        self._fixed_timeline: Timeline | None = None  # a fixed walk as corrected so far
+        self._fixed_done: list[Step] = []  # its steps landed before the last correction
         self._segment_index = 0
         self.corrections: list[dict[str, Any]] = []
         if self.kind == "steps":
@@ -187,6 +198,8 @@ class RecedingPlanner:
             return False
         if self._fixed is not None:
             self._segment_index += 1
+            if measured_feet is not None:
+                self._correct_fixed(k, measured_feet)
             return True
         assert self._timeline is not None and self._merge is not None
         state = merge_state(self._timeline, self._merge, self.dt, measured_feet)
@@ -203,7 +216,7 @@ class RecedingPlanner:
     def result(self) -> WalkPlan:
         """The executed walk so far: footholds, stitched schedule, every replan, lag and stats."""
         if self._fixed is not None:
-            return self._fixed
+            return self._fixed if not self.corrections else self._corrected_result()
         footholds = footholds_of(self.start_feet, self._executed, self.dt)
         final_left = next((s.target for s in reversed(self._executed) if s.foot == "left"), self.start_feet["left"])
         lag = lag_metrics(stitch_unicycles(self._pieces), final_left, self.params, self.dt)
@@ -216,10 +229,43 @@ class RecedingPlanner:
 
     def _plan_fixed(self, state: MergeState) -> None:
         started = time.perf_counter()
-        self._fixed = fixed_walk(self.reference, state, self.params, self.n, self.dt)
+        self._fixed_timeline = fixed_steps_timeline(self.reference, state, self.params, k_end=self.n, dt=self.dt)
+        self._fixed = fixed_walk(self._fixed_timeline, self.params, self.n, self.dt)
         self.segments = list(self._fixed.segments)
         if self.timings is not None:
             self.timings.add("planner", time.perf_counter() - started)
+
+    def _correct_fixed(self, k: int, measured_feet: dict[str, Any]) -> None:
+        """Restart the rest of a fixed walk at merge sample k from the measured feet (rows k.. of its plan)."""
+        assert self._fixed is not None and self._fixed_timeline is not None
+        started = time.perf_counter()
+        timeline = self._fixed_timeline
+        planned = merge_state(timeline, MergePoint(k), self.dt).feet
+        measured = {foot: measured_sole(measured_feet[foot], planned[foot].yaw) for foot in FEET}
+        self.corrections.append({
+            "t": round(k * self.dt, 6),
+            "planned": {f: [p.x, p.y, p.yaw] for f, p in planned.items()},
+            "measured": {f: [p.x, p.y, p.yaw] for f, p in measured.items()},
+        })
+        self._fixed_done += [s for s in timeline.steps if s.impact <= k]
+        self._fixed_timeline = corrected_timeline(timeline, k, planned, measured)
+        rest = interpolate(self._fixed_timeline, self.params, self.dt)
+        schedule = concatenate([slice_schedule(self._fixed.schedule, 0, k), rest])
+        starts = [round(seg.t_merge / self.dt) for seg in self.segments[self._segment_index:]]
+        self.segments[self._segment_index:] = fixed_segments(schedule, starts, self.n, self.horizon, self.dt)
+        self._fixed = WalkPlan(self._fixed.footholds, schedule, tuple(self.segments), "steps", lag={},
+                               stats=self._fixed.stats)
+        if self.timings is not None:
+            self.timings.add("planner", time.perf_counter() - started)
+
+    def _corrected_result(self) -> WalkPlan:
+        """A fixed walk corrected from measured feet: its executed footholds, schedule and segments."""
+        assert self._fixed is not None and self._fixed_timeline is not None
+        steps = self._fixed_done + list(self._fixed_timeline.steps)
+        footholds = footholds_of(self.start_feet, steps, self.dt)
+        stats = {"replans": len(self.segments), **step_stats(footholds, steps, self.dt),
+                 "feet_corrections": len(self.corrections)}
+        return WalkPlan(footholds, self._fixed.schedule, tuple(self.segments), "steps", lag={}, stats=stats)
 
     def _replan(self, state: MergeState) -> None:
         started = time.perf_counter()
@@ -239,4 +285,4 @@ class RecedingPlanner:
         self._timeline, self._merge = result.timeline, merge
 
 
-__all__ = ["RecedingPlanner", "fixed_walk", "footholds_of", "merge_state", "step_stats"]
+__all__ = ["RecedingPlanner", "fixed_segments", "fixed_walk", "footholds_of", "merge_state", "step_stats"]
