@@ -31,3 +31,15 @@ def test_a_direct_caller_meets_the_declared_bounds() -> None:
         ("planner.switch_ratio", "0.97 must be <= 0.95")]
     with pytest.raises(InputError, match=r"mpc.com_height: 0.05 must be >= 0.1 \[m\]"):
         check_mpc_params(MpcParams(com_height=0.05))
+
+
+@pytest.mark.parametrize("cls", [PlannerParams, MpcParams, IkParams, ControllerParams])
+def test_every_parameter_is_read_by_the_code(cls: type) -> None:
+    """A knob nothing reads would make a sweep over it a silent wrong answer (the WBC's com_kp / feet_kp were)."""
+    import dataclasses
+    import re
+
+    package = Path(__file__).parent.parent / "wpgen"
+    source = "\n".join(p.read_text(encoding="utf-8") for p in package.rglob("*.py") if p.name != "params.py")
+    unread = [f.name for f in dataclasses.fields(cls) if not re.search(rf"\.{f.name}\b|[\"']{f.name}[\"']", source)]
+    assert unread == [], f"{cls.__name__} fields nothing reads: {unread}"

@@ -139,7 +139,7 @@ def test_override_paths() -> None:
     assert parse_path("pushes[0].force[1]") == ("pushes", 0, "force", 1)
     data = {"name": "a", "pushes": [{"t": 1.0, "force": [0, 0, 0]}]}
     assert apply_override(data, "pushes[0].force[1]", 40)["pushes"][0]["force"] == [0, 40, 0]
-    assert apply_override(data, "controller.com_kp", 5)["controller"] == {"com_kp": 5}
+    assert apply_override(data, "controller.torque_com_kp", 5)["controller"] == {"torque_com_kp": 5}
     assert data["pushes"][0]["force"] == [0, 0, 0]  # a copy
     for bad in ("pushes[1].t", "a..b", "reference.x"):
         with pytest.raises(PathError):

@@ -58,10 +58,6 @@ class ModelError(WpgenError):
     """The robot model (URDF, robot.yaml, MJCF) is inconsistent or incomplete."""
 
 
-class NotImplementedStageError(WpgenError):
-    """A CLI command whose stage has not been built yet (exit code 1)."""
-
-
 class InfeasibleError(WpgenError):
     """A stage could not meet its constraints.
 

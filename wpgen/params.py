@@ -174,11 +174,6 @@ class ControllerParams:
                                     "between QP solves", bounds=(1e-4, 0.01, True))
     settle_time: float = param(0.5, "s", "the robot stands on its initial configuration this long before t = 0",
                                bounds=(0.0, 10.0, True))
-    com_kp: tuple[float, float, float] = param((60.0, 70.0, 70.0), "1/s^2", "WBC Kp_CoM (reference only; the "
-                                               "torque QP uses torque_com_kp)", bounds=(0.0, 1e4, False))
-    feet_kp: tuple[float, float, float, float, float, float] = param(
-        (75.0, 75.0, 100.0, 500.0, 500.0, 500.0), "1/s^2", "WBC Kp_feet (reference only; the QP uses torque_feet_kp)",
-        bounds=(0.0, 1e5, False))
     torso_weight: float = param(0.1, "-", "torque QP: weight of the chest orientation task (WBC w_rot)",
                                 bounds=(0.0, 1e6, True))
     torque_weight: float = param(0.1, "-", "torque QP: torque regularisation w_tau (WBC)", bounds=(0.0, 1e6, True))

@@ -1,9 +1,9 @@
 """Run the stages of many scenarios in parallel (a process pool) and collect their metrics.
 
 One task is one stage of one scenario (its plan, or one simulation), so that the scenarios'
-stages share the cores evenly; the longest tasks start first. A task never raises: a stage this
-version does not build is ``unavailable``, anything else that goes wrong (an infeasible plan, a
-bug, a worker process that dies) is a ``failed`` outcome whose message says what happened.
+stages share the cores evenly; the longest tasks start first. A task never raises: anything that
+goes wrong (an infeasible plan, a bug, a worker process that dies) is a ``failed`` outcome whose
+message says what happened.
 """
 
 from __future__ import annotations
@@ -66,14 +66,11 @@ def default_jobs() -> int:
 
 def run_task(task: Task) -> StageOutcome:
     """Run one stage and compute its metrics; never raises (but for Ctrl-C / SIGTERM in this process)."""
-    from wpgen.errors import NotImplementedStageError, WpgenError
+    from wpgen.errors import WpgenError
 
     started = time.perf_counter()
     try:
         metrics, message = _run_stage(task)
-    except NotImplementedStageError as exc:
-        return StageOutcome(task.scenario, task.stage, "unavailable", message=str(exc),
-                            wall_time=time.perf_counter() - started)
     except WpgenError as exc:
         return StageOutcome(task.scenario, task.stage, "failed", message=str(exc),
                             wall_time=time.perf_counter() - started)
