@@ -87,3 +87,13 @@ def test_a_swing_across_pi_turns_the_short_way() -> None:
                         (Step("left", start, target, 10, 90),), (), ())
     yaw = feet_trajectories(timeline, PARAMS)["left"][0][:, 3]
     assert np.abs(wrapped(yaw - 3.14159)).max() < 0.02
+
+
+def test_mean_yaw_takes_the_shorter_arc_and_lives_with_the_yaw_helpers() -> None:
+    from wpgen.ik import whole_body
+    from wpgen.planner.angles import mean_yaw
+
+    assert whole_body.mean_yaw is mean_yaw  # one definition, re-exported for the IK's users
+    assert mean_yaw(0.2, 0.4) == pytest.approx(0.3)
+    assert mean_yaw(math.pi - 0.1, -math.pi + 0.1) == pytest.approx(math.pi)  # across the cut, not through 0
+    assert mean_yaw(7.0, 7.2) == pytest.approx(7.1)  # on the first yaw's branch

@@ -161,6 +161,36 @@ def test_bisection_brackets_the_threshold() -> None:
     assert strong.finished and strong.summary()["note"] == "high still meets the requirements"
 
 
+@pytest.mark.parametrize("threshold, survived, fell, trials", [(137.0, 135.9375, 140.625, 7), (400.0, 300.0, None, 1),
+                                                              (3.0, 0.0, 4.6875, 7)])
+def test_largest_push_is_the_sweeps_bisection(monkeypatch: pytest.MonkeyPatch, threshold: float, survived: float,
+                                              fell: float | None, trials: int) -> None:
+    """wpgen.sim.pushes bisects with BisectGroup (one bisection in the code): same brackets, trials counted."""
+    import wpgen.pipeline
+    from wpgen.sim import pushes
+
+    tried = []
+
+    def survives(scenario, mode, feedback, t_push, force, **kwargs) -> bool:
+        tried.append(force)
+        return abs(force) < threshold
+
+    monkeypatch.setattr(pushes, "survives", survives)
+    monkeypatch.setattr(pushes, "push_time", lambda plan, phase: 3.62)
+    monkeypatch.setattr(wpgen.pipeline, "plan_scenario", lambda scenario: type("P", (), {"plan": None})())
+    result = pushes.largest_push(object(), "torque", "single", -1)
+    assert (result.survived, result.fell, result.trials) == (survived, fell, trials)
+    assert tried[0] == -300.0 and len(tried) == trials and all(f < 0 for f in tried)
+
+
+def test_stop_at_ends_a_simulation_on_the_control_grid() -> None:
+    from wpgen.params import DT
+    from wpgen.sim.pushes import stop_at
+
+    should_stop = stop_at(0.05)
+    assert [should_stop() for _ in range(7)] == [False] * round(0.05 / DT) + [True, True]
+
+
 def test_report_of_a_sweep_folder(four: tuple[Path, Path], tmp_path: Path) -> None:
     _, out = four
     report = tmp_path / "report"

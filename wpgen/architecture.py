@@ -57,19 +57,33 @@ class BodyReferences:
     rfoot_motion: tuple[np.ndarray, np.ndarray] | None = None
 
 
-def sole_motion(poses: np.ndarray, i: int, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """(velocity (6,), acceleration (6,)) of flat sole poses (L, 4) at row i by central differences (one-sided at the ends)."""
-    lo, hi = max(i - 1, 0), min(i + 1, len(poses) - 1)
-    before, here, after = poses[lo], poses[i], poses[hi]
-    span = (hi - lo) * dt
-    velocity, acceleration = np.zeros(6), np.zeros(6)
-    if span > 0:
-        step = after - before
-        velocity[:3], velocity[5] = step[:3] / span, step[3] / span
-    if hi - lo == 2:
-        curve = after - 2.0 * here + before
-        acceleration[:3], acceleration[5] = curve[:3] / dt**2, curve[3] / dt**2
+def sole_derivatives(poses: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """(velocity (L, 6), acceleration (L, 6)) of flat sole poses (L, 4) (x, y, z, yaw), world, linear then angular.
+
+    Central differences: v_i = (p_{i+1} - p_{i-1}) / (2 dt), a_i = (p_{i+1} - 2 p_i + p_{i-1}) / dt^2; at the ends
+    a one-sided velocity and no acceleration. Yaws are unwrapped first (a plan's yaws are continuous already).
+    """
+    poses = np.asarray(poses, float)
+    n = len(poses)
+    velocity, acceleration = np.zeros((n, 6)), np.zeros((n, 6))
+    if n < 2:
+        return velocity, acceleration
+    flat = poses.copy()
+    flat[:, 3] = np.unwrap(poses[:, 3])
+    v, a = np.zeros((n, 4)), np.zeros((n, 4))
+    v[0], v[-1] = (flat[1] - flat[0]) / dt, (flat[-1] - flat[-2]) / dt
+    v[1:-1] = (flat[2:] - flat[:-2]) / (2 * dt)
+    a[1:-1] = (flat[2:] - 2.0 * flat[1:-1] + flat[:-2]) / dt**2
+    velocity[:, :3], velocity[:, 5] = v[:, :3], v[:, 3]
+    acceleration[:, :3], acceleration[:, 5] = a[:, :3], a[:, 3]
     return velocity, acceleration
+
+
+def sole_motion(poses: np.ndarray, i: int, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """(velocity (6,), acceleration (6,)) of flat sole poses (L, 4) at row i (:func:`sole_derivatives`)."""
+    lo, hi = max(i - 1, 0), min(i + 1, len(poses) - 1)
+    velocity, acceleration = sole_derivatives(poses[lo : hi + 1], dt)
+    return velocity[i - lo], acceleration[i - lo]
 
 
 def schedule_row(schedule: ContactSchedule, i: int) -> dict[str, Any]:
@@ -149,4 +163,4 @@ class PlanningLoop:
         return plan, self.mpc.result(plan, self.robot.soles)
 
 
-__all__ = ["BodyReferences", "PlanningLoop", "schedule_row", "sole_motion"]
+__all__ = ["BodyReferences", "PlanningLoop", "schedule_row", "sole_derivatives", "sole_motion"]

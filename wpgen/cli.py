@@ -503,32 +503,29 @@ def sweep(
         typer.echo(str(summary.folder))
 
 
-class SweepProgress:
-    """Variants done over variants expected, on stderr (rich), only on a terminal, after one second."""
+class SweepProgress(LateProgress):
+    """Variants done over variants expected, with the last result's mode and status."""
 
     def __init__(self, quiet: bool, delay: float = 1.0) -> None:
-        self.quiet = quiet or not err.is_terminal
-        self.delay = delay
-        self.start = time.perf_counter()
-        self._progress = None
+        super().__init__(quiet, delay)
         self._task = None
+        self._total = 0
+
+    def columns(self) -> tuple:
+        from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn
+
+        return (TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[last]}"),
+                TimeElapsedColumn())
+
+    def started(self, progress) -> None:
+        self._task = progress.add_task("sweep", total=self._total, last="")
 
     def __call__(self, done: int, total: int, result: dict | None) -> None:
-        if self.quiet or (self._progress is None and time.perf_counter() - self.start < self.delay):
-            return
-        if self._progress is None:
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
-            self._progress = Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[last]}"),
-                                      TimeElapsedColumn(), console=err, transient=False)
-            self._progress.start()
-            self._task = self._progress.add_task("sweep", total=total, last="")
-        last = f"{result['mode']} {result['status']}" if result else ""
-        self._progress.update(self._task, completed=done, total=max(total, done), last=last)
-
-    def close(self) -> None:
-        if self._progress is not None:
-            self._progress.stop()
+        self._total = total
+        progress = self.bar()
+        if progress is not None:
+            last = f"{result['mode']} {result['status']}" if result else ""
+            progress.update(self._task, completed=done, total=max(total, done), last=last)
 
 
 @app.command()

@@ -22,6 +22,7 @@ import mujoco
 import numpy as np
 import pandas as pd
 
+from wpgen.architecture import sole_derivatives
 from wpgen.control.torque_qp import TorqueQp
 from wpgen.ik.whole_body import mean_yaw
 from wpgen.planner.angles import yaw_difference
@@ -64,19 +65,6 @@ class PlaybackResult:
     counts: dict[str, int]
 
 
-def foot_motion(poses: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """(velocity (n, 6), acceleration (n, 6)) of flat soles (x, y, z, yaw) by central differences."""
-    continuous = poses.copy()
-    continuous[:, 3] = np.unwrap(poses[:, 3])
-    velocity = np.gradient(continuous, dt, axis=0)
-    acceleration = np.gradient(velocity, dt, axis=0)
-    six = np.zeros((len(poses), 6))
-    out_v, out_a = six.copy(), six.copy()
-    out_v[:, :3], out_v[:, 5] = velocity[:, :3], velocity[:, 3]
-    out_a[:, :3], out_a[:, 5] = acceleration[:, :3], acceleration[:, 3]
-    return out_v, out_a
-
-
 def plan_references(trajectory: pd.DataFrame, robot: Robot, dt: float) -> list[TorqueReference]:
     """One :class:`TorqueReference` per sample of a ``trajectory.parquet``."""
     com = trajectory[["com_x", "com_y", "com_z"]].to_numpy()
@@ -87,7 +75,7 @@ def plan_references(trajectory: pd.DataFrame, robot: Robot, dt: float) -> list[T
     feet = {}
     for side, prefix in (("left", "lfoot"), ("right", "rfoot")):
         poses = trajectory[[f"{prefix}_x", f"{prefix}_y", f"{prefix}_z", f"{prefix}_yaw"]].to_numpy()
-        velocity, acceleration = foot_motion(poses, dt)
+        velocity, acceleration = sole_derivatives(poses, dt)  # as the closed loop's feedforward
         contact = trajectory[f"{prefix}_contact"].to_numpy().astype(bool)
         feet[side] = (poses, velocity, acceleration, contact)
     posture = trajectory[[f"q_{j}" for j in robot.joints]].to_numpy()
@@ -180,4 +168,4 @@ def landing_errors(run: Path, soles: list[tuple[float, np.ndarray, np.ndarray]],
     return distances, yaws
 
 
-__all__ = ["PlaybackResult", "foot_motion", "plan_references", "play_run"]
+__all__ = ["PlaybackResult", "plan_references", "play_run"]

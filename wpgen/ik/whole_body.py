@@ -47,6 +47,7 @@ import placo
 from wpgen.errors import InfeasibleError, InputError
 from wpgen.ik.model import joint_q_indices, locked_joints, placo_robot
 from wpgen.params import DT, IkParams
+from wpgen.planner.angles import mean_yaw
 from wpgen.robot import Robot
 
 UNLIMITED_SPEED = 1.0e3
@@ -141,12 +142,6 @@ def yaw_rotation(yaw: float) -> np.ndarray:
     """3x3 rotation about world z by `yaw` [rad]."""
     c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def mean_yaw(yaw_a: float, yaw_b: float) -> float:
-    """Mid-angle of two yaws [rad], along the shorter arc."""
-    delta = (yaw_b - yaw_a + math.pi) % (2.0 * math.pi) - math.pi
-    return yaw_a + 0.5 * delta
 
 
 def rotation_angle(R_a_b: np.ndarray) -> float:

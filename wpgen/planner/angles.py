@@ -34,4 +34,14 @@ def unwrap_near(yaw: float, reference: float) -> float:
     return float(yaw) if abs(float(yaw) - float(reference)) <= math.pi else float(reference) + yaw_difference(yaw, reference)
 
 
-__all__ = ["unwrap_near", "yaw_difference"]
+def mean_yaw(yaw_a: float, yaw_b: float) -> float:
+    """Mid-angle of two yaws [rad], along the shorter arc (on the branch of `yaw_a`).
+
+    The half difference is always wrapped (unlike :func:`yaw_difference`, exact within [-pi, pi]): the IK's
+    chest and nominal yaw, hence the planned joints, are kept to the last bit.
+    """
+    delta = (yaw_b - yaw_a + math.pi) % (2.0 * math.pi) - math.pi
+    return yaw_a + 0.5 * delta
+
+
+__all__ = ["mean_yaw", "unwrap_near", "yaw_difference"]

@@ -3,17 +3,19 @@
 A push of ``force`` [N] along world y (sign: direction) acts on the chest for ``duration`` (0.1 s)
 in the middle of a double support or of a single support of the walk; the robot survives when it
 has not fallen ``watch`` seconds later (the rest of the walk is not simulated). The largest force
-survived is bracketed by bisection to ``tolerance`` [N].
+survived is bracketed to ``tolerance`` [N] by the sweeps' bisection (:class:`~wpgen.sweep.bisect.BisectGroup`),
+one trial at a time.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
 from wpgen.errors import InputError
+from wpgen.params import DT
 
 PHASES = ("double", "single")
 """Where the push lands: mid double support, or mid single support."""
@@ -52,6 +54,13 @@ def push_time(plan: Any, phase: str, after: float = 3.0) -> float:
     raise InputError(f"no {phase} support after t={after} s in the walk")
 
 
+def stop_at(t_stop: float, dt: float = DT) -> Callable[[], bool]:
+    """A ``should_stop`` for :func:`~wpgen.sim.runner.simulate` that ends the run at `t_stop` [s] (polled once a tick)."""
+    stop_tick = round(t_stop / dt)
+    ticks = iter(range(10**9))
+    return lambda: next(ticks) >= stop_tick
+
+
 def survives(scenario: Any, mode: str, feedback: str | None, t_push: float, force: float, *, duration: float = 0.1,
              watch: float = 2.5, body: str = "chest") -> bool:
     """Whether the walk survives a push of `force` [N] along world y at `t_push` [s] (simulated until t_push + watch)."""
@@ -59,9 +68,7 @@ def survives(scenario: Any, mode: str, feedback: str | None, t_push: float, forc
     from wpgen.sim.runner import simulate
 
     pushed = scenario.model_copy(update={"pushes": [Push(t=t_push, body=body, force=[0.0, force, 0.0], duration=duration)]})
-    ticks = iter(range(10**9))
-    stop_tick = round((t_push + watch) / 0.01)
-    result = simulate(pushed, mode, feedback=feedback, should_stop=lambda: next(ticks) >= stop_tick)
+    result = simulate(pushed, mode, feedback=feedback, should_stop=stop_at(t_push + watch))
     return not result.info["fell"] and result.info["failure"] is None
 
 
@@ -71,25 +78,21 @@ def largest_push(scenario: Any, mode: str, phase: str, direction: int, *, feedba
     from wpgen.pipeline import plan_scenario
     from wpgen.robot import load_robot
     from wpgen.scenario import stage_params
+    from wpgen.sweep.bisect import BisectGroup
 
     t_push = push_time(plan_scenario(scenario).plan, phase)
     if feedback is None and mode == "torque":
         feedback = "none"
     elif feedback is None:
         feedback = stage_params(scenario, load_robot(scenario.robot).defaults)["controller"].feedback
-    low, fell, trials = 0.0, None, 0
-    if survives(scenario, mode, feedback, t_push, direction * high):
-        return PushResult(mode, feedback, phase, direction, t_push, high, None, 1)
-    top = high
-    trials = 1
-    while top - low > tolerance:
-        mid = 0.5 * (low + top)
-        trials += 1
-        if survives(scenario, mode, feedback, t_push, direction * mid):
-            low = mid
-        else:
-            top = fell = mid
-    return PushResult(mode, feedback, phase, direction, t_push, low, fell if fell is not None else top, trials)
+    group = BisectGroup({}, mode, "force", 0.0, high, tolerance)
+    group.record(0.0, True)  # the walk without a push stands (not simulated)
+    while values := group.next_values():
+        for value in values:
+            group.record(value, survives(scenario, mode, feedback, t_push, direction * value))
+    passed, failed = group.bracket()
+    return PushResult(mode, feedback, phase, direction, t_push, passed if passed is not None else 0.0, failed,
+                      len(group.outcomes) - 1)
 
 
-__all__ = ["PHASES", "PushResult", "largest_push", "push_time", "survives"]
+__all__ = ["PHASES", "PushResult", "largest_push", "push_time", "stop_at", "survives"]

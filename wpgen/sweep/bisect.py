@@ -31,6 +31,7 @@ class BisectGroup:
         todo = [v for v in (self.low, self.high) if v not in self.outcomes]
         if not todo:
             passed, failed = self.bracket()
+            assert passed is not None and failed is not None  # low met and high did not: not finished
             todo = [round(0.5 * (passed + failed), 10)]
         self.pending.update(todo)
         return todo

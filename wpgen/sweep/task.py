@@ -52,11 +52,11 @@ def _run(job: dict[str, Any]) -> tuple[dict[str, Any], bool]:
         return plan_metrics(plan_scenario(scenario)), False
     from wpgen.sim.runner import simulate
 
+    from wpgen.sim.pushes import stop_at
+
     should_stop = None
     if job.get("stop_after_push") is not None and scenario.pushes:
-        stop_tick = round((max(p.t + p.duration for p in scenario.pushes) + job["stop_after_push"]) / 0.01)
-        ticks = iter(range(10 ** 9))
-        should_stop = lambda: next(ticks) >= stop_tick  # noqa: E731
+        should_stop = stop_at(max(p.t + p.duration for p in scenario.pushes) + job["stop_after_push"])
     result = simulate(scenario, job["mode"], should_stop=should_stop)
     info = result.info
     if info.get("failure"):
