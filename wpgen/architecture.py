@@ -108,20 +108,36 @@ class PlanningLoop:
         dt: Control period [s].
         foot_motion: Also give the soles' planned velocities and accelerations (the torque QP's feedforward).
         zmp_shift: (L, 2) predicted whole-body minus table-cart ZMP [m] per absolute sample, for the
-            MPC's momentum correction (:class:`~wpgen.mpc.zmp_mpc.ZmpMpc`); None: plain table-cart.
+            MPC's momentum correction (:class:`~wpgen.mpc.zmp_mpc.ZmpMpc`): an offline planning pass gives
+            the next one its shift (the same plan, the same timing); None: plain table-cart.
+        plan_shift: The momentum correction of a closed loop: the shift is computed from the loop's own
+            plan at every replan (:class:`~wpgen.dynamics.loop_shift.PlanZmpShift`, ``self.shift``), so it
+            keeps in step with the walk when replanning moves the step timing. Excludes `zmp_shift`.
     """
 
     def __init__(self, scenario: Any, robot: Robot, params: dict[str, Any], *, timings: Timings | None = None,
-                 dt: float = DT, foot_motion: bool = False, zmp_shift: np.ndarray | None = None) -> None:
+                 dt: float = DT, foot_motion: bool = False, zmp_shift: np.ndarray | None = None,
+                 plan_shift: bool = False) -> None:
+        if plan_shift and zmp_shift is not None:
+            raise ValueError("PlanningLoop: zmp_shift (a planning pass's) and plan_shift (the loop's own) exclude each other")
         self.robot = robot
         self.foot_motion = foot_motion
         self.dt = dt
         self.n = round(scenario.duration / dt) + 1
         self.planner = RecedingPlanner(scenario.reference, scenario.duration, params["planner"], dt=dt, timings=timings)
+        self.shift = None
+        if plan_shift:
+            from wpgen.dynamics.loop_shift import PlanZmpShift
+
+            self.shift = PlanZmpShift(robot, params, self.n, dt=dt, timings=timings)
+            zmp_shift = self.shift.shift
         self.mpc = ZmpMpc(params["mpc"], robot.soles, dt=dt, timings=timings, zmp_shift=zmp_shift)
         self.com_height = params["mpc"].com_height
         first = self.planner.segment.schedule
         self.mpc.start(0.0, first.zmp_ref[0])
+        if self.shift is not None:
+            self.shift.record(0, self.mpc.state)
+        self._refresh_shift()
 
     def references(self, k: int) -> BodyReferences:
         """References of sample k from the MPC's current state and the plan active at t_k."""
@@ -154,8 +170,17 @@ class PlanningLoop:
                 t_{k+1} is a merge point (default: the plan's).
         """
         self.mpc.tick(k * self.dt, self.planner.segment, mpc_state)
-        self.planner.advance(k + 1, measured_feet)
+        if self.shift is not None:
+            self.shift.record(k + 1, self.mpc.state)
+        if self.planner.advance(k + 1, measured_feet):
+            self._refresh_shift()
         return self.references(k + 1)
+
+    def _refresh_shift(self) -> None:
+        """The loop's own ZMP shift from the plan that just took over (``plan_shift``), read by the MPC."""
+        if self.shift is not None:
+            self.shift.refresh(self.planner.segment, self.mpc.state, self.planner.next_merge_k)
+            self.mpc.zmp_shift = self.shift.shift
 
     def result(self) -> tuple[WalkPlan, Any]:
         """(WalkPlan, ComTrajectory) of the ticks run so far."""

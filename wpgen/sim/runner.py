@@ -104,9 +104,12 @@ def simulate(
         mode: "position" (IK + position servos) or "torque" (torque QP + motors).
         feedback: CoM loop, one of FEEDBACK_KINDS: position mode default ``controller.feedback``; torque mode
             "none" (default: the MPC on its own prediction, the QP tracks it) or "mpc-blend".
-        zmp_shift: (N, 2) whole-body minus table-cart ZMP [m] per sample predicted by the offline plan, for the
-            MPC's momentum correction (issue 13). None: with ``mpc.momentum_correction`` the scenario is planned
-            offline first and its shift used (zero when its first pass already kept the whole-body ZMP inside).
+        zmp_shift: (N, 2) whole-body minus table-cart ZMP [m] per sample of the offline plan (issue 13). It decides
+            whether the MPC's momentum correction runs: where it is non-zero (the offline plan's first pass left
+            the whole-body ZMP less than ``mpc.momentum_margin`` inside the soles) the loop computes the shift
+            from its own plan at every replan (``PlanningLoop(plan_shift=True)``), which keeps it in step with the
+            walk when replanning moves the step timing; it is not read by sample. None: with
+            ``mpc.momentum_correction`` the scenario is planned offline first to decide.
         on_progress: Called every 0.5 s of simulated time.
         should_stop: Polled every tick; True ends the run early (``completed: false``).
 
@@ -136,9 +139,8 @@ def simulate(
         from wpgen.pipeline import plan_scenario
 
         zmp_shift = plan_scenario(scenario).com.zmp_shift
-    if zmp_shift is not None and not np.any(zmp_shift):
-        zmp_shift = None
-    loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=mode == "torque", zmp_shift=zmp_shift)
+    shifted = zmp_shift is not None and bool(np.any(zmp_shift))
+    loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=mode == "torque", plan_shift=shifted)
     if mode == "position":
         controller: Any = PositionController(robot, params["ik"], com_feedback)
     else:
@@ -146,7 +148,7 @@ def simulate(
 
         controller = TorqueController(robot, cparams, params["ik"], plant.model)
     return _run(scenario, robot, params, loop, plant, controller, com_feedback, timings, on_progress, should_stop,
-                zmp_shift is not None)
+                shifted)
 
 
 def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: PlanningLoop, plant: MujocoPlant,

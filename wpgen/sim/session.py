@@ -104,7 +104,11 @@ def simulate_into(scenario: Any, folder: Path, mode: str, *, feedback: str | Non
 
 
 def planned_zmp_shift(folder: Path):
-    """The whole-body ZMP shift (N, 2) [m] the run's offline plan gave its MPC (zeros when none was needed)."""
+    """The whole-body ZMP shift (N, 2) [m] the run's offline plan gave its MPC (zeros when none was needed).
+
+    ``simulate`` reads from it whether the plan needed the momentum correction; the closed loop computes its own
+    shift from the plan it walks (``PlanningLoop(plan_shift=True)``).
+    """
     import pandas as pd
 
     try:
