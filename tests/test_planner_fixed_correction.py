@@ -101,3 +101,39 @@ def test_every_merge_point_corrects_from_the_feet_of_that_instant() -> None:
     for c in planner.corrections:  # each correction starts from the plan as corrected by the previous ones
         k = round(c["t"] / DT)
         assert np.allclose(plan.schedule.lfoot[k][[0, 1, 3]], c["measured"]["left"])
+
+
+def test_a_torque_mode_fixed_step_walk_corrects_its_footholds_from_the_measured_feet() -> None:
+    """Paper Fig. 8 on a fixed sequence: at each merge point the next foothold keeps its offset from the measured
+    stance foot (MuJoCo measures the feet; sub-millimetre here), with the sequence's timing."""
+    from types import SimpleNamespace
+
+    from wpgen.planner import plan_walk
+    from wpgen.robot import load_robot
+    from wpgen.scenario import parse_scenario, stage_params
+    from wpgen.sim.runner import simulate
+
+    scenario = parse_scenario("""
+name: torque_steps
+robot: icub
+duration: 6.5
+reference: {kind: steps, count: 2, length: 0.08, duration: 1.3, double_support: 0.4, turn: 0.1}
+""", "<steps>")
+    params = stage_params(scenario, load_robot(scenario.robot).defaults)["planner"]
+    offline = plan_walk(scenario.reference, scenario.duration, params).footholds
+    result = simulate(scenario, "torque")
+    assert result.info["completed"] and not result.info["fell"]
+    corrections, loop = result.info["feet_corrections"], result.plan.footholds
+    assert len(corrections) >= 3 and result.plan.stats["feet_corrections"] == len(corrections)
+    assert [f.impact_time for f in loop] == [f.impact_time for f in offline]
+    moved = 0.0
+    for c in corrections:
+        nxt = next((i for i, f in enumerate(offline) if f.impact_time > c["t"] + 1e-9), None)
+        if nxt is None:
+            continue
+        stance = "right" if offline[nxt].foot == "left" else "left"
+        planned_stance = next(f for f in reversed(offline[:nxt]) if f.foot == stance)
+        measured = SimpleNamespace(**dict(zip(("x", "y", "yaw"), c["measured"][stance])))
+        assert relative(measured, loop[nxt]) == pytest.approx(relative(planned_stance, offline[nxt]), abs=1e-9)
+        moved = max(moved, math.hypot(loop[nxt].x - offline[nxt].x, loop[nxt].y - offline[nxt].y))
+    assert 1e-6 < moved < 5e-3  # the footholds did move, by what the feet were off
