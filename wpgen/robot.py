@@ -4,6 +4,9 @@ A robot is a folder ``models/<name>/`` holding ``robot.yaml`` (joints, frames,
 nominal posture, stage defaults) and the MuJoCo files built from the same URDF.
 The URDF itself comes from an installed package (``icub-models`` for iCub),
 never from a hand-written copy.
+
+In the checkout (and its editable install) the robot folders are ``models/`` beside the
+package; a wheel carries a copy in ``wpgen/_data/models/`` (setup.py), found the same way.
 """
 
 from __future__ import annotations
@@ -19,11 +22,25 @@ from typing import Any
 import numpy as np
 import yaml
 
+from wpgen.actuation import Actuation, read_actuation
 from wpgen.errors import ModelError, UnknownRobotError
+from wpgen.params import ControllerParams, build_params
 from wpgen.yaml12 import safe_load
 
-MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
-"""Folder holding one sub-folder per robot."""
+PACKAGED_MODELS_DIR = Path(__file__).resolve().parent / "_data" / "models"
+"""The robot folders inside an installed wheel (copied from ``models/`` at build time by setup.py)."""
+
+SOURCE_MODELS_DIR = Path(__file__).resolve().parent.parent / "models"
+"""The robot folders of the checkout (source tree, editable install)."""
+
+
+def _models_dir() -> Path:
+    """Where the robots are: the wheel's packaged copy when there is one, else ``models/`` of the checkout."""
+    return PACKAGED_MODELS_DIR if PACKAGED_MODELS_DIR.is_dir() else SOURCE_MODELS_DIR
+
+
+MODELS_DIR = _models_dir()
+"""Folder holding one sub-folder per robot (``models/`` of the checkout, or the copy a wheel ships)."""
 
 ROBOT_NAME_PATTERN = re.compile(r"^[a-z0-9_-]+$")
 
@@ -83,6 +100,7 @@ class Robot:
         defaults: Stage defaults from robot.yaml ("planner", "mpc", "ik", "controller").
         model: Pinocchio model with a free-flyer root and only ``joints`` (others locked at 0 rad).
         collision_model: Pinocchio collision model of ``model``: primitive shapes only (the foot boxes), no meshes.
+        actuation: Joint drives (armature, damping, torque limits) from robot.yaml ``actuation`` and the URDF.
     """
 
     name: str
@@ -96,6 +114,7 @@ class Robot:
     defaults: dict[str, dict[str, Any]]
     model: Any = field(repr=False)
     collision_model: Any = field(repr=False)
+    actuation: Actuation = field(repr=False)
 
     @property
     def mass(self) -> float:
@@ -236,6 +255,8 @@ def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
         posture[joints_in_model.index(jname)] = float(value)
     soles = sole_rectangles_from_urdf(model, collision, frames)
     defaults = {k: dict(spec.get(k) or {}) for k in ("planner", "mpc", "ik", "controller")}
+    torque_max = build_params(ControllerParams, defaults["controller"], where="controller").torque_max
+    actuation = read_actuation(spec.get("actuation"), model, torque_max, str(folder / "robot.yaml"))
     return Robot(
         name=name,
         folder=folder,
@@ -248,6 +269,7 @@ def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
         defaults=defaults,
         model=model,
         collision_model=collision,
+        actuation=actuation,
     )
 
 

@@ -4,7 +4,9 @@ The plan (``wpgen plan``: ``trajectory.parquet`` at 10 ms) gives the CoM and its
 and acceleration, the soles (their velocities and accelerations by finite differences
 here), contacts, load and the IK posture; :class:`TorqueQp` runs every ``qp_period`` on the
 measured MuJoCo state, its torque held between QP ticks, physics at the MJCF's 1 kHz. The
-robot starts in the IK's configuration of t = 0. Nothing replans: this measures the
+robot starts in the IK's configuration of t = 0. A fall is the simulation's rule
+(:class:`~wpgen.sim.plant.FallMonitor`, checked after every physics step) and the landing
+errors are taken LANDING_DELAY after impact, as ``wpgen simulate`` does. Nothing replans: this measures the
 controller alone (the simulation loop with planner and MPC is ``wpgen simulate``).
 
     python -c "from wpgen.bench.torque import play_run; print(play_run('runs/straight'))"
@@ -23,6 +25,7 @@ import numpy as np
 import pandas as pd
 
 from wpgen.architecture import sole_derivatives
+from wpgen.control.state import pinocchio_state
 from wpgen.control.torque_qp import TorqueQp
 from wpgen.ik.whole_body import mean_yaw
 from wpgen.planner.angles import yaw_difference
@@ -30,10 +33,9 @@ from wpgen.control.torque_types import FootReference, TorqueReference
 from wpgen.params import ControllerParams, build_params
 from wpgen.robot import Robot, load_robot
 from wpgen.sim.measure import Sensors
-from wpgen.sim.mujoco_model import load_scene, use_actuators
-
-FALL_HEIGHT = 0.3
-"""A base lower than this above its start [m] is a fall."""
+from wpgen.sim.metrics import LANDING_DELAY
+from wpgen.sim.mujoco_model import load_scene, mujoco_index, use_actuators
+from wpgen.sim.plant import FallMonitor
 
 
 @dataclass(frozen=True)
@@ -43,8 +45,8 @@ class PlaybackResult:
     Attributes:
         duration: Simulated time [s]; fell: the robot fell (then ``duration`` is when).
         com_rms, com_max: CoM error to the plan (3D) at the QP ticks.
-        landing_mean, landing_max: Horizontal distance of each landed sole from its planned foothold, 0.2 s after
-            impact; landing_yaw_max: its yaw error.
+        landing_mean, landing_max: Horizontal distance of each landed sole from its planned foothold,
+            LANDING_DELAY (``wpgen.sim.metrics``, as the simulation) after impact; landing_yaw_max: its yaw error.
         qp_p50, qp_p95, tick_p50, tick_p95: clarabel and whole controller tick [ms].
         real_time_factor: Simulated time / wall time of the whole loop (physics included).
         counts: Statuses of the QP.
@@ -90,13 +92,15 @@ def plan_references(trajectory: pd.DataFrame, robot: Robot, dt: float) -> list[T
     return refs
 
 
-def initial_qpos(trajectory: pd.DataFrame, robot: Robot, controller: TorqueQp) -> np.ndarray:
+def initial_qpos(trajectory: pd.DataFrame, robot: Robot, model: mujoco.MjModel, index: MujocoIndex) -> np.ndarray:
     """MuJoCo qpos of the plan's t = 0 configuration (the IK's base pose and joints)."""
     row = trajectory.iloc[0]
-    q = robot.q_from_joints(row[["base_x", "base_y", "base_z"]].to_numpy(dtype=float),
-                            row[["base_qx", "base_qy", "base_qz", "base_qw"]].to_numpy(dtype=float),
-                            row[[f"q_{j}" for j in robot.joints]].to_numpy(dtype=float))
-    return controller.state_map.to_mujoco(q, np.zeros(controller.nv))[0]
+    qpos = model.qpos0.copy()
+    b = index.base_qpos
+    qpos[b : b + 3] = row[["base_x", "base_y", "base_z"]].to_numpy(dtype=float)
+    qpos[b + 3 : b + 7] = row[["base_qw", "base_qx", "base_qy", "base_qz"]].to_numpy(dtype=float)
+    qpos[index.qpos] = row[[f"q_{j}" for j in robot.joints]].to_numpy(dtype=float)
+    return qpos
 
 
 def play_run(run_dir: str | Path, *, qp_period: float = 0.01, duration: float | None = None,
@@ -110,14 +114,15 @@ def play_run(run_dir: str | Path, *, qp_period: float = 0.01, duration: float | 
     model = load_scene(robot)
     use_actuators(model, "torque")
     plan_dt = float(meta["dt"])
-    controller = TorqueQp(robot, params, model, qp_period, rebuild=rebuild)
+    controller = TorqueQp(robot, params, qp_period, rebuild=rebuild)
     refs = plan_references(trajectory, robot, plan_dt)
+    index = mujoco_index(robot, model)
     data = mujoco.MjData(model)
-    data.qpos[:] = initial_qpos(trajectory, robot, controller)
+    data.qpos[:] = initial_qpos(trajectory, robot, model, index)
     mujoco.mj_forward(model, data)
-    sensors = Sensors(model, data, controller.state_map.index)
-    motors = controller.state_map.index.motor_actuators
-    base_z0 = float(data.qpos[controller.state_map.index.base_qpos + 2])
+    sensors = Sensors(model, data, index)
+    motors = index.motor_actuators
+    falls = FallMonitor(sensors, float(data.qpos[index.base_qpos + 2]))
     steps_per_tick = max(1, round(qp_period / model.opt.timestep))
     end = duration if duration is not None else float(trajectory["t"].iloc[-1])
     n_steps = round(end / model.opt.timestep)
@@ -130,13 +135,14 @@ def play_run(run_dir: str | Path, *, qp_period: float = 0.01, duration: float | 
             measurement = sensors.read()
             com_errors.append(np.linalg.norm(measurement.com - ref.com))
             soles.append((t, measurement.lfoot, measurement.rfoot))
-            q, v = controller.state_map.from_data(data)
+            q, v = pinocchio_state(measurement)
             command = controller.solve(q, v, ref, {foot: c.fz for foot, c in measurement.contacts.items()})
             data.ctrl[motors] = command.tau
-            if data.qpos[controller.state_map.index.base_qpos + 2] < base_z0 - FALL_HEIGHT or sensors.touching_floor():
+            if falls.reason() is not None:
                 fell = True
                 break
         mujoco.mj_step(model, data)
+        falls.step()
     wall = time.perf_counter() - start
     simulated = data.time
     landing, landing_yaw = landing_errors(run, soles)
@@ -153,7 +159,7 @@ def play_run(run_dir: str | Path, *, qp_period: float = 0.01, duration: float | 
 
 
 def landing_errors(run: Path, soles: list[tuple[float, np.ndarray, np.ndarray]],
-                   settle: float = 0.2) -> tuple[list[float], list[float]]:
+                   settle: float = LANDING_DELAY) -> tuple[list[float], list[float]]:
     """Horizontal [m] and yaw [rad] errors of each landed foot ``settle`` s after its planned impact."""
     footsteps = pd.read_csv(run / "footsteps.csv")
     times = np.array([s[0] for s in soles])

@@ -2,45 +2,46 @@
 
 Every tick the QP (:class:`~wpgen.control.torque_qp.TorqueQp`, eq. 20-28) turns the references of
 the current sample (the MPC's CoM with its acceleration as feedforward, the planned soles with
-their velocities and accelerations, the planner's load) and the measured MuJoCo state into joint
-torques for the motors, held over the control period. The postural task follows the whole-body
+their velocities and accelerations, the planner's load) and the measured state
+(:class:`~wpgen.control.state.RobotState`) into joint torques for the motors, held over the control
+period. The postural task follows the whole-body
 IK of the same references (the paper's Fig. 6: the IK output feeds the QP's posture), solved
 one sample ahead.
 """
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
-import mujoco
 import numpy as np
 
 from wpgen.architecture import BodyReferences
 from wpgen.control.base import PositionCommand
+from wpgen.control.state import RobotState, pinocchio_state
 from wpgen.control.torque_qp import TorqueQp
 from wpgen.control.torque_types import FootReference, TorqueCommand, TorqueReference
 from wpgen.ik.whole_body import UnreachableTargetError, WholeBodyIk, mean_yaw
 from wpgen.params import DT, ControllerParams, IkParams
 from wpgen.robot import Robot
+from wpgen.timing import Timings
 
 
 class TorqueController:
-    """Torque QP + IK posture, commanding MuJoCo's motors.
+    """Torque QP + IK posture, commanding the joint motors.
 
     Args:
-        robot: The robot.
-        params: Controller parameters (``torque_*`` gains and weights).
+        robot: The robot: the QP's model (armature, damping, torque limits, foot contact geometry) is its description.
+        params: Controller parameters (``torque_*`` gains and weights, ``contact_force_min``).
         ik_params: IK parameters (posture references).
-        mj_model: The simulated model (armature, damping, torque limits, contact frames).
         dt: Control period [s].
     """
 
     mode = "torque"
 
-    def __init__(self, robot: Robot, params: ControllerParams, ik_params: IkParams, mj_model: mujoco.MjModel,
-                 dt: float = DT) -> None:
+    def __init__(self, robot: Robot, params: ControllerParams, ik_params: IkParams, dt: float = DT) -> None:
         self.robot = robot
-        self.qp = TorqueQp(robot, params, mj_model, dt)
+        self.qp = TorqueQp(robot, params, dt)
         self.ik = WholeBodyIk(robot, ik_params, dt=dt)
         self.posture = robot.nominal_posture.copy()
         self.ik_failures = 0
@@ -64,30 +65,44 @@ class TorqueController:
                                right=feet["right"], left_load=refs.left_load, posture=self.posture,
                                torso_yaw=mean_yaw(float(refs.lfoot[3]), float(refs.rfoot[3])))
 
-    def torque(self, refs_now: BodyReferences, measured: Any) -> TorqueCommand:
-        """Torques for the period starting at refs_now.t, from the state measured then."""
-        q, v = self.qp.state_map.to_pinocchio(measured.qpos, measured.qvel)
-        fz = {foot: contact.fz for foot, contact in measured.contacts.items()}
-        return self.qp.solve(q, v, self.reference(refs_now), fz)
+    def torque(self, refs_now: BodyReferences, measured: RobotState, timings: Timings | None = None) -> TorqueCommand:
+        """Torques for the period starting at refs_now.t, from the state measured then.
 
-    def command(self, refs_next: BodyReferences, refs_now: BodyReferences, measured: Any) -> TorqueCommand:
-        """Torques for [t_k, t_k+1) (references and state of sample k), then the posture of sample k+1."""
-        command = self.torque(refs_now, measured)
+        Args:
+            timings: Receives "qp_model" (the dynamics terms, eq. 12) and "qp" (state conversion, tasks eq.
+                20-22, assembly eq. 23-28 and clarabel) [s] of this solve; None: not timed (e.g. settling).
+        """
+        started = time.perf_counter()
+        q, v = pinocchio_state(measured)
+        fz = {foot: contact.fz for foot, contact in measured.contacts.items()}
+        command = self.qp.solve(q, v, self.reference(refs_now), fz)
+        if timings is not None:
+            timings.add("qp_model", command.model_time)
+            timings.add("qp", time.perf_counter() - started - command.model_time)
+        return command
+
+    def command(self, refs_next: BodyReferences, refs_now: BodyReferences, measured: RobotState,
+                timings: Timings | None = None) -> TorqueCommand:
+        """Torques for [t_k, t_k+1) (references and state of sample k), then the posture of sample k+1.
+
+        Args:
+            timings: Receives the QP's "qp_model" and "qp" (:meth:`torque`) and the posture IK's "ik_posture" [s].
+        """
+        command = self.torque(refs_now, measured, timings)
+        started = time.perf_counter()
         try:
             self.ik.solve(refs_next.lfoot, refs_next.rfoot, refs_next.com, refs_next.t, diagnose=False)
             self.posture = self.ik.configuration()[2]
         except UnreachableTargetError:
             self.ik_failures += 1  # keep the last posture reference
+        if timings is not None:
+            timings.add("ik_posture", time.perf_counter() - started)
         return command
 
     def stats(self) -> dict[str, Any]:
-        """QP statuses, fallbacks, structures and the IK posture failures."""
-        stats = self.qp.statistics()
-        return {"qp": {k: v for k, v in stats.items() if k != "timings"}, "ik_posture_failures": self.ik_failures}
-
-    def timings(self) -> dict[str, Any]:
-        """The QP's own timings (qp, model, tick) [ms]."""
-        return dict(self.qp.statistics().get("timings", {}))
+        """QP statuses, fallbacks, structures, torque limits, its own timings [ms] (clarabel alone as "qp",
+        settling included) and the IK posture failures."""
+        return {"qp": self.qp.statistics(), "ik_posture_failures": self.ik_failures}
 
 
 __all__ = ["TorqueController"]

@@ -6,9 +6,10 @@ accelerations are the affine function of u given by the floating-base dynamics (
 
     nu_dot(u) = M^-1 (S^T tau + J_c^T f - h),
 
-with M and h from Pinocchio on the measured state, the MJCF's armature and damping
-included (:mod:`wpgen.control.dynamics`). Why this form rather than nu_dot as extra
-variables bound by the dynamics equality: it is the paper's, and it is the smallest QP
+with M and h from Pinocchio on the measured state, the joints' armature and damping
+included (:mod:`wpgen.control.dynamics`; the robot description's values,
+:mod:`wpgen.control.model`). Why this form rather than nu_dot as extra variables bound
+by the dynamics equality: it is the paper's, and it is the smallest QP
 (35 variables in double support, 29 in single support, against 64 + 29 dynamics rows);
 the price is dense blocks (M^-1 couples everything), which clarabel's factorisation
 handles at this size. The dynamics therefore hold exactly at every solution.
@@ -26,9 +27,12 @@ handles at this size. The dynamics therefore hold exactly at every solution.
   dynamics: the torque realising s_ddot* includes g), ``torque_weight`` ||tau||^2 and the
   load-switching term w_f (F_r ||f_l||^2 + F_l ||f_r||^2), all halved.
 - Constraints: eq. 27 per foot in contact (:mod:`wpgen.control.contacts`) and the motors'
-  torque limits (the tighter of the MJCF motor ranges and ``torque_max``).
+  torque limits (the tighter of the robot's effort limits, ``robot.actuation``, and ``torque_max``). The solution is clipped
+  to the limits before it is applied; how often and by how much the QP's own (unclipped) solution
+  exceeded them is counted (``limits`` of :meth:`TorqueQp.statistics`): beyond the solver's tolerance
+  it means the limit rows did not hold.
 - Contact state: a foot is a contact of the QP when planned in contact AND its measured
-  normal force exceeds ``CONTACT_FORCE_MIN`` (2 N; 20 N left the robot hovering). A foot that
+  normal force exceeds ``contact_force_min`` (2 N; 20 N left the robot hovering). A foot that
   is not a contact has no wrench variable: its wrench is zero by construction.
 
 Fallbacks, counted in ``counts``: if clarabel does not solve the stack, every high-priority
@@ -45,24 +49,26 @@ import time
 from collections import Counter
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 
+from wpgen.actuation import BASE_NV
 from wpgen.control.contacts import ROWS_PER_FOOT, ContactRows, contact_rows
 from wpgen.control.dynamics import FEET, DynamicsTerms, WholeBodyDynamics
-from wpgen.control.mujoco_state import BASE_NV, StateMap
+from wpgen.control.model import control_model
 from wpgen.control.qp import FixedQp, QpResult
 from wpgen.control.tasks import linear_pd, pose_pd, rotation_pd, yaw_rotation
 from wpgen.control.torque_types import TorqueCommand, TorqueReference
 from wpgen.params import DT, ControllerParams
 from wpgen.robot import Robot
-from wpgen.sim.measure import CONTACT_FORCE_MIN
-from wpgen.sim.mujoco_index import standing_state
 from wpgen.timing import Timings
 
 WRENCH = 6
 TASKS = ("com", "left", "right")
 """High-priority tasks, in the order of the equality rows."""
+
+TORQUE_LIMIT_TOLERANCE = 1e-6
+"""An unclipped QP torque beyond its limit by more than this [N m] counts as clipped (clarabel's own
+feasibility tolerance is ~1e-8 relative)."""
 
 
 @dataclass(frozen=True)
@@ -103,39 +109,40 @@ class TorqueQp:
     """Stack-of-tasks torque controller (paper III-C) on the measured state.
 
     Args:
-        robot: The robot (Pinocchio model, joints, soles, chest frame).
-        params: Gains and weights (``ControllerParams``: the ``torque_*`` fields and the WBC ones).
-        mj_model: The MuJoCo model the robot runs in: armature, damping, foot boxes, motor limits.
+        robot: The robot (Pinocchio model, joints, soles, chest frame, joint drives): the QP's whole model.
+        params: Gains, weights and thresholds (``ControllerParams``: the ``torque_*`` fields and the WBC ones).
         dt: QP period [s]; informative (the QP is static), e.g. for the caller's torque hold.
         rebuild: Build clarabel anew every tick instead of updating it (to measure what updating buys).
     """
 
-    def __init__(self, robot: Robot, params: ControllerParams, mj_model: mujoco.MjModel, dt: float = DT, *,
-                 rebuild: bool = False) -> None:
+    def __init__(self, robot: Robot, params: ControllerParams, dt: float = DT, *, rebuild: bool = False) -> None:
         self.robot = robot
         self.params = params
         self.dt = dt
         self.rebuild = rebuild
-        self.dynamics = WholeBodyDynamics(robot, mj_model)
-        self.state_map = StateMap(robot, mj_model)
+        self.control = control_model(robot)
+        self.dynamics = WholeBodyDynamics(robot, self.control)
         self.nv = self.dynamics.model.nv
         self.nj = self.nv - BASE_NV
-        self.tau_max = np.minimum(self.state_map.torque_limits(), params.torque_max)
+        self.tau_max = np.minimum(self.control.torque_limits, params.torque_max)
+        """(23,) torque bound per joint [N m]."""
         self.contact: dict[str, ContactRows] = {
             foot: contact_rows(robot.soles[foot], params.friction, params.torsional_friction, params.fz_min,
                                params.torque_cop_margin)
             for foot in FEET
         }
-        self.R_upright_chest = self._upright_chest_rotation(mj_model)
+        self.R_upright_chest = self.control.R_world_chest_upright
         self._joint_selection = np.eye(self.nv)[BASE_NV:]
         self._inequality_cache: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray]] = {}
         self._solvers: dict[tuple[bool, ...], FixedQp] = {}
         self.last_tau = np.zeros(self.nj)
         self.counts: Counter[str] = Counter()
         self.timings = Timings()
+        self.clipped_solves = 0
+        self.excess_max = 0.0
 
     def solve(self, q: np.ndarray, v: np.ndarray, ref: TorqueReference, measured_fz: dict[str, float]) -> TorqueCommand:
-        """Joint torques for the measured state (q, v) (Pinocchio conventions, see :class:`StateMap`).
+        """Joint torques for the measured state (q, v) (Pinocchio conventions, :func:`wpgen.control.state.pinocchio_state`).
 
         Args:
             q: (30,) configuration; v: (29,) velocity (base linear velocity in the base frame).
@@ -147,8 +154,9 @@ class TorqueQp:
         """
         start = time.perf_counter()
         terms = self.dynamics.compute(q, v)
-        self.timings.add("model", time.perf_counter() - start)
-        loaded = {foot: float(measured_fz.get(foot, 0.0)) > CONTACT_FORCE_MIN for foot in FEET}
+        model_time = time.perf_counter() - start
+        self.timings.add("model", model_time)
+        loaded = {foot: float(measured_fz.get(foot, 0.0)) > self.params.contact_force_min for foot in FEET}
         planned = {foot: ref.foot(foot).contact for foot in FEET}
         active = {foot: planned[foot] and loaded[foot] for foot in FEET}
         strict = {"com": True, **{foot: planned[foot] == loaded[foot] for foot in FEET}}
@@ -163,7 +171,11 @@ class TorqueQp:
             status, solve_time = "relaxed", solve_time + result.solve_time
             if not result.ok:
                 self.counts[f"failed:{result.status}"] += 1
+        excess = 0.0
         if result.ok:
+            excess = float(np.max(np.abs(result.x[: self.nj]) - self.tau_max, initial=0.0))
+            self.excess_max = max(self.excess_max, excess)
+            self.clipped_solves += int(excess > TORQUE_LIMIT_TOLERANCE)
             tau = np.clip(result.x[: self.nj], -self.tau_max, self.tau_max)
             N, n0 = problem.nu_dot_map
             nu_dot = N @ result.x + n0
@@ -181,11 +193,16 @@ class TorqueQp:
         self.timings.add("tick", tick)
         return TorqueCommand(tau=tau, wrenches=wrenches, contacts=active, strict=problem.strict, status=status,
                              iterations=iterations, fallback=status != "solved", solve_time=solve_time,
-                             tick_time=tick, nu_dot=nu_dot)
+                             tick_time=tick, nu_dot=nu_dot, model_time=model_time, torque_excess=excess)
 
     def statistics(self) -> dict[str, object]:
-        """Counts per status (and per failed clarabel status), structures built, timings [ms] of qp / model / tick."""
-        return {"counts": dict(self.counts), "structures": len(self._solvers), "timings": self.timings.summary()}
+        """Counts per status (and per failed clarabel status), structures built, the torque limits (``limits``:
+        ``clipped_solves``, solves whose unclipped torque exceeded a limit by more than TORQUE_LIMIT_TOLERANCE,
+        and ``excess_max`` [N m], the largest excess of any solve, 0 when every solve kept within), and the
+        timings [ms] of qp (clarabel) / model / tick."""
+        return {"counts": dict(self.counts), "structures": len(self._solvers),
+                "limits": {"clipped_solves": self.clipped_solves, "excess_max": self.excess_max},
+                "timings": self.timings.summary()}
 
     # ------------------------------------------------------------------ tasks
 
@@ -309,10 +326,5 @@ class TorqueQp:
                 out[foot] = np.zeros(WRENCH)
         return out
 
-    def _upright_chest_rotation(self, mj_model: mujoco.MjModel) -> np.ndarray:
-        """R_world_chest at the nominal standing posture facing +x: the torso reference at yaw 0."""
-        q, v = self.state_map.to_pinocchio(standing_state(self.robot, mj_model), np.zeros(mj_model.nv))
-        return self.dynamics.compute(q, v).chest.rotation
 
-
-__all__ = ["QpProblem", "TaskRow", "TorqueQp"]
+__all__ = ["QpProblem", "TORQUE_LIMIT_TOLERANCE", "TaskRow", "TorqueQp"]
