@@ -17,7 +17,7 @@ IK's output *is* the plan. ``wpgen simulate`` runs the same loop with MuJoCo mea
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -27,6 +27,9 @@ from wpgen.planner.stepper import RecedingPlanner
 from wpgen.planner.types import ContactSchedule, WalkPlan
 from wpgen.robot import Robot
 from wpgen.timing import Timings
+
+if TYPE_CHECKING:
+    from wpgen.dynamics.loop_shift import PlanZmpShift
 
 
 @dataclass(frozen=True)
@@ -125,7 +128,7 @@ class PlanningLoop:
         self.dt = dt
         self.n = round(scenario.duration / dt) + 1
         self.planner = RecedingPlanner(scenario.reference, scenario.duration, params["planner"], dt=dt, timings=timings)
-        self.shift = None
+        self.shift: PlanZmpShift | None = None
         if plan_shift:
             from wpgen.dynamics.loop_shift import PlanZmpShift
 
@@ -145,7 +148,7 @@ class PlanningLoop:
         i = k - round(segment.t_merge / self.dt)
         chi = self.mpc.state
         z = self.com_height
-        motion = {}
+        motion: dict[str, Any] = {}
         if self.foot_motion:
             motion = {"lfoot_motion": sole_motion(segment.schedule.lfoot, i, self.dt),
                       "rfoot_motion": sole_motion(segment.schedule.rfoot, i, self.dt)}
