@@ -17,7 +17,7 @@ IK's output *is* the plan. ``wpgen simulate`` runs the same loop with MuJoCo mea
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -27,6 +27,9 @@ from wpgen.planner.stepper import RecedingPlanner
 from wpgen.planner.types import ContactSchedule, WalkPlan
 from wpgen.robot import Robot
 from wpgen.timing import Timings
+
+if TYPE_CHECKING:
+    from wpgen.dynamics.loop_shift import PlanZmpShift
 
 
 @dataclass(frozen=True)
@@ -57,19 +60,33 @@ class BodyReferences:
     rfoot_motion: tuple[np.ndarray, np.ndarray] | None = None
 
 
-def sole_motion(poses: np.ndarray, i: int, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """(velocity (6,), acceleration (6,)) of flat sole poses (L, 4) at row i by central differences (one-sided at the ends)."""
-    lo, hi = max(i - 1, 0), min(i + 1, len(poses) - 1)
-    before, here, after = poses[lo], poses[i], poses[hi]
-    span = (hi - lo) * dt
-    velocity, acceleration = np.zeros(6), np.zeros(6)
-    if span > 0:
-        step = after - before
-        velocity[:3], velocity[5] = step[:3] / span, step[3] / span
-    if hi - lo == 2:
-        curve = after - 2.0 * here + before
-        acceleration[:3], acceleration[5] = curve[:3] / dt**2, curve[3] / dt**2
+def sole_derivatives(poses: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """(velocity (L, 6), acceleration (L, 6)) of flat sole poses (L, 4) (x, y, z, yaw), world, linear then angular.
+
+    Central differences: v_i = (p_{i+1} - p_{i-1}) / (2 dt), a_i = (p_{i+1} - 2 p_i + p_{i-1}) / dt^2; at the ends
+    a one-sided velocity and no acceleration. Yaws are unwrapped first (a plan's yaws are continuous already).
+    """
+    poses = np.asarray(poses, float)
+    n = len(poses)
+    velocity, acceleration = np.zeros((n, 6)), np.zeros((n, 6))
+    if n < 2:
+        return velocity, acceleration
+    flat = poses.copy()
+    flat[:, 3] = np.unwrap(poses[:, 3])
+    v, a = np.zeros((n, 4)), np.zeros((n, 4))
+    v[0], v[-1] = (flat[1] - flat[0]) / dt, (flat[-1] - flat[-2]) / dt
+    v[1:-1] = (flat[2:] - flat[:-2]) / (2 * dt)
+    a[1:-1] = (flat[2:] - 2.0 * flat[1:-1] + flat[:-2]) / dt**2
+    velocity[:, :3], velocity[:, 5] = v[:, :3], v[:, 3]
+    acceleration[:, :3], acceleration[:, 5] = a[:, :3], a[:, 3]
     return velocity, acceleration
+
+
+def sole_motion(poses: np.ndarray, i: int, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    """(velocity (6,), acceleration (6,)) of flat sole poses (L, 4) at row i (:func:`sole_derivatives`)."""
+    lo, hi = max(i - 1, 0), min(i + 1, len(poses) - 1)
+    velocity, acceleration = sole_derivatives(poses[lo : hi + 1], dt)
+    return velocity[i - lo], acceleration[i - lo]
 
 
 def schedule_row(schedule: ContactSchedule, i: int) -> dict[str, Any]:
@@ -94,20 +111,36 @@ class PlanningLoop:
         dt: Control period [s].
         foot_motion: Also give the soles' planned velocities and accelerations (the torque QP's feedforward).
         zmp_shift: (L, 2) predicted whole-body minus table-cart ZMP [m] per absolute sample, for the
-            MPC's momentum correction (:class:`~wpgen.mpc.zmp_mpc.ZmpMpc`); None: plain table-cart.
+            MPC's momentum correction (:class:`~wpgen.mpc.zmp_mpc.ZmpMpc`): an offline planning pass gives
+            the next one its shift (the same plan, the same timing); None: plain table-cart.
+        plan_shift: The momentum correction of a closed loop: the shift is computed from the loop's own
+            plan at every replan (:class:`~wpgen.dynamics.loop_shift.PlanZmpShift`, ``self.shift``), so it
+            keeps in step with the walk when replanning moves the step timing. Excludes `zmp_shift`.
     """
 
     def __init__(self, scenario: Any, robot: Robot, params: dict[str, Any], *, timings: Timings | None = None,
-                 dt: float = DT, foot_motion: bool = False, zmp_shift: np.ndarray | None = None) -> None:
+                 dt: float = DT, foot_motion: bool = False, zmp_shift: np.ndarray | None = None,
+                 plan_shift: bool = False) -> None:
+        if plan_shift and zmp_shift is not None:
+            raise ValueError("PlanningLoop: zmp_shift (a planning pass's) and plan_shift (the loop's own) exclude each other")
         self.robot = robot
         self.foot_motion = foot_motion
         self.dt = dt
         self.n = round(scenario.duration / dt) + 1
         self.planner = RecedingPlanner(scenario.reference, scenario.duration, params["planner"], dt=dt, timings=timings)
+        self.shift: PlanZmpShift | None = None
+        if plan_shift:
+            from wpgen.dynamics.loop_shift import PlanZmpShift
+
+            self.shift = PlanZmpShift(robot, params, self.n, dt=dt, timings=timings)
+            zmp_shift = self.shift.shift
         self.mpc = ZmpMpc(params["mpc"], robot.soles, dt=dt, timings=timings, zmp_shift=zmp_shift)
         self.com_height = params["mpc"].com_height
         first = self.planner.segment.schedule
         self.mpc.start(0.0, first.zmp_ref[0])
+        if self.shift is not None:
+            self.shift.record(0, self.mpc.state)
+        self._refresh_shift()
 
     def references(self, k: int) -> BodyReferences:
         """References of sample k from the MPC's current state and the plan active at t_k."""
@@ -115,7 +148,7 @@ class PlanningLoop:
         i = k - round(segment.t_merge / self.dt)
         chi = self.mpc.state
         z = self.com_height
-        motion = {}
+        motion: dict[str, Any] = {}
         if self.foot_motion:
             motion = {"lfoot_motion": sole_motion(segment.schedule.lfoot, i, self.dt),
                       "rfoot_motion": sole_motion(segment.schedule.rfoot, i, self.dt)}
@@ -140,8 +173,17 @@ class PlanningLoop:
                 t_{k+1} is a merge point (default: the plan's).
         """
         self.mpc.tick(k * self.dt, self.planner.segment, mpc_state)
-        self.planner.advance(k + 1, measured_feet)
+        if self.shift is not None:
+            self.shift.record(k + 1, self.mpc.state)
+        if self.planner.advance(k + 1, measured_feet):
+            self._refresh_shift()
         return self.references(k + 1)
+
+    def _refresh_shift(self) -> None:
+        """The loop's own ZMP shift from the plan that just took over (``plan_shift``), read by the MPC."""
+        if self.shift is not None:
+            self.shift.refresh(self.planner.segment, self.mpc.state, self.planner.next_merge_k)
+            self.mpc.zmp_shift = self.shift.shift
 
     def result(self) -> tuple[WalkPlan, Any]:
         """(WalkPlan, ComTrajectory) of the ticks run so far."""
@@ -149,4 +191,4 @@ class PlanningLoop:
         return plan, self.mpc.result(plan, self.robot.soles)
 
 
-__all__ = ["BodyReferences", "PlanningLoop", "schedule_row", "sole_motion"]
+__all__ = ["BodyReferences", "PlanningLoop", "schedule_row", "sole_derivatives", "sole_motion"]

@@ -35,9 +35,10 @@ class Timings:
         return out
 
 
-CONTROLLER_MODULES = ("planner", "mpc", "ik", "ik_posture", "qp_model", "qp")
+CONTROLLER_MODULES = ("planner", "momentum", "mpc", "ik", "ik_posture", "qp_model", "qp")
 """The modules of the controller (paper Fig. 4 and 6) as ``wpgen simulate`` times them: the control loop the
-paper's "less than 8 ms" speaks of (IV-A) is their sum per 10 ms tick."""
+paper's "less than 8 ms" speaks of (IV-A) is their sum per 10 ms tick. ``momentum``: wpgen's preview of each
+new plan for the MPC's momentum correction (:mod:`wpgen.dynamics.loop_shift`), at replans."""
 
 MODULES = (*CONTROLLER_MODULES, "measure", "physics", "tick")
 """Every module the simulation loop times: the controller's, the simulated sensors (reads and logging), the

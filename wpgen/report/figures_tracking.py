@@ -15,8 +15,8 @@ from wpgen.timing import loop_per_tick
 PAPER_LOOP_MS = 8.0
 """The paper's "less than 8 ms" per control loop, on average (IV-A) [ms]."""
 
-TIMED_MODULES = (("planner", "planner (per replan)"), ("mpc", "MPC"), ("ik", "IK"), ("ik_posture", "posture IK"),
-                 ("qp_model", "QP dynamics terms"), ("qp", "torque QP"))
+TIMED_MODULES = (("planner", "planner (per replan)"), ("momentum", "momentum preview (per replan)"), ("mpc", "MPC"),
+                 ("ik", "IK"), ("ik_posture", "posture IK"), ("qp_model", "QP dynamics terms"), ("qp", "torque QP"))
 """Modules of ``sim_<mode>.json`` ``timings`` shown, with their labels."""
 
 

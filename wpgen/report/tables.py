@@ -104,8 +104,8 @@ def timing_table(runs: Iterable[Run]) -> Table:
             loop = loop_ms(sim)
             rows.append((run.label, mode, *cells, f"{loop:.2f}" if loop is not None else "—", f"< {PAPER_LOOP_MS:g}"))
     return Table("Computation time", "Per call of each module in the simulation loop (planner: per replan), and the "
-                 "control loop: the controller's modules (planner, MPC, IK, posture IK, QP dynamics terms, QP) summed per 10 ms "
-                 "tick, without the physics steps and the simulated sensors.", header, tuple(rows))
+                 "control loop: the controller's modules (planner, momentum preview, MPC, IK, posture IK, QP dynamics terms, "
+                 "QP) summed per 10 ms tick, without the physics steps and the simulated sensors.", header, tuple(rows))
 
 
 def steps_table(runs: Iterable[Run]) -> Table:
