@@ -76,7 +76,7 @@ def record_walk(scenario_text: str = STRAIGHT, presets: tuple[str, ...] = ("idea
         truth.append(measured)
         for name, model in models.items():
             observations[name].append(model.observe(measured))
-        fell = plant.fall(measured)
+        fell = plant.fall()
         if fell:
             break
     schedule = result.plan.schedule
