@@ -217,10 +217,11 @@ class FloatingBaseEstimator:
         # (7) CoM, feet, contacts in the world
         com = p + R @ com_base
         com_vel = R @ (v_base + _cross(omega, com_base) + vcom_rel)
-        feet, out_contacts = {}, {}
+        feet, tilts, out_contacts = {}, {}, {}
         for foot in FEET:
             R_ws, p_ws = R @ R_bs[foot], p + R @ p_bs[foot]
             feet[foot] = np.array([p_ws[0], p_ws[1], p_ws[2], _yaw(R_ws)])
+            tilts[foot] = np.array([math.atan2(R_ws[2, 1], R_ws[2, 2]), math.asin(max(-1.0, min(1.0, -R_ws[2, 0])))])
             f_sole, t_sole = wrench[foot]
             if f_sole[2] > COP_FORCE_MIN:
                 cop = (p_ws + R_ws @ np.array([-t_sole[1] / f_sole[2], t_sole[0] / f_sole[2], 0.0]))[:2]
@@ -234,7 +235,7 @@ class FloatingBaseEstimator:
         self.state = EstimatedState(
             t=obs.t, base_position=p.copy(), base_quat_wxyz=quat, base_velocity=np.concatenate([R @ v_base, omega]),
             q=obs.q, v=obs.dq, com=com, com_vel=com_vel, lfoot=feet["left"], rfoot=feet["right"],
-            contacts=out_contacts, tau=obs.tau, q_pinocchio=q_pin, v_pinocchio=v_pin, gyro_bias=self.gyro_bias.copy())
+            contacts=out_contacts, tau=obs.tau, lfoot_tilt=tilts["left"], rfoot_tilt=tilts["right"], q_pinocchio=q_pin, v_pinocchio=v_pin, gyro_bias=self.gyro_bias.copy())
         return self.state
 
     @staticmethod

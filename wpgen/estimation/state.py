@@ -52,6 +52,8 @@ class EstimatedState:
         q: (n,) joint encoders [rad]; v: (n,) joint velocities [rad/s] (``robot.joints`` order, as read).
         com: (3,) centre of mass ``com_world`` [m]; com_vel: (3,) its velocity [m/s].
         lfoot, rfoot: (4,) sole poses (x, y, z, yaw) [m, m, m, rad], yaw in (-pi, pi].
+        lfoot_tilt, rfoot_tilt: (2,) sole roll and pitch [rad], ZYX Euler angles of the estimated sole frame in
+            the world (R = Rz(yaw) Ry(pitch) Rx(roll)), as ``Measurement``'s; a pinned foot on a flat floor reads 0.
         contacts: {"left": EstimatedContact, "right": EstimatedContact}.
         tau: (n,) joint torques as read [N m].
         q_pinocchio: (nq,) Pinocchio configuration: base position, quaternion (x, y, z, w), joints.
@@ -71,6 +73,8 @@ class EstimatedState:
     rfoot: np.ndarray
     contacts: dict[str, EstimatedContact]
     tau: np.ndarray
+    lfoot_tilt: np.ndarray
+    rfoot_tilt: np.ndarray
     q_pinocchio: np.ndarray
     v_pinocchio: np.ndarray
     gyro_bias: np.ndarray
