@@ -1,6 +1,6 @@
 """A logged walk for the estimator's tests: the plan played back open loop in MuJoCo, every tick's raw data.
 
-``wpgen.sim.runner.simulate`` does not expose the raw readings of each tick, so this helper steps a
+``wpgen.loop.closed_loop.simulate`` does not expose the raw readings of each tick, so this helper steps a
 :class:`~wpgen.sim.plant.MujocoPlant` with the planned joint trajectory (position mode, ``--feedback none``
 style: the set-points of sample k to k+1 over each 10 ms period) and records, every tick, the exact
 :class:`~wpgen.sim.measure.Measurement` and one :class:`~wpgen.observation.Observation` per sensor preset,

@@ -264,7 +264,7 @@ def _fake_sim(folder: Path, mode: str = "position", **info: object) -> None:
     """A small complete simulation in `folder`, as `wpgen simulate` writes it."""
     import pandas as pd
 
-    from wpgen.sim.outputs import write_sim
+    from wpgen.loop.outputs import write_sim
 
     write_sim(folder, mode, pd.DataFrame({"t": [0.0, 0.01], "com_x": [0.0, 0.0]}),
               {"format_version": 1, "mode": mode, "feedback": "ik" if mode == "position" else "none",
@@ -272,10 +272,10 @@ def _fake_sim(folder: Path, mode: str = "position", **info: object) -> None:
 
 
 def _fake_simulate(interrupted: bool):
-    """A stand-in for wpgen.sim.runner.simulate: a result in no time, stopped (Ctrl-C) or complete."""
+    """A stand-in for wpgen.loop.closed_loop.simulate: a result in no time, stopped (Ctrl-C) or complete."""
     import pandas as pd
 
-    from wpgen.sim.runner import SimResult
+    from wpgen.loop.closed_loop import SimResult
 
     def simulate(scenario, mode, **_kwargs):
         info = {"format_version": 1, "mode": mode, "feedback": "ik", "completed": not interrupted,
@@ -288,20 +288,20 @@ def _fake_simulate(interrupted: bool):
 
 def test_an_interrupted_simulation_never_replaces_the_complete_one(planned: Path, tmp_path: Path,
                                                                     monkeypatch: pytest.MonkeyPatch) -> None:
-    from wpgen.sim.session import scenario_of_run, simulate_into
+    from wpgen.loop.session import scenario_of_run, simulate_into
 
     run = _run_copy(planned, tmp_path / "short_walk")
     _fake_sim(run, "torque")
     complete = {name: (run / name).read_bytes() for name in ("sim_torque.json", "sim_torque.parquet")}
     scenario = scenario_of_run(run)
-    monkeypatch.setattr("wpgen.sim.runner.simulate", _fake_simulate(interrupted=True))
+    monkeypatch.setattr("wpgen.loop.closed_loop.simulate", _fake_simulate(interrupted=True))
     for _ in range(2):  # a partial replaces a partial
         simulate_into(scenario, run, "torque")
         assert {name: (run / name).read_bytes() for name in complete} == complete
         partial = json.loads((run / "sim_torque.partial.json").read_text())
         assert partial["completed"] is False and partial["interrupted"] is True
         assert (run / "sim_torque.partial.parquet").is_file()
-    monkeypatch.setattr("wpgen.sim.runner.simulate", _fake_simulate(interrupted=False))
+    monkeypatch.setattr("wpgen.loop.closed_loop.simulate", _fake_simulate(interrupted=False))
     simulate_into(scenario, run, "torque")  # a complete run replaces both
     assert json.loads((run / "sim_torque.json").read_text())["simulated_time"] == 6.5
     assert not list(run.glob("sim_torque.partial*"))
@@ -322,7 +322,7 @@ def test_report_keeps_a_simulation_made_with_other_settings(planned: Path, tmp_p
         made.append(Path(folder))
         _fake_sim(Path(folder), sim_mode)
 
-    monkeypatch.setattr("wpgen.sim.session.simulate_into", simulate_into)
+    monkeypatch.setattr("wpgen.loop.session.simulate_into", simulate_into)
     lines: list[str] = []
     result = gather_run(run, runs, ("position",), lines.append)
     assert (run / "sim_position.json").read_bytes() == mine

@@ -21,7 +21,7 @@ from wpgen.cli import app
 from wpgen.errors import InputError
 from wpgen.robot import load_robot
 from wpgen.scenario import parse_scenario
-from wpgen.sim.runner import simulate
+from wpgen.loop.closed_loop import simulate
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -131,7 +131,7 @@ def test_the_torque_bench_uses_the_simulation_fall_rule_and_landing_delay() -> N
     import inspect
 
     from wpgen.bench import torque as bench
-    from wpgen.sim.metrics import LANDING_DELAY
+    from wpgen.loop.metrics import LANDING_DELAY
 
     assert inspect.signature(bench.landing_errors).parameters["settle"].default == LANDING_DELAY
     assert not hasattr(bench, "FALL_HEIGHT") and bench.FallMonitor is not None

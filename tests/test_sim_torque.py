@@ -17,7 +17,7 @@ from wpgen.robot import load_robot
 from wpgen.scenario import parse_scenario
 from wpgen.sim.measure import Sensors
 from wpgen.sim.mujoco_model import load_scene, mujoco_index, standing_state, use_actuators
-from wpgen.sim.runner import simulate
+from wpgen.loop.closed_loop import simulate
 from wpgen.timing import CONTROLLER_MODULES
 
 WALK = """

@@ -167,7 +167,7 @@ def test_bisection_brackets_the_threshold() -> None:
                                                               (3.0, 0.0, 4.6875, 7)])
 def test_largest_push_is_the_sweeps_bisection(monkeypatch: pytest.MonkeyPatch, threshold: float, survived: float,
                                               fell: float | None, trials: int) -> None:
-    """wpgen.sim.pushes bisects with BisectGroup (one bisection in the code): same brackets, trials counted."""
+    """wpgen.loop.pushes bisects with BisectGroup (one bisection in the code): same brackets, trials counted."""
     import wpgen.pipeline
     from wpgen.sim import pushes
 
@@ -187,7 +187,7 @@ def test_largest_push_is_the_sweeps_bisection(monkeypatch: pytest.MonkeyPatch, t
 
 def test_stop_at_ends_a_simulation_on_the_control_grid() -> None:
     from wpgen.params import DT
-    from wpgen.sim.pushes import stop_at
+    from wpgen.loop.pushes import stop_at
 
     should_stop = stop_at(0.05)
     assert [should_stop() for _ in range(7)] == [False] * round(0.05 / DT) + [True, True]

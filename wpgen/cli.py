@@ -290,7 +290,7 @@ def simulate(
         import signal
 
         from wpgen.sim.render import check_snapshot_times, check_video_path
-        from wpgen.sim.session import prepare_run, sim_name, simulate_into
+        from wpgen.loop.session import prepare_run, sim_name, simulate_into
 
         if video is not None:
             check_video_path(video)
@@ -366,7 +366,7 @@ def view(
     MuJoCo's own log goes to the temporary folder, not to MUJOCO_LOG.TXT in the working directory.
     """
     with _errors():
-        from wpgen.sim.session import view_run, view_target
+        from wpgen.loop.session import view_run, view_target
 
         view_run(view_target(run), mode.value)
 
@@ -389,7 +389,7 @@ def push(
     """Largest lateral chest push (0.1 s) the walk survives, by bisection over the force."""
     with _errors():
         from wpgen.scenario import load_scenario
-        from wpgen.sim.pushes import largest_push
+        from wpgen.loop.pushes import largest_push
 
         if direction not in (1, -1):
             raise typer.BadParameter("--direction must be 1 or -1")

@@ -215,6 +215,24 @@ class ControllerParams:
                                           bounds=(0.0, 0.02, True))
     torque_cop_margin: float = param(0.01, "m", "torque QP keeps each foot's CoP this far inside the sole",
                                      bounds=(0.0, 0.03, True))
+    delay: float = param(0.0, "ms", "measurement-to-actuation delay: the command computed from the observation "
+                         "of tick k acts from tick k + delay / period (a whole number of command periods: 10 ms, "
+                         "or controller.torque_qp_period in torque mode; realism: 20 ms topples both modes today)",
+                         bounds=(0.0, 1000.0, True))
+    state_estimation: str = param("auto", "-", "what the controllers run on: the plant's ground truth, or the "
+                                  "floating-base estimate from the observation (wpgen/estimation/); auto: "
+                                  "estimated unless plant.sensors is ideal (noisy sensors read by nobody would "
+                                  "change nothing)", choices=("auto", "ground_truth", "estimated"))
+
+
+@dataclass(frozen=True)
+class PlantParams:
+    """The simulated robot's sensing (``plant:`` section; per-field overrides in ``plant.sensor_params``)."""
+
+    sensors: str = param("ideal", "-", "sensor preset (wpgen/sim/sensor_params.py): ideal (exact, immediate: "
+                         "every figure before issue 17) or icub (realism: IMU, F/T, encoder noise, biases, "
+                         "100 Hz IMU and F/T)", choices=("ideal", "icub"))
+    seed: int = param(0, "-", "seed of every sensor noise stream (same seed, same run)", bounds=(0, 2**32 - 1, True))
 
 
 P = TypeVar("P")
@@ -324,6 +342,7 @@ __all__ = [
     "ControllerParams",
     "IkParams",
     "MpcParams",
+    "PlantParams",
     "PlannerParams",
     "build_params",
     "field_kind",

@@ -97,7 +97,7 @@ class Robot:
         frames: Frame names.
         soles: Sole rectangle per foot ("left", "right"), in the sole frame.
         nominal_posture: Joint angles [rad] of the nominal standing posture, in ``joints`` order.
-        defaults: Stage defaults from robot.yaml ("planner", "mpc", "ik", "controller").
+        defaults: Stage defaults from robot.yaml ("planner", "mpc", "ik", "controller", "plant").
         model: Pinocchio model with a free-flyer root and only ``joints`` (others locked at 0 rad).
         collision_model: Pinocchio collision model of ``model``: primitive shapes only (the foot boxes), no meshes.
         actuation: Joint drives (armature, damping, torque limits) from robot.yaml ``actuation`` and the URDF.
@@ -254,7 +254,7 @@ def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
             raise ModelError(f"nominal_posture names unknown joint '{jname}'")
         posture[joints_in_model.index(jname)] = float(value)
     soles = sole_rectangles_from_urdf(model, collision, frames)
-    defaults = {k: dict(spec.get(k) or {}) for k in ("planner", "mpc", "ik", "controller")}
+    defaults = {k: dict(spec.get(k) or {}) for k in ("planner", "mpc", "ik", "controller", "plant")}
     torque_max = build_params(ControllerParams, defaults["controller"], where="controller").torque_max
     actuation = read_actuation(spec.get("actuation"), model, torque_max, str(folder / "robot.yaml"))
     return Robot(

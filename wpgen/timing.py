@@ -40,9 +40,11 @@ CONTROLLER_MODULES = ("planner", "momentum", "mpc", "ik", "ik_posture", "qp_mode
 paper's "less than 8 ms" speaks of (IV-A) is their sum per 10 ms tick. ``momentum``: wpgen's preview of each
 new plan for the MPC's momentum correction (:mod:`wpgen.dynamics.loop_shift`), at replans."""
 
-MODULES = (*CONTROLLER_MODULES, "measure", "physics", "tick")
-"""Every module the simulation loop times: the controller's, the simulated sensors (reads and logging), the
-MuJoCo physics steps and the whole tick (``wpgen.sim.runner``)."""
+MODULES = (*CONTROLLER_MODULES, "estimation", "measure", "physics", "tick")
+"""Every module the simulation loop times: the controller's, the floating-base estimator (it runs in every
+simulation, for the log's ``est_*`` columns, and feeds the controllers under ``controller.state_estimation:
+estimated``), the simulated sensors (the truth and the observation read, logging), the MuJoCo physics steps and the
+whole tick (``wpgen.loop.closed_loop``)."""
 
 
 def loop_per_tick(summary: dict[str, dict[str, float]]) -> float | None:

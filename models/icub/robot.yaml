@@ -86,3 +86,6 @@ mpc: {}
 ik: {}
 
 controller: {}  # defaults and their sources: wpgen/params.py ControllerParams
+# sensing: wpgen/params.py PlantParams (sensors, seed); per-field sensor values in plant.sensor_params
+# (wpgen/sim/sensor_params.py SensorParams, whose defaults are the icub preset)
+plant: {}

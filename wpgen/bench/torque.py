@@ -33,7 +33,7 @@ from wpgen.control.torque_types import FootReference, TorqueReference
 from wpgen.params import ControllerParams, build_params
 from wpgen.robot import Robot, load_robot
 from wpgen.sim.measure import Sensors
-from wpgen.sim.metrics import LANDING_DELAY
+from wpgen.loop.metrics import LANDING_DELAY
 from wpgen.sim.mujoco_model import load_scene, mujoco_index, use_actuators
 from wpgen.sim.plant import FallMonitor
 
@@ -46,7 +46,7 @@ class PlaybackResult:
         duration: Simulated time [s]; fell: the robot fell (then ``duration`` is when).
         com_rms, com_max: CoM error to the plan (3D) at the QP ticks.
         landing_mean, landing_max: Horizontal distance of each landed sole from its planned foothold,
-            LANDING_DELAY (``wpgen.sim.metrics``, as the simulation) after impact; landing_yaw_max: its yaw error.
+            LANDING_DELAY (``wpgen.loop.metrics``, as the simulation) after impact; landing_yaw_max: its yaw error.
         qp_p50, qp_p95, tick_p50, tick_p95: clarabel and whole controller tick [ms].
         real_time_factor: Simulated time / wall time of the whole loop (physics included).
         counts: Statuses of the QP.

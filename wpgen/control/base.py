@@ -28,21 +28,52 @@ class PositionCommand:
     com_target: np.ndarray
     status: str = "ok"
 
+    @property
+    def q_ref(self) -> np.ndarray:
+        """(23,) the joint reference this command logs (``q_ref_*`` columns): the set-points themselves [rad]."""
+        return self.q
+
 
 class Controller(Protocol):
-    """A whole-body controller: starts the robot, then commands it every control tick."""
+    """A whole-body controller: starts the robot, then commands it every control tick.
+
+    The loop (:mod:`wpgen.loop.closed_loop`) calls the same methods whatever the mode: every 10 ms tick one
+    :meth:`command` for the next sample, then ``substeps - 1`` :meth:`inner` commands on the same references
+    (a torque QP faster than the references), each acting for ``period`` [s]. A command carries what the log
+    records: ``q_ref`` (23,) [rad], ``com_target`` (3,) [m] and ``status``; the plant reads its ``q``
+    (set-points) or ``tau`` (torques) by its own actuators (:mod:`wpgen.command`).
+    """
 
     mode: str
-    """"position" or "torque": the MuJoCo actuator set it drives."""
+    """"position" or "torque": the actuator set it drives."""
+
+    period: float
+    """How long each command acts [s]: the 10 ms tick divided by ``substeps``."""
+
+    substeps: int
+    """Commands per 10 ms tick (>= 1)."""
+
+    foot_motion: bool
+    """It needs the planned soles' velocities and accelerations (``BodyReferences.lfoot_motion``), and the planner
+    replans its steps from the state's feet (paper III-A end, Fig. 8)."""
 
     def start(self, refs: BodyReferences) -> Any:
         """The command that holds the robot at the references of sample 0 (its initial configuration)."""
 
-    def command(self, refs_next: BodyReferences, refs_now: BodyReferences, measured: Any) -> Any:
-        """The command that moves the robot from the measured state (at refs_now.t) to refs_next."""
+    def hold(self, refs: BodyReferences, state: Any) -> Any:
+        """The command that keeps the robot standing on `refs` while it settles before t = 0."""
+
+    def command(self, refs_next: BodyReferences, refs_now: BodyReferences, state: Any, timings: Any = None) -> Any:
+        """The command that moves the robot from the state (at refs_now.t) to refs_next."""
+
+    def inner(self, refs_now: BodyReferences, state: Any, timings: Any = None) -> Any:
+        """A command between two ticks, on the references of the tick and a newer state."""
 
     def stats(self) -> dict[str, Any]:
         """Counters for the simulation's JSON (fallbacks, retries)."""
+
+    def metrics(self) -> dict[str, Any]:
+        """The controller's own entries of the simulation's ``metrics``."""
 
 
 __all__ = ["Controller", "PositionCommand"]

@@ -11,6 +11,7 @@ ground are targeted where they are measured (:meth:`PositionController.feet_targ
 from __future__ import annotations
 
 import math
+import time
 from collections import Counter
 from typing import Any
 
@@ -24,6 +25,7 @@ from wpgen.ik.whole_body import TaskErrors, UnreachableTargetError, WholeBodyIk
 from wpgen.params import DT, IkParams
 from wpgen.robot import Robot
 from wpgen.planner.angles import yaw_difference
+from wpgen.timing import Timings
 
 STANCE_OFFSET_DECAY = 0.1
 """Time constant [s] with which a lifted foot's offset to its plan fades during the swing."""
@@ -40,8 +42,11 @@ class PositionController:
     """
 
     mode = "position"
+    substeps = 1
+    foot_motion = False
 
     def __init__(self, robot: Robot, ik_params: IkParams, feedback: ComFeedback, dt: float = DT) -> None:
+        self.period = dt
         self.ik = WholeBodyIk(robot, ik_params, dt=dt)
         self.feedback = feedback
         self._counts: Counter[str] = Counter()
@@ -89,9 +94,26 @@ class PositionController:
             targets.append(target)
         return targets[0], targets[1]
 
-    def command(self, refs_next: BodyReferences, refs_now: BodyReferences,
-                measured: RobotState | None) -> PositionCommand:
-        """Joint set-points for sample refs_next.k given the state measured at refs_now.t."""
+    def hold(self, refs: BodyReferences, state: RobotState) -> PositionCommand:
+        """The set-points of :meth:`start` (the servos hold the initial configuration while the robot settles)."""
+        assert self._last is not None
+        return self._last
+
+    def inner(self, refs_now: BodyReferences, state: RobotState, timings: Timings | None = None) -> PositionCommand:
+        """The last set-points (one command per tick: ``substeps`` is 1)."""
+        assert self._last is not None
+        return self._last
+
+    def command(self, refs_next: BodyReferences, refs_now: BodyReferences, measured: RobotState | None,
+                timings: Timings | None = None) -> PositionCommand:
+        """Joint set-points for sample refs_next.k given the state measured at refs_now.t (times "ik")."""
+        started = time.perf_counter()
+        command = self._solve(refs_next, refs_now, measured)
+        if timings is not None:
+            timings.add("ik", time.perf_counter() - started)
+        return command
+
+    def _solve(self, refs_next: BodyReferences, refs_now: BodyReferences, measured: RobotState | None) -> PositionCommand:
         if measured is None:
             target = refs_next.com
         else:
@@ -117,6 +139,10 @@ class PositionController:
         self._last = PositionCommand(self._last.q, self._last.base_position, self._last.base_quat_wxyz,
                                      self._last.com_target, "held")
         return self._last
+
+    def metrics(self) -> dict[str, Any]:
+        """None of its own."""
+        return {}
 
     def stats(self) -> dict[str, Any]:
         """Ticks solved with the corrected target, retried without it, and held."""

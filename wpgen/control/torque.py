@@ -11,12 +11,14 @@ one sample ahead.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from typing import Any
 
 import numpy as np
 
 from wpgen.architecture import BodyReferences
+from wpgen.errors import InputError
 from wpgen.control.base import PositionCommand
 from wpgen.control.state import RobotState, pinocchio_state
 from wpgen.control.torque_qp import TorqueQp
@@ -38,8 +40,15 @@ class TorqueController:
     """
 
     mode = "torque"
+    foot_motion = True
 
     def __init__(self, robot: Robot, params: ControllerParams, ik_params: IkParams, dt: float = DT) -> None:
+        substeps = dt / params.torque_qp_period
+        if abs(substeps - round(substeps)) > 1e-9:
+            raise InputError(f"controller.torque_qp_period: {params.torque_qp_period} s does not divide the control "
+                             f"period {dt} s")
+        self.substeps = int(round(substeps))
+        self.period = params.torque_qp_period
         self.robot = robot
         self.qp = TorqueQp(robot, params, dt)
         self.ik = WholeBodyIk(robot, ik_params, dt=dt)
@@ -65,8 +74,20 @@ class TorqueController:
                                right=feet["right"], left_load=refs.left_load, posture=self.posture,
                                torso_yaw=mean_yaw(float(refs.lfoot[3]), float(refs.rfoot[3])))
 
+    def hold(self, refs: BodyReferences, state: RobotState) -> TorqueCommand:
+        """The QP standing on the references of sample 0 (settling before t = 0; not timed)."""
+        return self.torque(refs, state)
+
+    def inner(self, refs_now: BodyReferences, state: RobotState, timings: Timings | None = None) -> TorqueCommand:
+        """A QP solve between two ticks (``torque_qp_period`` below 10 ms), on the references of the tick."""
+        return self.torque(refs_now, state, timings)
+
     def torque(self, refs_now: BodyReferences, measured: RobotState, timings: Timings | None = None) -> TorqueCommand:
         """Torques for the period starting at refs_now.t, from the state measured then.
+
+        A foot the state's contact detection does not put on the ground (``contacts[foot].loaded``: MuJoCo's
+        force above 2 N, or the estimator's Schmitt trigger on the F/T) is no contact of the QP: its force is
+        taken as 0 N.
 
         Args:
             timings: Receives "qp_model" (the dynamics terms, eq. 12) and "qp" (state conversion, tasks eq.
@@ -74,7 +95,7 @@ class TorqueController:
         """
         started = time.perf_counter()
         q, v = pinocchio_state(measured)
-        fz = {foot: contact.fz for foot, contact in measured.contacts.items()}
+        fz = {foot: contact.fz if contact.loaded else 0.0 for foot, contact in measured.contacts.items()}
         command = self.qp.solve(q, v, self.reference(refs_now), fz)
         if timings is not None:
             timings.add("qp_model", command.model_time)
@@ -97,7 +118,13 @@ class TorqueController:
             self.ik_failures += 1  # keep the last posture reference
         if timings is not None:
             timings.add("ik_posture", time.perf_counter() - started)
-        return command
+        return dataclasses.replace(command, q_ref=self.posture, com_target=np.asarray(refs_next.com, float))
+
+    def metrics(self) -> dict[str, Any]:
+        """``torque_clipped_ticks`` (QP solves whose own solution exceeded a torque limit beyond the solver's
+        tolerance, before clipping; settling included) and ``torque_excess_max`` [N m] (the largest excess)."""
+        limits = self.qp.statistics()["limits"]
+        return {"torque_clipped_ticks": int(limits["clipped_solves"]), "torque_excess_max": float(limits["excess_max"])}
 
     def stats(self) -> dict[str, Any]:
         """QP statuses, fallbacks, structures, torque limits, its own timings [ms] (clarabel alone as "qp",

@@ -71,6 +71,8 @@ class TorqueCommand:
         model_time: The dynamics terms (M, h, Jacobians) of this tick [s], part of tick_time.
         torque_excess: Largest amount [N m] by which the QP's own solution exceeded a torque limit before
             ``tau`` was clipped to it (0 within the limits, or when no solve succeeded).
+        q_ref: (23,) the posture reference of the next sample [rad] and com_target: (3,) its CoM [m], what the
+            loop logs (``q_ref_*``, ``com_target_*``); None on a command between ticks.
     """
 
     tau: np.ndarray
@@ -85,6 +87,8 @@ class TorqueCommand:
     nu_dot: np.ndarray
     model_time: float = 0.0
     torque_excess: float = 0.0
+    q_ref: np.ndarray | None = None
+    com_target: np.ndarray | None = None
 
 
 __all__ = ["FootReference", "TorqueCommand", "TorqueReference"]

@@ -1,1 +1,2 @@
-"""The closed loop over any plant (issue 17; today's loop is ``wpgen/sim/runner.py``). So far: the delay line."""
+"""The closed loop above the plant (``wpgen/sim/``) and the controllers (``wpgen/control/``): the tick
+(:mod:`wpgen.loop.closed_loop`), its log and metrics, the delay line, pushes, and the run folder around it (session)."""

@@ -211,7 +211,7 @@ def plan_metrics(result: Any, wall_time: float) -> dict[str, Any]:
 
 
 def sim_metrics(info: dict[str, Any]) -> dict[str, Any]:
-    """A simulation stage's metrics from its ``sim_<mode>.json`` content (:class:`~wpgen.sim.runner.SimResult` info)."""
+    """A simulation stage's metrics from its ``sim_<mode>.json`` content (:class:`~wpgen.loop.closed_loop.SimResult` info)."""
     metrics = info.get("metrics") or {}
     controller = info.get("controller") or {}
     if isinstance(controller.get("ticks"), dict):  # position: "ok" is the first choice

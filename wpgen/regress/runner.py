@@ -92,7 +92,7 @@ def _run_stage(task: Task) -> tuple[dict[str, Any], str]:
         result = plan_scenario(scenario)
         return plan_metrics(result, time.perf_counter() - started), ""
     if task.stage in SIM_MODES:
-        from wpgen.sim.runner import simulate
+        from wpgen.loop.closed_loop import simulate
 
         info = simulate(scenario, task.stage).info
         fell = f"fell at t={info['t_fall']:.2f} s ({info.get('fall_reason')})" if info.get("fell") else ""

@@ -14,7 +14,7 @@ from wpgen.report.runs import Run
 from wpgen.report.steps import step_table, timed
 from wpgen.report.support import planned_support
 from wpgen.robot import load_robot
-from wpgen.sim.metrics import cop_margins
+from wpgen.loop.metrics import cop_margins
 
 
 def unicycle_at_footholds(run: Run) -> np.ndarray:

@@ -130,7 +130,7 @@ def _sim_state(folder: Path, sim_mode: str, feedback: str) -> tuple[str, str]:
 def _ensure_plan(scenario: Any, folder: Path, progress: Progress, what: str, source: str | None) -> None:
     """Plan `scenario` into `folder` unless the folder already holds its current plan (and it can be read)."""
     from wpgen.io import check_plan_readable
-    from wpgen.sim.session import plan_into, run_is_current
+    from wpgen.loop.session import plan_into, run_is_current
 
     if run_is_current(folder, scenario):
         try:
@@ -170,7 +170,7 @@ def gather_run(target: Path, runs_dir: Path, modes: tuple[str, ...] = MODES,
     """
     from wpgen.io import check_plan_readable, read_meta
     from wpgen.scenario import load_scenario
-    from wpgen.sim.session import scenario_of_run, simulate_into
+    from wpgen.loop.session import scenario_of_run, simulate_into
 
     target = Path(target)
     if target.is_dir():

@@ -13,7 +13,7 @@ from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
 
-from wpgen.params import ControllerParams, IkParams, MpcParams, PlannerParams
+from wpgen.params import ControllerParams, IkParams, MpcParams, PlannerParams, PlantParams
 
 MAX_DURATION = 3600.0
 """Longest scenario [s] (one hour of walking; longer is surely a typo)."""
@@ -121,6 +121,14 @@ MpcOverrides = _override_model(MpcParams, "MpcOverrides")
 IkOverrides = _override_model(IkParams, "IkOverrides")
 ControllerOverrides = _override_model(ControllerParams, "ControllerOverrides")
 
+SENSOR_PARAMS = "sensor_params"
+"""Key of ``plant:`` holding per-field overrides of the sensor preset (``wpgen/sim/sensor_params.py``: names and
+bounds are checked with the stage rules, which list the valid names)."""
+
+PlantOverrides = create_model(  # type: ignore[call-overload]
+    "PlantOverrides", __base__=_override_model(PlantParams, "PlantBase"),
+    **{SENSOR_PARAMS: (dict[Annotated[str, Field(max_length=64)], float], Field(default_factory=dict, max_length=100))})
+
 
 class Scenario(_Model):
     """A walking scenario (CONTRACT.md): who walks, for how long, following what."""
@@ -134,6 +142,7 @@ class Scenario(_Model):
     mpc: MpcOverrides = Field(default_factory=MpcOverrides)  # type: ignore[valid-type]
     ik: IkOverrides = Field(default_factory=IkOverrides)  # type: ignore[valid-type]
     controller: ControllerOverrides = Field(default_factory=ControllerOverrides)  # type: ignore[valid-type]
+    plant: PlantOverrides = Field(default_factory=PlantOverrides)  # type: ignore[valid-type]
     pushes: list[Push] = Field(default_factory=list, max_length=1000)
 
     @model_validator(mode="after")
@@ -157,9 +166,14 @@ class Scenario(_Model):
         return self
 
     def overrides(self, stage: str) -> dict[str, Any]:
-        """The parameters this scenario sets for `stage` ("planner", "mpc", "ik", "controller")."""
+        """The parameters this scenario sets for `stage` ("planner", "mpc", "ik", "controller", "plant"; the plant's
+        sensor overrides are :meth:`sensor_overrides`)."""
         model = getattr(self, stage)
-        return {k: v for k, v in model.model_dump().items() if v is not None}
+        return {k: v for k, v in model.model_dump().items() if v is not None and k != SENSOR_PARAMS}
+
+    def sensor_overrides(self) -> dict[str, float]:
+        """``plant.sensor_params``: the sensor fields this scenario sets over its preset."""
+        return dict(getattr(self.plant, SENSOR_PARAMS))
 
 
 class _FieldError(ValueError):
@@ -181,6 +195,7 @@ def scenario_json_schema() -> dict[str, Any]:
 
 __all__ = [
     "MAX_DURATION",
+    "SENSOR_PARAMS",
     "JoystickKeyframe",
     "JoystickReference",
     "Push",

@@ -19,17 +19,37 @@ from pydantic import ValidationError
 from wpgen.errors import InputError, ScenarioError, UnknownRobotError
 from wpgen.mpc.backends import backend_chain
 from wpgen.mpc.rules import mpc_param_problems
-from wpgen.params import DT, ControllerParams, IkParams, MpcParams, PlannerParams, build_params, field_problems
+from wpgen.params import DT, ControllerParams, IkParams, MpcParams, PlannerParams, PlantParams, build_params, field_problems
 from wpgen.planner.rules import Problem, reference_problems
 from wpgen.robot import read_robot_yaml, urdf_location
 from wpgen.scenario.messages import describe
-from wpgen.scenario.schema import Scenario, _FieldError
+from wpgen.scenario.schema import SENSOR_PARAMS, Scenario, _FieldError
 from wpgen.scenario.yaml_lines import Lines, dotted, nearest_line, read_yaml
 
 MAX_FILE_BYTES = 1_000_000
 
-STAGES = {"planner": PlannerParams, "mpc": MpcParams, "ik": IkParams, "controller": ControllerParams}
+STAGES = {"planner": PlannerParams, "mpc": MpcParams, "ik": IkParams, "controller": ControllerParams,
+          "plant": PlantParams}
 """Parameter class of each stage section of a scenario."""
+
+
+def _defaults(robot_defaults: dict[str, Any], stage: str) -> dict[str, Any]:
+    """A stage's robot.yaml section without the plant's nested ``sensor_params``."""
+    return {k: v for k, v in (robot_defaults.get(stage) or {}).items() if k != SENSOR_PARAMS}
+
+
+def sensor_settings(scenario: Scenario, robot_defaults: dict[str, Any]) -> Any:
+    """The :class:`~wpgen.sim.sensor_params.SensorParams` of a run: the preset ``plant.sensors``, then robot.yaml's
+    ``plant.sensor_params``, then the scenario's.
+
+    Raises:
+        InputError: An unknown field (listing the valid names).
+    """
+    from wpgen.sim.sensor_params import sensor_params
+
+    preset = build_params(PlantParams, _defaults(robot_defaults, "plant"), scenario.overrides("plant"), where="plant").sensors
+    robot = dict((robot_defaults.get("plant") or {}).get(SENSOR_PARAMS) or {})
+    return sensor_params(preset, {**robot, **scenario.sensor_overrides()})
 
 
 def _path(field: str) -> tuple[Any, ...]:
@@ -73,13 +93,18 @@ def stage_problems(scenario: Scenario, spec: dict[str, Any]) -> list[Problem]:
     built = {}
     for stage, cls in STAGES.items():
         try:
-            built[stage] = build_params(cls, spec.get(stage) or {}, scenario.overrides(stage), where=stage)
+            built[stage] = build_params(cls, _defaults(spec, stage), scenario.overrides(stage), where=stage)
         except (InputError, TypeError) as exc:
             return [(stage, str(exc))]
+    try:
+        sensors = sensor_settings(scenario, spec)
+    except (InputError, TypeError) as exc:
+        return [(f"plant.{SENSOR_PARAMS}", str(exc))]
     planner, mpc = built["planner"], built["mpc"]
     rect = [min(r["x_max"] - r["x_min"], r["y_max"] - r["y_min"]) for r in (spec.get("sole_rectangle") or {}).values()]
     problems = reference_problems(scenario.reference, scenario.duration, planner, DT)
     problems += mpc_param_problems(mpc, DT, min(rect) if rect else None) + field_problems(built["ik"], "ik")
+    problems += field_problems(sensors, f"plant.{SENSOR_PARAMS}")
     if mpc.horizon_samples * DT > planner.horizon:
         problems.append(("planner.horizon", f"the MPC previews {mpc.horizon_samples * DT:.2f} s, more than the "
                                             f"planner horizon ({planner.horizon} s) it previews"))
@@ -151,10 +176,10 @@ def load_scenario(path: str | Path) -> Scenario:
 def stage_params(scenario: Scenario, robot_defaults: dict[str, dict[str, Any]]) -> dict[str, Any]:
     """The parameter objects actually used: robot defaults overridden by the scenario."""
     return {
-        stage: build_params(cls, robot_defaults.get(stage) or {}, scenario.overrides(stage), where=stage)
+        stage: build_params(cls, _defaults(robot_defaults, stage), scenario.overrides(stage), where=stage)
         for stage, cls in STAGES.items()
     }
 
 
-__all__ = ["MAX_FILE_BYTES", "STAGES", "load_scenario", "parse_scenario", "push_problems", "robot_bodies", "stage_params",
+__all__ = ["MAX_FILE_BYTES", "STAGES", "load_scenario", "parse_scenario", "push_problems", "robot_bodies", "sensor_settings", "stage_params",
            "stage_problems"]

@@ -1,28 +1,37 @@
-"""The iCub in MuJoCo as the loop's plant: start, actuate for one control period, measure.
+"""The iCub in MuJoCo as the loop's plant (upkie's backends' interface): start, ``step(command) -> Observation``.
 
-Physics runs at ``controller.physics_timestep`` (1 ms) inside each 10 ms control period.
-Position mode drives the position actuators (``<joint>_position``, kp/kv from
-``controller.position_kp``/``position_kv``) with set-points interpolated linearly from the
-last command to the new one at the physics rate; torque mode drives the motors
-(``<joint>_motor``) with a torque held over the period. Pushes are external forces on a
-body (``xfrc_applied``, at the body's centre of mass, world frame) while they last. Falls
-are checked after every physics step (:class:`FallMonitor`), not only at the 10 ms samples.
+Physics runs at ``controller.physics_timestep`` (1 ms) inside each command period (the controller's:
+10 ms, or ``controller.torque_qp_period``). Position mode drives the position actuators
+(``<joint>_position``, kp/kv from ``controller.position_kp``/``position_kv``) with set-points
+interpolated linearly from the previously applied command to the new one at the physics rate; torque
+mode drives the motors (``<joint>_motor``) with a torque held over the period. After each step the
+plant returns what the robot's sensors read (:class:`~wpgen.sim.sensors.SensorModel`, the controllers'
+only input); :meth:`MujocoPlant.truth` is MuJoCo's exact state, for the log and the metrics only.
+Pushes are external forces on a body (``xfrc_applied``, at the body's centre of mass, world frame)
+while they last. Falls are checked after every physics step (:class:`FallMonitor`), not only at the
+10 ms samples.
 """
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
-from typing import Literal
+from typing import Callable, Literal
 
 import mujoco
 import numpy as np
 
+from wpgen.command import SetPoints, Torques
 from wpgen.errors import InputError
+from wpgen.observation import Observation
 from wpgen.params import DT, ControllerParams
 from wpgen.robot import Robot
 from wpgen.sim.measure import Measurement, Sensors
 from wpgen.sim.mujoco_model import load_scene, use_actuators
 from wpgen.sim.mujoco_index import mujoco_index
+from wpgen.sim.sensor_params import SensorParams, sensor_params
+from wpgen.sim.sensors import SensorModel
+from wpgen.timing import Timings
 
 FALL_HEIGHT_RATIO = 0.7
 """The robot has fallen when its base is below this share of its height at t = 0 (CONTRACT.md)."""
@@ -81,34 +90,37 @@ class Push:
 
 
 class MujocoPlant:
-    """The scene ``models/<robot>/scene.xml`` with one actuator set enabled.
+    """The scene ``models/<robot>/scene.xml`` with one actuator set enabled, and the robot's sensors.
 
     Args:
         robot: The robot.
         mode: "position" or "torque".
         params: Controller parameters (servo gains, physics timestep).
-        dt: Control period [s] (a multiple of the physics timestep).
+        period: How long each command acts [s] (a whole number of physics steps).
+        sensors: The sensor model's noise, biases and rates (default: the ``ideal`` preset, exact readings).
+        seed: Seed of the sensor noise (``plant.seed``).
+        timings: Receives "physics" (the MuJoCo steps of :meth:`step`) and "measure" (the sensors' reading) [s].
 
     Raises:
-        InputError: A control period that is not a whole number of physics steps.
+        InputError: A period that is not a whole number of physics steps.
     """
 
-    def __init__(self, robot: Robot, mode: Literal["position", "torque"], params: ControllerParams, dt: float = DT) -> None:
+    def __init__(self, robot: Robot, mode: Literal["position", "torque"], params: ControllerParams,
+                 period: float = DT, sensors: SensorParams | None = None, seed: int = 0,
+                 timings: Timings | None = None) -> None:
         self.robot = robot
+        self.timings = timings or Timings()
         self.mode = mode
         self.model = load_scene(robot)
         self.model.opt.timestep = params.physics_timestep
-        substeps = dt / params.physics_timestep
-        if abs(substeps - round(substeps)) > 1e-9 or round(substeps) < 1:
-            raise InputError(f"controller.physics_timestep: {params.physics_timestep} s does not divide the "
-                             f"control period {dt} s")
-        self.substeps = int(round(substeps))
-        self.dt = dt
-        qp_steps = params.torque_qp_period / params.physics_timestep
-        if mode == "torque" and (abs(qp_steps - round(qp_steps)) > 1e-9 or self.substeps % round(qp_steps)):
-            raise InputError(f"controller.torque_qp_period: {params.torque_qp_period} s must be a whole number of "
-                             f"physics steps ({params.physics_timestep} s) that divides the control period {dt} s")
-        self.qp_steps = int(round(qp_steps))
+        steps = period / params.physics_timestep
+        if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
+            what = "controller.torque_qp_period" if mode == "torque" else "the control period"
+            raise InputError(f"{what}: {period} s is not a whole number of physics steps "
+                             f"(controller.physics_timestep {params.physics_timestep} s)")
+        self.steps = int(round(steps))
+        """Physics steps per command."""
+        self.period = period
         use_actuators(self.model, mode)
         self.index = mujoco_index(robot, self.model)
         if mode == "position":
@@ -118,10 +130,16 @@ class MujocoPlant:
                 self.model.actuator_biasprm[actuator, 2] = -params.position_kv
         self.data = mujoco.MjData(self.model)
         self.sensors = Sensors(self.model, self.data, self.index)
+        """The exact state (the truth channel)."""
+        self.sensor_model = SensorModel(robot, self.model, self.data, self.index, sensors or sensor_params("ideal"),
+                                        seed, sensors=self.sensors, dt=period)
+        """The robot's sensors (the controllers' channel)."""
         self.pushes: list[Push] = []
         self.base_height0 = float("nan")
         self.falls = FallMonitor(self.sensors)
-        self._fractions = np.arange(1, self.substeps + 1) / self.substeps
+        self._fractions = np.arange(1, self.steps + 1) / self.steps
+        self._applied = np.zeros(len(robot.joints))
+        self._truth: Measurement | None = None
 
     def body_id(self, name: str) -> int:
         """MuJoCo body id of a URDF link name.
@@ -139,26 +157,32 @@ class MujocoPlant:
         """Schedule an external force [N] on `body` from t [s] for `duration` [s]."""
         self.pushes.append(Push(float(t), float(t) + float(duration), self.body_id(body), np.asarray(force, float)))
 
-    def start(self, base_position: np.ndarray, base_quat_wxyz: np.ndarray, q: np.ndarray, settle_time: float,
-              hold=None) -> None:
-        """Put the robot at rest in a configuration, hold it there `settle_time` [s], then start the clock at 0.
+    def start(self, command: SetPoints, base_position: np.ndarray, base_quat_wxyz: np.ndarray, settle_time: float,
+              hold: Callable[[Measurement], Torques] | None = None) -> Observation:
+        """Put the robot at rest in a configuration, hold it there `settle_time` [s], start the clock at 0; the
+        sensors' first reading.
 
-        Position mode holds the set-points at `q`; torque mode calls ``hold(measurement) -> tau`` every
-        control period (the controller standing on its first references) or, without it, a stiff joint PD.
+        Args:
+            command: The joint angles ``q`` (23,) [rad] of the start; position mode holds them as set-points.
+            base_position: (3,) [m] and base_quat_wxyz: (4,): the base pose of the start (world).
+            hold: Torque mode: called with the exact state every command period while settling (the controller
+                standing on its first references: settling runs on the ground truth); without it, a stiff joint PD.
         """
         m, d, ix = self.model, self.data, self.index
+        q = np.asarray(command.q, float)
         mujoco.mj_resetData(m, d)
         d.qpos[ix.base_qpos : ix.base_qpos + 3] = base_position
         d.qpos[ix.base_qpos + 3 : ix.base_qpos + 7] = base_quat_wxyz
         d.qpos[ix.qpos] = q
-        self._hold = np.asarray(q, float).copy()
+        self._hold = q.copy()
+        self._applied = q.copy()
         if self.mode == "position":
             d.ctrl[ix.position_actuators] = q
         mujoco.mj_forward(m, d)
         if self.mode == "torque" and hold is not None:
-            for _ in range(int(round(settle_time / self.dt))):
-                d.ctrl[ix.motor_actuators] = hold(self.measure())
-                for _ in range(self.substeps):
+            for _ in range(int(round(settle_time / self.period))):
+                d.ctrl[ix.motor_actuators] = hold(self.sensors.read()).tau
+                for _ in range(self.steps):
                     mujoco.mj_step(m, d)
         else:
             for _ in range(int(round(settle_time / m.opt.timestep))):
@@ -168,6 +192,8 @@ class MujocoPlant:
         d.time = 0.0
         self.base_height0 = float(d.qpos[ix.base_qpos + 2])
         self.falls.reset(self.base_height0)
+        self._truth = None
+        return self.observe()
 
     def _gravity_hold(self) -> np.ndarray:
         """A stiff joint PD around the start configuration (settling in torque mode only)."""
@@ -182,11 +208,28 @@ class MujocoPlant:
             if push.t_start <= t < push.t_end:
                 d.xfrc_applied[push.body_id, :3] += push.force
 
+    def step(self, command: SetPoints | Torques) -> Observation:
+        """Apply a command for one period (position: set-points ``q`` from the previous ones; torque: ``tau``
+        held) and read the sensors."""
+        started = time.perf_counter()
+        if self.mode == "position":
+            q = np.asarray(command.q, float)  # type: ignore[union-attr]
+            self.step_position(self._applied, q)
+            self._applied = q
+        else:
+            self.step_torque(command.tau)  # type: ignore[union-attr]
+        stepped = time.perf_counter()
+        self.timings.add("physics", stepped - started)
+        obs = self.observe()
+        self.timings.add("measure", time.perf_counter() - stepped)
+        return obs
+
     def step_position(self, q_from: np.ndarray, q_to: np.ndarray) -> None:
-        """One control period of position control: set-points from q_from to q_to (23,) [rad], linear in time."""
+        """One period of position control: set-points from q_from to q_to (23,) [rad], linear in time."""
         m, d = self.model, self.data
         actuators = self.index.position_actuators
         delta = np.asarray(q_to) - q_from
+        self._truth = None
         for fraction in self._fractions:
             d.ctrl[actuators] = q_from + fraction * delta
             if self.pushes:
@@ -196,17 +239,25 @@ class MujocoPlant:
 
     def step_torque(self, tau: np.ndarray, steps: int | None = None) -> None:
         """Torque control: joint torques tau (23,) [N m] held (zero-order hold) for `steps` physics steps
-        (default: one control period)."""
+        (default: one period)."""
         m, d = self.model, self.data
         d.ctrl[self.index.motor_actuators] = tau
-        for _ in range(self.substeps if steps is None else steps):
+        self._truth = None
+        for _ in range(self.steps if steps is None else steps):
             if self.pushes:
                 self._apply_pushes()
             mujoco.mj_step(m, d)
             self.falls.step()
 
-    def measure(self) -> Measurement:
-        return self.sensors.read()
+    def truth(self) -> Measurement:
+        """MuJoCo's exact state now (base, CoM, soles, contact forces): the log's and the metrics' channel."""
+        if self._truth is None:
+            self._truth = self.sensors.read()
+        return self._truth
+
+    def observe(self) -> Observation:
+        """What the robot's sensors read now (:meth:`step` returns it)."""
+        return self.sensor_model.observe(self.truth())
 
     def fall(self) -> str | None:
         """Why the robot has fallen at any physics step since the start (:class:`FallMonitor`), or None."""

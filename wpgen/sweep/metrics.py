@@ -65,7 +65,7 @@ def plan_metrics(result: Any) -> dict[str, Any]:
 
 
 def sim_metrics(frame: pd.DataFrame, info: dict[str, Any]) -> dict[str, Any]:
-    """The simulation metrics of a :class:`wpgen.sim.runner.SimResult` (its table and JSON)."""
+    """The simulation metrics of a :class:`wpgen.loop.closed_loop.SimResult` (its table and JSON)."""
     metrics = dict(info.get("metrics") or {})
     values = {name: metrics.get(name) for name in SIM_METRICS}
     values["speed"] = walking_speed(frame, "lfoot_contact_ref", "rfoot_contact_ref")

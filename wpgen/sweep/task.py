@@ -50,9 +50,9 @@ def _run(job: dict[str, Any]) -> tuple[dict[str, Any], bool]:
         from wpgen.pipeline import plan_scenario
 
         return plan_metrics(plan_scenario(scenario)), False
-    from wpgen.sim.runner import simulate
+    from wpgen.loop.closed_loop import simulate
 
-    from wpgen.sim.pushes import stop_at
+    from wpgen.loop.pushes import stop_at
 
     should_stop = None
     if job.get("stop_after_push") is not None and scenario.pushes:
@@ -69,7 +69,7 @@ def _run(job: dict[str, Any]) -> tuple[dict[str, Any], bool]:
 def warm_up() -> str:
     """Import the heavy modules once per worker, before the clock of a sweep starts (``Client.run``)."""
     import wpgen.pipeline  # noqa: F401
-    import wpgen.sim.runner  # noqa: F401
+    import wpgen.loop.closed_loop  # noqa: F401
 
     return f"{socket.gethostname()}:{os.getpid()}"
 

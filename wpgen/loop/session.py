@@ -150,8 +150,8 @@ def simulate_into(scenario: Any, folder: Path, mode: str, *, feedback: str | Non
     ``sim_<mode>.partial_snapshot_*``, and no video is rendered (the user asked to stop).
     """
     from wpgen.robot import load_robot
-    from wpgen.sim.outputs import write_sim
-    from wpgen.sim.runner import simulate
+    from wpgen.loop.outputs import write_sim
+    from wpgen.loop.closed_loop import simulate
 
     result = simulate(scenario, mode, feedback=feedback, zmp_shift=planned_zmp_shift(folder), on_progress=on_progress,
                       should_stop=should_stop)

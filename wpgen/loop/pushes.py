@@ -55,7 +55,7 @@ def push_time(plan: Any, phase: str, after: float = 3.0) -> float:
 
 
 def stop_at(t_stop: float, dt: float = DT) -> Callable[[], bool]:
-    """A ``should_stop`` for :func:`~wpgen.sim.runner.simulate` that ends the run at `t_stop` [s] (polled once a tick)."""
+    """A ``should_stop`` for :func:`~wpgen.loop.closed_loop.simulate` that ends the run at `t_stop` [s] (polled once a tick)."""
     stop_tick = round(t_stop / dt)
     ticks = iter(range(10**9))
     return lambda: next(ticks) >= stop_tick
@@ -65,7 +65,7 @@ def survives(scenario: Any, mode: str, feedback: str | None, t_push: float, forc
              watch: float = 2.5, body: str = "chest") -> bool:
     """Whether the walk survives a push of `force` [N] along world y at `t_push` [s] (simulated until t_push + watch)."""
     from wpgen.scenario.schema import Push
-    from wpgen.sim.runner import simulate
+    from wpgen.loop.closed_loop import simulate
 
     pushed = scenario.model_copy(update={"pushes": [Push(t=t_push, body=body, force=[0.0, force, 0.0], duration=duration)]})
     result = simulate(pushed, mode, feedback=feedback, should_stop=stop_at(t_push + watch))

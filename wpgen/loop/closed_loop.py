@@ -1,0 +1,271 @@
+"""``wpgen simulate``: the architecture of paper Fig. 4 in a closed loop with MuJoCo, behind a robot's boundary.
+
+Every 10 ms tick: the controllers' state (the floating-base estimate from the last observation, or
+MuJoCo's exact state under ``controller.state_estimation: ground_truth``), the planner and the MPC
+(:class:`~wpgen.architecture.PlanningLoop`, with the chosen feedback, replanning from the state's feet when
+the controller asks), the whole-body controller's command through the delay line
+(:class:`~wpgen.loop.delay.DelayLine`: the command of observation k acts from tick k + d) and the plant for
+one command period (``controller.substeps`` periods a tick). The plant answers with an
+:class:`~wpgen.observation.Observation` (its sensor model, ``plant.sensors``); its exact state
+(:meth:`~wpgen.sim.plant.MujocoPlant.truth`) goes to the log and the metrics only. The settling before t = 0
+runs on the truth. The log has one row per plan sample (CONTRACT.md, simulation output,
+:class:`~wpgen.loop.log.SimLog`): the true state at t_k, the references of sample k, the estimate.
+
+Timings (``sim_<mode>.json`` ``timings``, :data:`wpgen.timing.MODULES`), each booked where it runs:
+``planner`` (per replan), ``mpc`` (per tick), ``ik`` (position: the IK of the set-points), ``ik_posture``
+(torque: the IK of the QP's posture reference), ``qp_model`` (torque: the dynamics terms, eq. 12) and
+``qp`` (the rest of each torque QP solve: tasks, assembly, clarabel; once per QP period, so twice per
+tick at ``controller.torque_qp_period`` 5 ms), ``estimation`` (the estimator, once per command period),
+``measure`` (the sensors' reading and logging), ``physics`` (MuJoCo steps only) and ``tick`` (the whole
+10 ms iteration).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any, Callable
+
+import numpy as np
+import pandas as pd
+
+from wpgen.architecture import BodyReferences, PlanningLoop
+from wpgen.control.base import Controller
+from wpgen.control.feedback import ComFeedback
+from wpgen.control.position import PositionController
+from wpgen.errors import InfeasibleError, InputError
+from wpgen.estimation import EstimatorParams, FloatingBaseEstimator
+from wpgen.loop.delay import DelayLine, delay_ticks
+from wpgen.loop.estimator_metrics import estimator_metrics
+from wpgen.loop.log import STATUS_CODES, SimLog
+from wpgen.loop.metrics import sim_metrics
+from wpgen.params import DT, to_dict
+from wpgen.robot import Robot, load_robot
+from wpgen.scenario import Scenario, stage_params
+from wpgen.scenario.validation import sensor_settings
+from wpgen.sim.plant import MujocoPlant
+from wpgen.timing import Timings
+
+MODES = ("position", "torque")
+"""Values of ``--mode``."""
+
+ProgressCallback = Callable[[float, float], None]
+"""Called with (simulated time [s], real-time factor so far)."""
+
+
+@dataclass
+class SimResult:
+    """What one simulation produced (``sim_<mode>.parquet`` and ``sim_<mode>.json``)."""
+
+    frame: pd.DataFrame
+    info: dict[str, Any]
+    plan: Any = None
+
+
+def state_estimation(choice: str, preset: str) -> str:
+    """``controller.state_estimation`` resolved: "auto" is "ground_truth" with ``ideal`` sensors, else "estimated"."""
+    if choice != "auto":
+        return choice
+    return "ground_truth" if preset == "ideal" else "estimated"
+
+
+class Sensing:
+    """What the controllers see of the plant in one run: the sensors, the seed, the estimate or the truth, the delay.
+
+    Args:
+        scenario, robot, params: The run's (``plant`` and ``controller`` stages).
+        period: The controller's command period [s] (the delay is a whole number of them).
+
+    Raises:
+        InputError: ``controller.delay`` not a whole number of periods.
+    """
+
+    def __init__(self, scenario: Scenario, robot: Robot, params: dict[str, Any], period: float) -> None:
+        plant, cparams = params["plant"], params["controller"]
+        self.preset, self.seed = plant.sensors, plant.seed
+        self.sensors = sensor_settings(scenario, robot.defaults)
+        self.estimation = state_estimation(cparams.state_estimation, self.preset)
+        self.delay = cparams.delay
+        self.ticks = delay_ticks(cparams.delay * 1e-3, period)
+
+    def info(self) -> dict[str, Any]:
+        """The ``sim_<mode>.json`` keys: ``sensors`` (preset and every value), ``seed``, ``delay`` [ms],
+        ``delay_periods``, ``state_estimation``."""
+        return {"sensors": {"preset": self.preset, **to_dict(self.sensors)}, "seed": self.seed, "delay": self.delay,
+                "delay_periods": self.ticks, "state_estimation": self.estimation}
+
+
+def simulate(
+    scenario: Scenario,
+    mode: str = "position",
+    *,
+    feedback: str | None = None,
+    zmp_shift: np.ndarray | None = None,
+    on_progress: ProgressCallback | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> SimResult:
+    """Walk `scenario` in MuJoCo with planner, MPC and whole-body controller in the loop.
+
+    Args:
+        scenario: The scenario (its ``controller`` overrides and ``pushes`` apply).
+        mode: "position" (IK + position servos) or "torque" (torque QP + motors).
+        feedback: CoM loop, one of FEEDBACK_KINDS: position mode default ``controller.feedback``; torque mode
+            "none" (default: the MPC on its own prediction, the QP tracks it) or "mpc-blend".
+        zmp_shift: (N, 2) whole-body minus table-cart ZMP [m] per sample of the offline plan (issue 13). It decides
+            whether the MPC's momentum correction runs: where it is non-zero (the offline plan's first pass left
+            the whole-body ZMP less than ``mpc.momentum_margin`` inside the soles) the loop computes the shift
+            from its own plan at every replan (``PlanningLoop(plan_shift=True)``), which keeps it in step with the
+            walk when replanning moves the step timing; it is not read by sample. None: with
+            ``mpc.momentum_correction`` the scenario is planned offline first to decide.
+        on_progress: Called every 0.5 s of simulated time.
+        should_stop: Polled every tick; True ends the run early (``completed: false``).
+
+    Returns:
+        The table and the JSON of the run. A fall ends the run with ``fell: true`` and ``t_fall``.
+
+    Raises:
+        InputError: Unknown mode or feedback, an unknown push body.
+        InfeasibleError: The planner or the MPC failed (names the time).
+    """
+    if mode not in MODES:
+        raise InputError(f"--mode: '{mode}' is not one of {', '.join(MODES)}")
+    robot = load_robot(scenario.robot)
+    params = stage_params(scenario, robot.defaults)
+    cparams = params["controller"]
+    feedback_kind = (feedback or cparams.feedback) if mode == "position" else (feedback or "none")
+    if mode == "torque" and feedback_kind == "ik":
+        raise InputError("--feedback ik corrects the IK's CoM target, which torque mode does not use; "
+                         "torque mode takes none (default) or mpc-blend")
+    com_feedback = ComFeedback(feedback_kind, cparams.feedback_kc, cparams.feedback_kd, cparams.feedback_ki,
+                               cparams.feedback_max_correction, cparams.feedback_blend, DT)
+    timings = Timings()
+    controller: Controller
+    if mode == "position":
+        controller = PositionController(robot, params["ik"], com_feedback)
+    else:
+        from wpgen.control.torque import TorqueController
+
+        controller = TorqueController(robot, cparams, params["ik"])
+    sensing = Sensing(scenario, robot, params, controller.period)
+    plant = MujocoPlant(robot, mode, cparams, controller.period, sensing.sensors, sensing.seed, timings)
+    for push in scenario.pushes:
+        plant.add_push(push.t, push.body, push.force, push.duration)
+    if zmp_shift is None and params["mpc"].momentum_correction:
+        from wpgen.pipeline import plan_scenario
+
+        zmp_shift = plan_scenario(scenario).com.zmp_shift
+    shifted = zmp_shift is not None and bool(np.any(zmp_shift))
+    loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=controller.foot_motion, plan_shift=shifted)
+    estimator = FloatingBaseEstimator(robot, EstimatorParams(), controller.period)
+    return _run(scenario, robot, params, loop, plant, controller, estimator, sensing, com_feedback, timings,
+                on_progress, should_stop, shifted)
+
+
+def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: PlanningLoop, plant: MujocoPlant,
+         controller: Controller, estimator: FloatingBaseEstimator, sensing: Sensing, com_feedback: ComFeedback,
+         timings: Timings, on_progress: ProgressCallback | None, should_stop: Callable[[], bool] | None,
+         shifted: bool = False) -> SimResult:
+    """The loop of both modes (one controller interface, :class:`~wpgen.control.base.Controller`). Position: the
+    IK's set-points for sample k+1, interpolated over the period. Torque: the QP's torques from the references and
+    the state of sample k, held over the period; the planner replans at merge points from the state's feet
+    (paper III-A end, Fig. 8)."""
+    log = SimLog(robot.joints)
+    refs = loop.references(0)
+    start = controller.start(refs)
+    obs = plant.start(start, start.base_position, start.base_quat_wxyz, params["controller"].settle_time,
+                      hold=lambda truth: controller.hold(refs, truth))
+    estimated = sensing.estimation == "estimated"
+    estimate = estimator.reset(obs, refs.lfoot, refs.rfoot)
+    state: Any = estimate if estimated else plant.truth()
+    delay = DelayLine(sensing.ticks, controller.hold(refs, state) if sensing.ticks else start)
+    fell_reason: str | None = None
+    t_fall: float | None = None
+    failure: str | None = None
+    interrupted = False
+    wall_start = time.perf_counter()
+    next_report = 0.0
+    status, com_target, q_ref = 0, start.com_target, start.q_ref
+    zmp_of = loop.mpc.model.zmp  # the planned ZMP C chi (eq. 7) of a sample's references
+
+    def planned_zmp(r: BodyReferences) -> np.ndarray:
+        return zmp_of(np.stack([r.com[:2], r.com_vel[:2], r.com_acc[:2]]))
+
+    def act(command: Any) -> Any:
+        """Apply a command (through the delay line) for one period; the controllers' next state."""
+        nonlocal estimate
+        observation = plant.step(delay.push(command))
+        started = time.perf_counter()
+        estimate = estimator.update(observation)
+        timings.add("estimation", time.perf_counter() - started)
+        return estimate if estimated else plant.truth()
+
+    for k in range(loop.n):
+        tick_start = time.perf_counter()
+        log.append(plant.truth(), refs, com_target, q_ref, status, planned_zmp(refs), estimate)
+        timings.add("measure", time.perf_counter() - tick_start)
+        fell_reason = plant.fall()  # checked after every physics step of the last period
+        if fell_reason is not None:
+            t_fall = refs.t
+            break
+        if k == loop.n - 1:
+            break
+        if should_stop is not None and should_stop():
+            interrupted = True
+            break
+        mpc_state = com_feedback.mpc_state(loop.mpc.state, state.com, state.com_vel)
+        feet = state.feet_xy_yaw() if controller.foot_motion else None
+        try:  # times "mpc" and (at merge points) "planner" itself
+            refs_next = loop.tick(k, mpc_state=mpc_state, measured_feet=feet)
+        except InfeasibleError as exc:  # e.g. a push the MPC cannot balance from the state: the run ends here
+            failure = str(exc)
+            break
+        command = controller.command(refs_next, refs, state, timings)  # times "ik" or "qp_model", "qp", "ik_posture"
+        state = act(command)
+        for _ in range(controller.substeps - 1):  # a torque QP faster than the 10 ms references
+            state = act(controller.inner(refs, state, timings))
+        status, com_target, q_ref = STATUS_CODES.get(command.status, 3), command.com_target, command.q_ref
+        refs = refs_next
+        timings.add("tick", time.perf_counter() - tick_start)
+        if on_progress is not None and refs.t >= next_report:
+            wall = time.perf_counter() - wall_start
+            on_progress(refs.t, refs.t / wall if wall > 0 else math.inf)
+            next_report += 0.5
+    wall = time.perf_counter() - wall_start
+    frame = log.frame()
+    plan, _ = loop.result()
+    simulated = float(frame["t"].iloc[-1]) if len(frame) else 0.0
+    completed = fell_reason is None and failure is None and not interrupted and len(frame) == loop.n
+    info = {
+        "format_version": 1,
+        "mode": plant.mode,
+        "scenario": scenario.name,
+        "feedback": com_feedback.kind,
+        "momentum_correction": shifted,
+        "completed": completed,
+        "interrupted": interrupted,
+        "fell": fell_reason is not None,
+        "t_fall": t_fall,
+        "fall_reason": fell_reason,
+        "failure": failure,
+        "simulated_time": simulated,
+        "wall_time": wall,
+        "real_time_factor": simulated / wall if wall > 0 else None,
+        "physics_timestep": plant.model.opt.timestep,
+        "control_period": DT,
+        "settle_time": params["controller"].settle_time,
+        **sensing.info(),
+        "gains": {"position_kp": params["controller"].position_kp, "position_kv": params["controller"].position_kv},
+        "feedback_gains": {"kc": com_feedback.kc, "kd": com_feedback.kd, "ki": com_feedback.ki,
+                           "max_correction": com_feedback.max_correction, "blend": com_feedback.blend},
+        "pushes": [{"t": p.t, "body": p.body, "force": list(p.force), "duration": p.duration} for p in scenario.pushes],
+        "metrics": {**sim_metrics(frame, plan, robot), **controller.metrics()},
+        "estimator": estimator_metrics(frame),
+        "controller": controller.stats(),
+        "timings": timings.summary(),
+        "feet_corrections": loop.planner.corrections,
+    }
+    return SimResult(frame, info, plan)
+
+
+__all__ = ["MODES", "Sensing", "SimResult", "simulate", "state_estimation"]
