@@ -19,7 +19,7 @@ import time
 from contextlib import contextmanager
 from enum import Enum
 from pathlib import Path
-from typing import Iterator, Optional
+from typing import Any, Iterator, Optional
 
 import typer
 from rich.console import Console
@@ -250,6 +250,37 @@ class Feedback(str, Enum):
     mpc_blend = "mpc-blend"
 
 
+class SensorPreset(str, Enum):
+    ideal = "ideal"
+    icub = "icub"
+
+
+class Estimation(str, Enum):
+    auto = "auto"
+    ground_truth = "ground_truth"
+    estimated = "estimated"
+
+
+SENSING = {
+    "sensors": typer.Option(None, "--sensors", help="Sensor preset: ideal (exact, immediate) | icub (noise, biases, "
+                            "100 Hz IMU and F/T); default plant.sensors (ideal)."),
+    "seed": typer.Option(None, "--seed", min=0, max=2**32 - 1, help="Seed of the sensor noise (default plant.seed, 0)."),
+    "delay": typer.Option(None, "--delay", min=0.0, max=1000.0, help="Measurement-to-actuation delay [ms], a whole "
+                          "number of 10 ms ticks (default controller.delay, 0)."),
+    "estimation": typer.Option(None, "--estimation", help="What the controllers run on: ground_truth | estimated | "
+                               "auto (estimated unless the sensors are ideal; default controller.state_estimation)."),
+}
+"""The options of ``wpgen simulate`` and ``wpgen push`` that set the scenario's sensing keys."""
+
+
+def _sensing(scenario: Any, sensors: Optional[SensorPreset], seed: Optional[int], delay: Optional[float],
+             estimation: Optional[Estimation]) -> Any:
+    from wpgen.scenario.sensing import with_sensing
+
+    return with_sensing(scenario, sensors=sensors.value if sensors else None, seed=seed, delay=delay,
+                        estimation=estimation.value if estimation else None)
+
+
 def _parse_times(text: str | None) -> list[float]:
     """The --snapshots times [s]: finite and >= 0 (the end of the walk is checked once the scenario is known)."""
     import math
@@ -279,8 +310,15 @@ def simulate(
     force: bool = typer.Option(False, "--force", help="Re-plan a run folder holding another scenario's plan, or one "
                                "whose plan cannot be read (its simulations go with it)."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar, no summary (a fall is still said)."),
+    sensors: Optional[SensorPreset] = SENSING["sensors"],
+    seed: Optional[int] = SENSING["seed"],
+    delay: Optional[float] = SENSING["delay"],
+    estimation: Optional[Estimation] = SENSING["estimation"],
 ) -> None:
     """Walk the scenario in MuJoCo, planner, MPC and controller in the loop; write sim_<mode>.*.
+
+    --sensors, --seed, --delay and --estimation override the scenario's plant.sensors, plant.seed,
+    controller.delay and controller.state_estimation (recorded in sim_<mode>.json; the plan is not redone).
 
     A scenario file is planned into its run folder first unless the folder holds its current plan (see
     `wpgen plan` for what may be replaced). An interrupted simulation (Ctrl-C) is written as
@@ -302,7 +340,8 @@ def simulate(
                     for sig in (signal.SIGINT, signal.SIGTERM)}
         progress = SimProgress(quiet, scenario.duration)
         try:
-            info = simulate_into(scenario, folder, mode.value, feedback=feedback.value if feedback else None,
+            info = simulate_into(_sensing(scenario, sensors, seed, delay, estimation), folder, mode.value,
+                                 feedback=feedback.value if feedback else None,
                                  on_progress=progress, should_stop=lambda: bool(received),
                                  video=video, snapshots=times)
         finally:
@@ -385,6 +424,10 @@ def push(
     feedback: Optional[Feedback] = typer.Option(None, "--feedback", help="Position-mode CoM loop (default controller.feedback)."),
     high: float = typer.Option(200.0, "--high", min=1.0, max=2000.0, help="Largest force tried [N]."),
     tolerance: float = typer.Option(5.0, "--tolerance", min=0.5, max=100.0, help="Bisection stops within this [N]."),
+    sensors: Optional[SensorPreset] = SENSING["sensors"],
+    seed: Optional[int] = SENSING["seed"],
+    delay: Optional[float] = SENSING["delay"],
+    estimation: Optional[Estimation] = SENSING["estimation"],
 ) -> None:
     """Largest lateral chest push (0.1 s) the walk survives, by bisection over the force."""
     with _errors():
@@ -393,7 +436,8 @@ def push(
 
         if direction not in (1, -1):
             raise typer.BadParameter("--direction must be 1 or -1")
-        result = largest_push(load_scenario(scenario), mode.value, phase.value, direction,
+        walk = _sensing(load_scenario(scenario), sensors, seed, delay, estimation)
+        result = largest_push(walk, mode.value, phase.value, direction,
                               feedback=feedback.value if feedback else None, high=high, tolerance=tolerance)
         fell = f", falls at {result.fell:.1f} N" if result.fell is not None else " (the most tried)"
         out.print(f"{result.mode} ({result.feedback}), {result.phase} support at t={result.t_push:.2f} s, "

@@ -1,0 +1,26 @@
+"""The command line's sensing options over a scenario's (``--sensors``, ``--seed``, ``--delay``, ``--estimation``)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from wpgen.scenario.schema import Scenario
+
+
+def with_sensing(scenario: Scenario, *, sensors: str | None = None, seed: int | None = None,
+                 delay: float | None = None, estimation: str | None = None) -> Scenario:
+    """A copy of `scenario` with ``plant.sensors`` (preset name), ``plant.seed``, ``controller.delay`` [ms] and
+    ``controller.state_estimation`` set where given (None: the scenario's, or the robot's default).
+
+    The values are the command line's, already checked against their choices and bounds; a delay that is not a
+    whole number of command periods is refused when the simulation starts (``controller.delay``).
+    """
+    plant: dict[str, Any] = {k: v for k, v in (("sensors", sensors), ("seed", seed)) if v is not None}
+    controller: dict[str, Any] = {k: v for k, v in (("delay", delay), ("state_estimation", estimation)) if v is not None}
+    if not plant and not controller:
+        return scenario
+    return scenario.model_copy(update={"plant": scenario.plant.model_copy(update=plant),
+                                       "controller": scenario.controller.model_copy(update=controller)})
+
+
+__all__ = ["with_sensing"]
