@@ -72,7 +72,7 @@ def record_walk(scenario_text: str = STRAIGHT, presets: tuple[str, ...] = ("idea
     for k in range(len(joints.t)):
         if k > 0:
             plant.step_position(joints.q[k - 1], joints.q[k])
-        measured = plant.measure()
+        measured = plant.truth()
         truth.append(measured)
         for name, model in models.items():
             observations[name].append(model.observe(measured))

@@ -8,21 +8,30 @@ import pytest
 
 from wpgen.errors import InputError
 from wpgen.mpc.rules import check_mpc_params
-from wpgen.params import ControllerParams, IkParams, MpcParams, PlannerParams, field_problems, parameter_table
+from wpgen.params import ControllerParams, IkParams, MpcParams, PlannerParams, PlantParams, field_problems, parameter_table
+from wpgen.sim.sensor_params import SENSOR_PRESETS, SensorParams
 from wpgen.robot import read_robot_yaml
 
 README = (Path(__file__).parent.parent / "README.md").read_text(encoding="utf-8")
 
 
 @pytest.mark.parametrize("cls, stage", [(PlannerParams, "planner"), (MpcParams, "mpc"), (IkParams, "ik"),
-                                        (ControllerParams, "controller")])
+                                        (ControllerParams, "controller"), (PlantParams, "plant"),
+                                        (SensorParams, "plant.sensor_params")])
 def test_the_readme_table_is_the_declared_parameters(cls: type, stage: str) -> None:
     assert parameter_table(cls, stage) in README, f"regenerate the {stage} table: wpgen.params.parameter_table"
 
 
+def test_the_plant_presets_are_the_sensor_model_presets() -> None:
+    import dataclasses
+
+    sensors = next(f for f in dataclasses.fields(PlantParams) if f.name == "sensors")
+    assert sensors.metadata["choices"] == tuple(SENSOR_PRESETS)
+
+
 def test_icub_does_not_repeat_the_stage_defaults() -> None:
     spec = read_robot_yaml("icub")
-    assert spec["planner"] == {} and spec["mpc"] == {} and spec["ik"] == {} and spec["controller"] == {}
+    assert spec["planner"] == {} and spec["mpc"] == {} and spec["ik"] == {} and spec["controller"] == {} and spec["plant"] == {}
 
 
 def test_a_direct_caller_meets_the_declared_bounds() -> None:

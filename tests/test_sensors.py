@@ -64,7 +64,7 @@ def test_ideal_observation_is_the_truth(walking_plant):
     ideal, truth, reusing = (_model(plant, sensor_params("ideal")) for _ in range(3))
     for k in range(141, 171):
         observed, exact = ideal.observe(), truth.truth()
-        given = reusing.observe(plant.measure())  # the plant's Measurement reused: the same readings
+        given = reusing.observe(plant.truth())  # the plant's Measurement reused: the same readings
         for f in dataclasses.fields(observed):
             np.testing.assert_array_equal(getattr(observed, f.name), getattr(exact, f.name), err_msg=f.name)
             np.testing.assert_array_equal(getattr(given, f.name), getattr(exact, f.name), err_msg=f.name)
@@ -76,7 +76,7 @@ def test_exact_readings_match_the_state(walking_plant):
     plant, _ = walking_plant
     robot = plant.robot
     obs = _model(plant, sensor_params("ideal")).truth()
-    m = plant.measure()
+    m = plant.truth()
     q = robot.q_from_joints(m.base_position, m.base_quat_wxyz[[1, 2, 3, 0]], m.q)
     data = robot.model.createData()
     pin.framesForwardKinematics(robot.model, data, q)
@@ -104,7 +104,7 @@ def test_accelerometer_is_the_imu_point_acceleration(walking_plant):
     fid = robot.frame_id("root_link_ems_gyro_eb5")
 
     def imu_velocity():
-        m = plant.measure()
+        m = plant.truth()
         R = pin.Quaternion(*m.base_quat_wxyz).toRotationMatrix()
         q = robot.q_from_joints(m.base_position, m.base_quat_wxyz[[1, 2, 3, 0]], m.q)
         v = np.concatenate([R.T @ m.base_velocity[:3], m.base_velocity[3:], m.v])

@@ -66,6 +66,20 @@ FOOT_BOUNDS = {"foot_tilt_max": 0.006, "cop_edge_fraction": 0.15, "cop_zmp_rms":
 """Bounds [rad, -, m, m] on the measured feet and CoP of the short walk (today: 2.6 mrad, 11 %, 12 mm, 117 mm)."""
 
 
+MAIN_BEFORE_ISSUE_17 = {"com_rms": 0.00045938947550538777, "com_max": 0.0010698582681704968,
+                        "foot_landing_error_max": 0.001577023580608421, "cop_zmp_rms": 0.011525399600159162}
+"""The walk's metrics computed by main's loop before the observation boundary (``wpgen/sim/runner.py`` at 7dd8493)."""
+
+
+def test_ideal_sensing_on_the_ground_truth_is_the_loop_before_the_boundary(walk) -> None:
+    """The defaults (``plant.sensors: ideal``, ``controller.state_estimation: auto`` = ground_truth, no delay)
+    reproduce the loop as it was: the estimator runs beside it for the log only."""
+    info = walk.info
+    assert (info["sensors"]["preset"], info["state_estimation"], info["delay"], info["seed"]) == ("ideal", "ground_truth", 0.0, 0)
+    for key, value in MAIN_BEFORE_ISSUE_17.items():
+        assert info["metrics"][key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
+
+
 def test_short_walk_closed_loop_tracks_the_plan(walk) -> None:
     info, frame = walk.info, walk.frame
     assert info["completed"] and not info["fell"] and info["t_fall"] is None

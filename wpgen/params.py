@@ -163,6 +163,14 @@ class ControllerParams:
                                "1-2 drive the IK target out of reach at 6-8 s)", bounds=(0.0, 100.0, True))
     feedback_kd: float = param(0.1, "s", "IK-level CoM correction, derivative on v_mpc - v_meas", bounds=(0.0, 10.0, True))
     feedback_ki: float = param(2.0, "1/s", "IK-level CoM correction, integral", bounds=(0.0, 100.0, True))
+    estimated_feedback_kc: float = param(2.0, "-", "feedback_kc when the controllers run on the estimate "
+                                         "(controller.state_estimation: estimated); measured on short_walk, icub "
+                                         "sensors, 10 ms delay: kc 3 with kd 0.02 leaves 30 mm CoM error, 1-2 walk",
+                                         bounds=(0.0, 100.0, True))
+    estimated_feedback_kd: float = param(0.02, "s", "feedback_kd on the estimate: the stance-leg odometry's CoM "
+                                         "velocity carries the soft contacts' motion, and kd >= 0.05 topples short_walk "
+                                         "within 3 s even with ideal sensors (a low-pass of 20-50 ms does not help)",
+                                         bounds=(0.0, 10.0, True))
     feedback_max_correction: float = param(0.02, "m", "clamp of the IK-level correction (unclamped, a push makes the "
                                            "target jump further than the joint speed limits follow)", bounds=(0.0, 0.2, True))
     feedback_blend: float = param(0.05, "-", "mpc-blend: share of the measured CoM state in the MPC state (0.2 and "

@@ -85,9 +85,10 @@ class TorqueController:
     def torque(self, refs_now: BodyReferences, measured: RobotState, timings: Timings | None = None) -> TorqueCommand:
         """Torques for the period starting at refs_now.t, from the state measured then.
 
-        A foot the state's contact detection does not put on the ground (``contacts[foot].loaded``: MuJoCo's
-        force above 2 N, or the estimator's Schmitt trigger on the F/T) is no contact of the QP: its force is
-        taken as 0 N.
+        The QP's contacts are its own decision (planned AND the state's normal force ``contacts[foot].fz`` above
+        ``contact_force_min``: MuJoCo's force, or the F/T's under estimation), not the estimator's Schmitt trigger:
+        measured, a 100 N make threshold never lets a landing foot become a contact (the QP loads a foot only once
+        it is one) and ``straight_torque`` falls at its first landing.
 
         Args:
             timings: Receives "qp_model" (the dynamics terms, eq. 12) and "qp" (state conversion, tasks eq.
@@ -95,7 +96,7 @@ class TorqueController:
         """
         started = time.perf_counter()
         q, v = pinocchio_state(measured)
-        fz = {foot: contact.fz if contact.loaded else 0.0 for foot, contact in measured.contacts.items()}
+        fz = {foot: contact.fz for foot, contact in measured.contacts.items()}
         command = self.qp.solve(q, v, self.reference(refs_now), fz)
         if timings is not None:
             timings.add("qp_model", command.model_time)

@@ -4,23 +4,16 @@ twist from legged odometry fused with the IMU, CoM and feet from those and the e
 Imports neither ``mujoco`` nor ``wpgen.sim`` (tested): it takes the robot description (Pinocchio model, URDF
 sensor frames) and :class:`~wpgen.observation.Observation`, so it could run on the robot.
 
-Wiring into the loop (one 10 ms tick; ``wpgen/sim/sensors.py`` is the plant side, ``wpgen/loop/delay.py``
-the latency)::
+Wired into the loop by :mod:`wpgen.loop.closed_loop` (one command period; ``wpgen/sim/sensors.py`` is the
+plant side, ``wpgen/loop/delay.py`` the latency)::
 
-    sensors = SensorModel(robot, plant.model, plant.data, plant.index, sensor_params(preset, overrides),
-                          seed, sensors=plant.sensors)
-    estimator = FloatingBaseEstimator(robot, EstimatorParams(...))       # dt = the tick
-    delay = DelayLine(delay_ticks(delay_s), initial=first_command)
-    plant.start(...)
-    truth = plant.measure()
-    state = estimator.reset(sensors.observe(truth), refs.lfoot, refs.rfoot)   # the planned initial feet
+    obs = plant.start(...)                       # settling on the truth, then the first observation
+    state = estimator.reset(obs, refs.lfoot, refs.rfoot)   # the planned initial feet
     for k in ticks:
-        truth = plant.measure()                  # the log's and the metrics' channel, never a controller's
-        obs = sensors.observe(truth)             # the controllers' only input (reuses truth's contacts)
-        state = estimator.update(obs)            # or truth, for state_estimation: ground_truth
-        command = controller.command(refs_next, refs, state)
-        plant.step_...(delay.push(command))      # the command of observation k acts from tick k + d
-        log(truth, est_* = state)
+        log(plant.truth(), est_* = state)        # the log's and the metrics' channel, never a controller's
+        command = controller.command(refs_next, refs, state)   # state: the estimate, or the truth (ground_truth)
+        obs = plant.step(delay.push(command))    # the command of observation k acts from tick k + d
+        state = estimator.update(obs)
 
 :class:`EstimatedState` has ``Measurement``'s fields (``contacts[foot].loaded`` is the Schmitt trigger);
 instead of MuJoCo's ``qpos``/``qvel`` it carries ``q_pinocchio``/``v_pinocchio`` of the estimate.

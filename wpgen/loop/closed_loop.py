@@ -137,8 +137,11 @@ def simulate(
     if mode == "torque" and feedback_kind == "ik":
         raise InputError("--feedback ik corrects the IK's CoM target, which torque mode does not use; "
                          "torque mode takes none (default) or mpc-blend")
-    com_feedback = ComFeedback(feedback_kind, cparams.feedback_kc, cparams.feedback_kd, cparams.feedback_ki,
-                               cparams.feedback_max_correction, cparams.feedback_blend, DT)
+    on_estimate = state_estimation(cparams.state_estimation, params["plant"].sensors) == "estimated"
+    kc, kd = ((cparams.estimated_feedback_kc, cparams.estimated_feedback_kd) if on_estimate
+              else (cparams.feedback_kc, cparams.feedback_kd))
+    com_feedback = ComFeedback(feedback_kind, kc, kd, cparams.feedback_ki, cparams.feedback_max_correction,
+                               cparams.feedback_blend, DT)
     timings = Timings()
     controller: Controller
     if mode == "position":
@@ -173,7 +176,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
     log = SimLog(robot.joints)
     refs = loop.references(0)
     start = controller.start(refs)
-    obs = plant.start(start, start.base_position, start.base_quat_wxyz, params["controller"].settle_time,
+    obs = plant.start(start.base_position, start.base_quat_wxyz, start.q, params["controller"].settle_time,
                       hold=lambda truth: controller.hold(refs, truth))
     estimated = sensing.estimation == "estimated"
     estimate = estimator.reset(obs, refs.lfoot, refs.rfoot)

@@ -157,19 +157,19 @@ class MujocoPlant:
         """Schedule an external force [N] on `body` from t [s] for `duration` [s]."""
         self.pushes.append(Push(float(t), float(t) + float(duration), self.body_id(body), np.asarray(force, float)))
 
-    def start(self, command: SetPoints, base_position: np.ndarray, base_quat_wxyz: np.ndarray, settle_time: float,
+    def start(self, base_position: np.ndarray, base_quat_wxyz: np.ndarray, q: np.ndarray, settle_time: float,
               hold: Callable[[Measurement], Torques] | None = None) -> Observation:
         """Put the robot at rest in a configuration, hold it there `settle_time` [s], start the clock at 0; the
         sensors' first reading.
 
         Args:
-            command: The joint angles ``q`` (23,) [rad] of the start; position mode holds them as set-points.
             base_position: (3,) [m] and base_quat_wxyz: (4,): the base pose of the start (world).
+            q: (23,) joint angles [rad] of the start; position mode holds them as set-points.
             hold: Torque mode: called with the exact state every command period while settling (the controller
                 standing on its first references: settling runs on the ground truth); without it, a stiff joint PD.
         """
         m, d, ix = self.model, self.data, self.index
-        q = np.asarray(command.q, float)
+        q = np.asarray(q, float)
         mujoco.mj_resetData(m, d)
         d.qpos[ix.base_qpos : ix.base_qpos + 3] = base_position
         d.qpos[ix.base_qpos + 3 : ix.base_qpos + 7] = base_quat_wxyz

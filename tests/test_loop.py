@@ -1,0 +1,129 @@
+"""The closed loop behind a robot's boundary (issue 17): the controllers run on the observation's estimate, the
+command acts a delay later, the noise is seeded; ``wpgen.sim`` (the plant) imports no controller."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wpgen.control.position import PositionController
+from wpgen.control.torque import TorqueController
+from wpgen.errors import InputError
+from wpgen.estimation import EstimatedState
+from wpgen.loop.closed_loop import simulate
+from wpgen.loop.pushes import stop_at
+from wpgen.scenario import load_scenario
+from wpgen.scenario.sensing import with_sensing
+from wpgen.sim.measure import Measurement
+from wpgen.sim.plant import MujocoPlant
+
+ROOT = Path(__file__).resolve().parent.parent
+SHORT_WALK = ROOT / "tests" / "regress" / "short_walk.yaml"
+
+
+@pytest.fixture(scope="module")
+def short_walk():
+    return load_scenario(SHORT_WALK)
+
+
+def _imports(path: Path) -> set[str]:
+    names: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            names.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            names.add(node.module)
+    return names
+
+
+def test_the_plant_package_imports_neither_the_controllers_nor_the_loop() -> None:
+    for path in sorted((ROOT / "wpgen" / "sim").glob("*.py")):
+        bad = {n for n in _imports(path) if n.split(".")[:2] in (["wpgen", "control"], ["wpgen", "loop"])}
+        assert not bad, f"{path.name} imports {bad}"
+
+
+def _spy(monkeypatch: pytest.MonkeyPatch, cls: type, method: str, calls: list) -> None:
+    original = getattr(cls, method)
+
+    def spied(self, *args, **kwargs):
+        result = original(self, *args, **kwargs)
+        calls.append((args, result))
+        return result
+
+    monkeypatch.setattr(cls, method, spied)
+
+
+def test_under_estimation_the_controller_gets_the_estimate_never_the_truth(monkeypatch, short_walk) -> None:
+    """After settling (on the truth, before t = 0) every state a controller receives is the estimator's."""
+    calls: list = []
+    _spy(monkeypatch, PositionController, "command", calls)
+    scenario = with_sensing(short_walk, sensors="icub", estimation="estimated")
+    result = simulate(scenario, "position", should_stop=stop_at(0.3))
+    assert result.info["state_estimation"] == "estimated" and len(calls) == 30
+    states = [args[2] for args, _ in calls]
+    assert all(isinstance(s, EstimatedState) for s in states) and not any(isinstance(s, Measurement) for s in states)
+
+
+def test_a_delay_shifts_the_applied_command_by_as_many_ticks(monkeypatch, short_walk) -> None:
+    """Torque mode, exact sensors: the torque acting over [t_k, t_k+1) (the log's ``tau_*`` at t_k+1, MuJoCo's
+    actuator force) is the one computed from the state of t_(k-d) for a delay of d ticks; the first d periods hold
+    the settling torque."""
+    computed: list = []
+    applied: list = []
+    _spy(monkeypatch, TorqueController, "command", computed)
+    original = MujocoPlant.step
+    monkeypatch.setattr(MujocoPlant, "step", lambda self, command: (applied.append(command.tau), original(self, command))[1])
+    result = simulate(with_sensing(short_walk, delay=20.0), "torque", should_stop=stop_at(0.2))
+    assert result.info["delay"] == 20.0 and result.info["delay_periods"] == 2
+    taus = [r.tau for _, r in computed]
+    assert len(taus) == len(applied) == 20
+    for k in range(2, 20):
+        assert applied[k] is taus[k - 2]
+    tau_log = result.frame[[c for c in result.frame.columns if c.startswith("tau_")]].to_numpy()
+    for k in range(2, 20):  # the log's torque at t_k+1 acted over [t_k, t_k+1)
+        np.testing.assert_allclose(tau_log[k + 1], taus[k - 2], atol=1e-9)
+    np.testing.assert_allclose(applied[0], applied[1])  # the settling torque, held
+
+
+def test_a_delay_must_be_whole_ticks(short_walk) -> None:
+    with pytest.raises(InputError, match="controller.delay: 5 ms is not a whole number of 10 ms"):
+        simulate(with_sensing(short_walk, delay=5.0), "position")
+
+
+def test_the_noise_is_seeded(short_walk) -> None:
+    """Same seed, same run (every column); another seed, other readings (the estimate differs, the truth too)."""
+    def run(seed: int):
+        return simulate(with_sensing(short_walk, sensors="icub", seed=seed), "position", should_stop=stop_at(0.2)).frame
+
+    first, again, other = run(3), run(3), run(4)
+    assert first.equals(again)
+    assert not np.allclose(first["est_com_x"], other["est_com_x"], atol=1e-7)
+
+
+def test_a_short_walk_under_icub_sensing_estimated_and_delayed_walks(short_walk) -> None:
+    """iCub-like sensors, the controllers on the estimate, 10 ms from observation to actuation (issue 17)."""
+    result = simulate(with_sensing(short_walk, sensors="icub", delay=10.0, estimation="estimated"), "position")
+    info = result.info
+    assert info["completed"] and not info["fell"]
+    assert info["metrics"]["com_rms"] < 0.01 and info["metrics"]["foot_landing_error_max"] < 0.02  # issue 17 acceptance
+    estimator = info["estimator"]
+    assert estimator["com_rms"] < 0.003 and estimator["base_drift_per_m"] < 0.03 and estimator["yaw_drift_per_m"] < 3.0
+    assert set(info["sensors"]) >= {"preset", "gyro_noise_density", "ft_force_offset"} and info["sensors"]["preset"] == "icub"
+
+
+def test_the_plant_section_refuses_an_unknown_sensor_field_naming_the_valid_ones(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from wpgen.cli import app
+
+    path = tmp_path / "walk.yaml"
+    path.write_text(SHORT_WALK.read_text() + "plant: {sensors: icub, sensor_params: {gyro_noise: 0.1}}\n")
+    result = CliRunner().invoke(app, ["validate", str(path)])
+    assert result.exit_code == 2
+    assert "plant.sensor_params" in result.output and "gyro_noise_density" in result.output
+    path.write_text(SHORT_WALK.read_text() + "plant: {sensors: noisy}\n")
+    result = CliRunner().invoke(app, ["validate", str(path)])
+    assert result.exit_code == 2 and "plant.sensors" in result.output
