@@ -9,14 +9,14 @@ import pytest
 from typer.testing import CliRunner
 
 from wpgen import bench
+from wpgen.bench import mpc as mpc_bench
+from wpgen.bench.ik import bench_ik
+from wpgen.bench.planner import bench_scenario
 from wpgen.cli import app
 from wpgen.errors import SolverError
-from wpgen.bench.ik import bench_ik
-from wpgen.bench import mpc as mpc_bench
 from wpgen.mpc.backends import make_backend
 from wpgen.mpc.backends.base import Backend, QpSolution
 from wpgen.planner import plan_walk
-from wpgen.bench.planner import bench_scenario
 from wpgen.robot import load_robot
 from wpgen.scenario import stage_params
 

@@ -8,7 +8,7 @@ import pytest
 
 from wpgen.dynamics.whole_body_zmp import centroidal_motion, whole_body_zmp
 from wpgen.ik.types import JointTrajectory
-from wpgen.mpc.polygon import polygon_halfplanes, SupportPolygons
+from wpgen.mpc.polygon import SupportPolygons, polygon_halfplanes
 from wpgen.params import GRAVITY
 from wpgen.robot import load_robot
 

@@ -14,7 +14,6 @@ import pytest
 from wpgen.errors import InputError, ModelError
 from wpgen.models import build_mjcf
 from wpgen.models.assets import install_assets, mesh_files
-from wpgen.models.mjcf_settings import MjcfSettings
 from wpgen.params import ControllerParams, build_params
 from wpgen.robot import MODELS_DIR, load_robot, read_robot_yaml
 from wpgen.sim.mjcf_names import ASSETS_DIR

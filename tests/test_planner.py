@@ -8,10 +8,10 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-
 from test_planner_checks import icub_params, joystick, plan_problems, step_violations, zmp_still
-from wpgen.errors import InputError
+
 from wpgen.bench.planner import bench_planner
+from wpgen.errors import InputError
 from wpgen.planner import WalkPlan, initial_state, merge_state, plan_walk, replan
 from wpgen.planner.unicycle import velocity_limits
 from wpgen.scenario import StepsReference, Waypoint, WaypointsReference, load_scenario

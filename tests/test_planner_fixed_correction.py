@@ -8,8 +8,8 @@ import math
 
 import numpy as np
 import pytest
-
 from test_planner_checks import icub_params
+
 from wpgen.planner.stepper import RecedingPlanner
 from wpgen.scenario import StepsReference
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from test_planner_checks import icub_params
+
 from wpgen.planner.fixed_steps import step_targets
 from wpgen.planner.foot_offset import foot_offset, lateral_offset
 from wpgen.planner.footsteps import candidate_poses

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
 from test_planner_checks import icub_params, joystick, plan_problems
+
 from wpgen.planner import plan_walk
 from wpgen.scenario import Waypoint, WaypointsReference
 

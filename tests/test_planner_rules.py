@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 import yaml
-
 from test_planner_checks import icub_params, joystick, plan_problems, step_violations
+
 from wpgen.errors import InputError, ScenarioError
 from wpgen.planner import MergeState, plan_walk, replan
 from wpgen.planner.footsteps import candidate_poses

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 import pytest
-
 from test_planner_checks import icub_params, joystick
+
 from wpgen.planner.footsteps import best_candidate, candidate_poses, feasible, is_tiny, left_in_right_y, step_cost
 from wpgen.planner.interpolation import interpolate, swing_height, transfer_profile
 from wpgen.planner.references import joystick_axes, waypoint_path

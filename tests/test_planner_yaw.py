@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 import pytest
-
 from test_planner_checks import icub_params, joystick, left_in_right_y, sole_width, step_violations
+
 from wpgen.planner import initial_state, merge_state, plan_walk, replan
 from wpgen.planner.angles import unwrap_near, yaw_difference
 from wpgen.planner.interpolation import feet_trajectories

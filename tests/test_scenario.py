@@ -12,6 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from wpgen.errors import ScenarioError
+from wpgen.robot import load_robot
 from wpgen.scenario import (
     JoystickReference,
     StepsReference,
@@ -21,7 +22,6 @@ from wpgen.scenario import (
     scenario_json_schema,
     stage_params,
 )
-from wpgen.robot import load_robot
 
 SCENARIOS = sorted((Path(__file__).parent.parent / "scenarios").glob("*.yaml"))
 

@@ -368,7 +368,7 @@ def _is_own_file(name: str) -> bool:
     if name in RUN_FILES or any(fnmatch.fnmatchcase(name, p) for p in EXTRA_FILE_PATTERNS):
         return True
     match = re.match(r"^\.(.+)\.tmp-(?:\d+-)?[A-Za-z0-9_]+$", name)  # write_into_run's temporary file
-    return bool(match) and _is_own_file(match.group(1))
+    return match is not None and _is_own_file(match.group(1))
 
 
 def foreign_entries(run: Path) -> list[str]:

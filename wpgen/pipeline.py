@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any, Callable
 
@@ -49,6 +50,11 @@ class PlanResult:
     multibody_stats: dict[str, Any] | None = None  # meta.json solver.multibody_zmp
 
 
+def _pass_progress(report: Callable[[str, float], None], index: int, passes: int, fraction: float) -> None:
+    """Progress of pass `index` of `passes` at `fraction` of it, as a share of the whole plan."""
+    report("plan", (index + fraction) / passes)
+
+
 def plan_scenario(scenario: Scenario, *, on_progress: ProgressCallback | None = None) -> PlanResult:
     """Plan footsteps, CoM and joints (paper Fig. 4 with no plant: the measured state is the predicted one).
 
@@ -72,7 +78,7 @@ def plan_scenario(scenario: Scenario, *, on_progress: ProgressCallback | None = 
     for index in range(passes):
         try:
             plan, com, joints = plan_pass(scenario, robot, params, timings, shift,
-                                          lambda fraction: report("plan", (index + fraction) / passes))
+                                          partial(_pass_progress, report, index, passes))
         except WpgenError as exc:
             if kept is None:
                 raise
@@ -88,6 +94,7 @@ def plan_scenario(scenario: Scenario, *, on_progress: ProgressCallback | None = 
             break
         shift = wbzmp.shift
     report("plan", 1.0)
+    assert kept is not None  # the first pass either raised or was kept
     plan, com, joints, wbzmp = kept
     stats = passes_summary(wbzmp, margins, mpc.momentum_correction, mpc.momentum_margin, failed)
     return PlanResult(scenario, robot, params, plan, com, joints, timings, wbzmp, stats)

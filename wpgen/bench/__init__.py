@@ -36,8 +36,8 @@ def bench_plan(duration: float = 120.0) -> dict[str, Any]:
 
     ``peak_rss_mb`` is the peak of the whole process so far (``wpgen bench`` runs this in a fresh one).
     """
-    from wpgen.pipeline import plan_scenario
     from wpgen.bench.planner import bench_scenario
+    from wpgen.pipeline import plan_scenario
 
     scenario = bench_scenario(duration)
     start = time.perf_counter()

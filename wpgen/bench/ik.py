@@ -23,9 +23,9 @@ def bench_ik(duration: float = 120.0) -> dict[str, Any]:
         {"samples", "walk_s", "steps", "wall_s", "per_sample_ms": {p50, p95, max}, "iterations": {...},
         "residual_max": {...}} with times in [ms] / [s] and residuals in [m] / [rad].
     """
+    from wpgen.bench.planner import bench_scenario
     from wpgen.mpc import track_zmp
     from wpgen.planner import plan_walk
-    from wpgen.bench.planner import bench_scenario
 
     scenario = bench_scenario(duration)
     robot = load_robot(scenario.robot)

@@ -165,10 +165,11 @@ def run_backend(name: str, problem: MpcProblem, ticks: Ticks, tick_limit_s: floa
         rows.append((solution.solved, solution.status != UNCONSTRAINED, solution.iterations, zmp_dev, jerk_dev))
         if len(rows) < len(ticks) and sum(seconds) > tick_limit_s * len(seconds):
             break
-    solved, constrained, iterations, zmp_dev, jerk_dev = (np.array(column) for column in zip(*rows))
+    columns = [np.array(column) for column in zip(*rows)]
+    solved, constrained, iterations, zmp_devs, jerk_devs = columns
     return BackendRun(name, formulation(backend), build_ms, np.asarray(seconds) * 1e3, solved.astype(bool),
-                      constrained.astype(bool), iterations.astype(int), zmp_dev.astype(float), jerk_dev.astype(float),
-                      stopped=len(rows) < len(ticks))
+                      constrained.astype(bool), iterations.astype(int), zmp_devs.astype(float),
+                      jerk_devs.astype(float), stopped=len(rows) < len(ticks))
 
 
 def _median(values: Any) -> float | None:

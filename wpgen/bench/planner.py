@@ -19,7 +19,6 @@ from wpgen.robot import read_robot_yaml
 from wpgen.scenario import Scenario, parse_scenario, stage_params
 from wpgen.timing import Timings
 
-
 PROFILE = (
     (0.0, 0.0, 0.0),
     (0.05, 1.0, 0.0),

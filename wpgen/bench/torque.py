@@ -27,14 +27,14 @@ import pandas as pd
 from wpgen.architecture import sole_derivatives
 from wpgen.control.state import pinocchio_state
 from wpgen.control.torque_qp import TorqueQp
-from wpgen.ik.whole_body import mean_yaw
-from wpgen.planner.angles import yaw_difference
 from wpgen.control.torque_types import FootReference, TorqueReference
+from wpgen.ik.whole_body import mean_yaw
 from wpgen.params import ControllerParams, build_params
+from wpgen.planner.angles import yaw_difference
 from wpgen.robot import Robot, load_robot
 from wpgen.sim.measure import Sensors
 from wpgen.sim.metrics import LANDING_DELAY
-from wpgen.sim.mujoco_model import load_scene, mujoco_index, use_actuators
+from wpgen.sim.mujoco_model import MujocoIndex, load_scene, mujoco_index, use_actuators
 from wpgen.sim.plant import FallMonitor
 
 

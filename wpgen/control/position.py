@@ -22,8 +22,8 @@ from wpgen.control.feedback import ComFeedback
 from wpgen.control.state import RobotState
 from wpgen.ik.whole_body import TaskErrors, UnreachableTargetError, WholeBodyIk
 from wpgen.params import DT, IkParams
-from wpgen.robot import Robot
 from wpgen.planner.angles import yaw_difference
+from wpgen.robot import Robot
 
 STANCE_OFFSET_DECAY = 0.1
 """Time constant [s] with which a lifted foot's offset to its plan fades during the swing."""

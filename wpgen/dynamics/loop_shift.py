@@ -31,7 +31,6 @@ from wpgen.planner.types import PlanSegment
 from wpgen.robot import Robot
 from wpgen.timing import Timings
 
-
 HISTORY = 4
 """Samples before a window that its IK re-solves on the CoM the loop reached (the finite differences of the
 whole-body ZMP reach two samples back, velocities and accelerations each one)."""

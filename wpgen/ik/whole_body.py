@@ -280,7 +280,7 @@ class WholeBodyIk:
             rotation_angle(target_r[:3, :3].T @ T_r[:3, :3]),
         )
 
-    def errors(self, iterations: int, hard: tuple[float, ...] | None = None) -> TaskErrors:
+    def errors(self, iterations: int, hard: tuple[float, float, float, float, float] | None = None) -> TaskErrors:
         """Task errors of the current configuration against the current targets (`hard`: known hard-task errors)."""
         R_chest = self.wrapper.get_T_world_frame(self.frames.chest)[:3, :3]
         chest = rotation_angle(self.chest_task.R_world_frame.T @ R_chest)

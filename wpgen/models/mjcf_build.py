@@ -14,9 +14,11 @@ import mujoco
 import numpy as np
 
 from wpgen.errors import ModelError
+from wpgen.models.mjcf_settings import MjcfSettings
+from wpgen.models.urdf_to_mjcf import fused_tree
 from wpgen.params import ControllerParams, build_params
 from wpgen.robot import Robot, read_robot_yaml
-from wpgen.models.mjcf_settings import MjcfSettings
+from wpgen.sim.mjcf_names import ASSETS_DIR, CAMERA, STAND_KEY
 from wpgen.sim.mujoco_index import (
     FLOOR,
     MOTOR_GROUP,
@@ -26,8 +28,6 @@ from wpgen.sim.mujoco_index import (
     mujoco_index,
     standing_state,
 )
-from wpgen.models.urdf_to_mjcf import fused_tree
-from wpgen.sim.mjcf_names import ASSETS_DIR, CAMERA, STAND_KEY
 
 
 def controller_params(robot: Robot) -> ControllerParams:

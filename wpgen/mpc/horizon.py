@@ -68,7 +68,11 @@ class PreviewWindows:
     def tick(self, chi: np.ndarray, t: float, segment: PlanSegment | None = None) -> TickData:
         """The QP data at time t [s] for the current state chi (3, 2), previewing `segment`
         (default: the plan's segment active at t)."""
-        data = self.segment(segment if segment is not None else self.plan.segment_at(t))
+        if segment is None:
+            if self.plan is None:
+                raise ValueError("PreviewWindows.tick: no segment given and no plan to take it from")
+            segment = self.plan.segment_at(t)
+        data = self.segment(segment)
         first = int(round((t - data.t0) / self.dt))
         index = np.clip(first + self._steps, 0, len(data.zmp_ref) - 1)
         return TickData(chi, data.zmp_ref[index], data.polygons.take(index))

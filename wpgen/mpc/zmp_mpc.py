@@ -286,7 +286,7 @@ class ZmpMpc:
         chi = self.state if state is None else np.asarray(state, float)
         tick = self.windows.tick(chi, t, segment)
         if self.zmp_shift is not None:
-            tick = self._shifted(tick, t)
+            tick = self._shifted(tick, t, self.zmp_shift)
         jerk, slack = self.controller.control(tick, t)
         self.state = self.model.step(chi, jerk)
         self._jerk.append(jerk)
@@ -298,10 +298,10 @@ class ZmpMpc:
             self.timings.add("mpc", time.perf_counter() - start)
         return self.state
 
-    def _shifted(self, tick: TickData, t: float) -> TickData:
-        """The tick's QP with polygons that hold both z and z + shift."""
-        index = np.minimum(round(t / self.dt) + 1 + np.arange(len(tick.zmp_ref)), len(self.zmp_shift) - 1)
-        shift = self.zmp_shift[index]
+    def _shifted(self, tick: TickData, t: float, zmp_shift: np.ndarray) -> TickData:
+        """The tick's QP with polygons that hold both z and z + shift (`zmp_shift` (L, 2) [m] per absolute sample)."""
+        index = np.minimum(round(t / self.dt) + 1 + np.arange(len(tick.zmp_ref)), len(zmp_shift) - 1)
+        shift = zmp_shift[index]
         return TickData(tick.chi0, tick.zmp_ref, tick.polygons.holding_shifted(shift))
 
     def result(self, plan: WalkPlan, soles: dict[str, SoleRectangle]) -> ComTrajectory:

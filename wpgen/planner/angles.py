@@ -10,14 +10,18 @@ are usually wrapped to (-pi, pi]. Every difference of two yaws therefore goes th
 from __future__ import annotations
 
 import math
-from typing import TypeVar
+from typing import overload
 
 import numpy as np
 
-Angle = TypeVar("Angle", float, np.ndarray)
 
-
-def yaw_difference(a: Angle, b: Angle) -> Angle:
+@overload
+def yaw_difference(a: float, b: float) -> float: ...
+@overload
+def yaw_difference(a: np.ndarray, b: float | np.ndarray) -> np.ndarray: ...
+@overload
+def yaw_difference(a: float, b: np.ndarray) -> np.ndarray: ...
+def yaw_difference(a: float | np.ndarray, b: float | np.ndarray) -> float | np.ndarray:
     """The shortest rotation from yaw b to yaw a, a - b wrapped to [-pi, pi] [rad] (scalars or arrays).
 
     A difference already in [-pi, pi] is returned exactly (no round-off from the wrap).

@@ -71,7 +71,7 @@ def swing_height(s: np.ndarray, step_height: float, apex_ratio: float) -> np.nda
 def feet_trajectories(timeline: Timeline, params: PlannerParams) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """Per foot: (n, 4) sole poses (x, y, z, yaw) and (n,) contact flags over the timeline's samples."""
     k = np.arange(timeline.start, timeline.end + 1)
-    out = {}
+    out: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     for foot in FEET:
         start = timeline.feet[foot]
         pose = np.tile([start.x, start.y, 0.0, start.yaw], (k.size, 1))

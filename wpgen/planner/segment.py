@@ -137,7 +137,7 @@ def initial_state(params: PlannerParams, measured_feet: dict[str, Any] | None = 
             replacing the nominal ones; yaws may be wrapped (the right yaw is taken on the left one's branch).
     """
     half = params.nominal_width / 2.0
-    feet = {"left": SolePose(0.0, half, 0.0), "right": SolePose(0.0, -half, 0.0)}
+    feet: dict[Foot, SolePose] = {"left": SolePose(0.0, half, 0.0), "right": SolePose(0.0, -half, 0.0)}
     if measured_feet is not None:
         left = SolePose(*map(float, measured_feet["left"]))
         feet = {"left": left, "right": measured_sole(measured_feet["right"], left.yaw)}

@@ -31,7 +31,6 @@ from wpgen.planner.unicycle import UnicycleTrajectory
 from wpgen.timing import Timings
 
 
-
 def merge_state(
     timeline: Timeline, merge: MergePoint, dt: float, measured_feet: dict[str, Any] | None = None
 ) -> MergeState:
@@ -77,7 +76,9 @@ def step_stats(footholds: tuple[Foothold, ...], steps: list[Step], dt: float) ->
     """
     from_standing = {s.impact * dt for s in steps if s.from_standing}
     last: dict[str, Foothold] = {}
-    durations, pauses, lengths = [], [], []
+    durations: list[float] = []
+    pauses: list[float] = []
+    lengths: list[float] = []
     for f in footholds:
         stance = last.get("right" if f.foot == "left" else "left")
         if f.lift_time is not None and stance is not None:

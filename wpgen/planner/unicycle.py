@@ -114,7 +114,7 @@ def feedback_gains(params: PlannerParams) -> tuple[float, float]:
 
 def state_from_sole(x: float, y: float, yaw: float, foot: Foot, params: PlannerParams) -> UnicycleState:
     """The unicycle a sole was placed from, inverting eq. 14 (:mod:`wpgen.planner.foot_offset`)."""
-    dx, dy = foot_offset(yaw, lateral_offset(foot, params.nominal_width))  # type: ignore[arg-type]
+    dx, dy = foot_offset(yaw, lateral_offset(foot, params.nominal_width))
     return UnicycleState(x - dx, y - dy, yaw)
 
 

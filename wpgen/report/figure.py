@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -21,7 +22,7 @@ DPI = 100
 WIDTH = 8.0
 """Width of every plot [in]: 800 px in the PNG."""
 
-STYLE = {
+STYLE: dict[Any, Any] = {
     "svg.hashsalt": "wpgen-report",
     "svg.fonttype": "none",
     "font.size": 9.0,

@@ -105,7 +105,7 @@ def timing_figure(sims: Iterable[tuple[str, Simulation]], folder: Path) -> Figur
     ax.set_ylabel("time per call [ms]")
     ax.set_xlabel("module (planner: per replan; the others: per 10 ms tick)")
     legend_above(fig, axes)
-    loops = [loop_ms(sim) for _, sim in sims if loop_ms(sim) is not None]
+    loops = [ms for _, sim in sims if (ms := loop_ms(sim)) is not None]
     worst = max((float(sim.info.get("timings", {}).get("tick", {}).get("max", np.nan)) for _, sim in sims), default=np.nan)
     caption = (f"The average control loop takes {min(loops):.2f}-{max(loops):.2f} ms against the paper's 8 ms; "
                f"the slowest single tick took {worst:.1f} ms (physics included)." if loops else

@@ -141,10 +141,10 @@ def _torque(runs: list[Run]) -> Claim:
 
 
 def _loop(runs: list[Run], mode: str) -> Claim | None:
-    sims = [(r.label, s) for r in runs for m, s in r.sims.items() if m == mode and loop_ms(s) is not None]
-    if not sims:
+    loops = [(r.label, ms) for r in runs for m, s in r.sims.items() if m == mode and (ms := loop_ms(s)) is not None]
+    if not loops:
         return None
-    worst_label, worst = max(((label, loop_ms(s)) for label, s in sims), key=lambda item: item[1])
+    worst_label, worst = max(loops, key=lambda item: item[1])
     status = "beaten" if worst * BEATEN_FACTOR <= PAPER_LOOP_MS else ("matched" if worst < PAPER_LOOP_MS else "short")
     what = "planner + MPC + IK" if mode != "torque" else "planner + MPC + IK + torque QP"
     return Claim("IV-A", f"less than 8 ms per control loop on average ({what})",

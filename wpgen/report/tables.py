@@ -61,7 +61,7 @@ def comparison_table(runs: Iterable[Run]) -> Table:
     """Position vs torque vs open loop: tracking, landing, CoP margin, speed and falls of every simulation."""
     runs = list(runs)
     pushes = any(run.scenario.pushes for run in runs)
-    header = ("run", "simulation", "CoM feedback", "CoM RMS [mm]", "CoM max [mm]", "landing error max [mm]",
+    header: tuple[str, ...] = ("run", "simulation", "CoM feedback", "CoM RMS [mm]", "CoM max [mm]", "landing error max [mm]",
               "landing error mean [mm]", "CoP vs ZMP RMS / max [mm]", "CoP at the sole edge [%]",
               "loaded foot tilt max [mrad]", "real-time factor", "outcome")
     header += ("push survived",) if pushes else ()
@@ -117,7 +117,7 @@ def steps_table(runs: Iterable[Run]) -> Table:
         p = run.meta["planner"]
         steps = step_table(run.footsteps, run.scenario, float(p["t_max"]))
         ok = timed(steps)
-        span = (lambda c: f"{ok[c].min():.2f}..{ok[c].max():.2f}" if len(ok) else "—")
+        span = (lambda c, ok=ok: f"{ok[c].min():.2f}..{ok[c].max():.2f}" if len(ok) else "—")
         rows.append((run.label, str(len(steps)), span("duration"), span("double_support"),
                      f"{p['t_min']:g}..{p['t_max']:g}", f"{steps['advance'].max():.3f}" if len(steps) else "—",
                      f"{steps['distance_from_stance'].max():.3f}" if len(steps) else "—", f"{p['d_max']:g}"))

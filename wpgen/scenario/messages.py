@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 
-def describe(error: dict[str, Any]) -> str:
+def describe(error: Mapping[str, Any]) -> str:
     """A plain-language rendering of one pydantic error."""
     kind, msg, ctx = error.get("type", ""), error.get("msg", ""), error.get("ctx") or {}
     got = error.get("input")

@@ -140,7 +140,7 @@ def _sections(folder: Path, out: Path) -> tuple[str, list[Section]]:
     if search:
         bisect = json.loads((folder / BISECT_FILE).read_text())
         figure = _thresholds(bisect["groups"], bisect["parameter"], out, name)
-        rows = tuple((g["mode"], ", ".join(f"{k}={_fmt(v)}" for k, v in g["values"].items()) or "—", _fmt(g["passed"]),
+        rows: tuple[tuple[str, ...], ...] = tuple((g["mode"], ", ".join(f"{k}={_fmt(v)}" for k, v in g["values"].items()) or "—", _fmt(g["passed"]),
                       _fmt(g["failed"]), str(g["trials"]), g["note"] or ("" if g["finished"] else "unfinished"))
                      for g in bisect["groups"])
         table = Table("Thresholds", f"bisection of {search['parameter']} between {search['low']} and "

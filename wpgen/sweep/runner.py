@@ -209,10 +209,12 @@ def run_sweep(source: str | Path, out: Path | None = None, *, scheduler: str | N
     finally:
         rows = [results[i] for i in order] if plan.groups else [results[j.id] for j in plan.grid if j.id in results]
         if plan.groups:
+            assert spec.search is not None  # bisection groups come from a search
+            parameter = spec.search.parameter
             rows.sort(key=lambda r: (next((k for k, g in enumerate(plan.groups) if _same(r, g)), 0),
-                                     r["values"].get(spec.search.parameter, 0)))
+                                     r["values"].get(parameter, 0)))
             summary.bisect = [g.summary() for g in plan.groups]
-            store.write_json(BISECT_FILE, {"parameter": spec.search.parameter, "groups": summary.bisect})
+            store.write_json(BISECT_FILE, {"parameter": parameter, "groups": summary.bisect})
         if rows:
             store.write_results(rows)
     summary.total = len(results) if plan.groups else summary.total

@@ -20,6 +20,7 @@ scenario before anything runs.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any, Literal, Union
 
@@ -74,8 +75,10 @@ class Range(_Model):
             if self.num == 1:
                 return [self.start]
             return [round(self.start + i * (self.stop - self.start) / (self.num - 1), 10) for i in range(self.num)]
-        count = math.floor((self.stop - self.start) / self.step + 1e-9) + 1
-        return [round(self.start + i * self.step, 10) for i in range(count)]
+        step = self.step
+        assert step is not None  # _one_of: exactly one of step and num
+        count = math.floor((self.stop - self.start) / step + 1e-9) + 1
+        return [round(self.start + i * step, 10) for i in range(count)]
 
 
 class Bisect(_Model):
@@ -172,14 +175,14 @@ _TYPE_ERRORS = {"list_type", "dict_type", "string_type", "model_type", "model_at
 _UNION_TAGS = {"list[any]", "Range", "str", "dict[str,any]", "float", "int", "bool"}
 
 
-def _chosen(errors: list[dict[str, Any]]) -> dict[str, Any]:
+def _chosen(errors: Sequence[Mapping[str, Any]]) -> Mapping[str, Any]:
     """The error to report: for a value that may take several forms, the one of the form it took (not "must be a list")."""
     first = errors[0]
     same = [e for e in errors if e["loc"][:2] == first["loc"][:2]]
     return next((e for e in same if e["type"] not in _TYPE_ERRORS), first)
 
 
-def _field_of(error: dict[str, Any]) -> tuple[Any, ...]:
+def _field_of(error: Mapping[str, Any]) -> tuple[Any, ...]:
     return tuple(p for p in error["loc"] if not (isinstance(p, str) and (p in _UNION_TAGS or p.startswith("function-"))))
 
 

@@ -21,7 +21,8 @@ def run_job(job: dict[str, Any]) -> dict[str, Any]:
     import wpgen
 
     started = time.perf_counter()
-    status, error, metrics = "failed", None, {}
+    status, error = "failed", None
+    metrics: dict[str, Any] = {}
     try:
         metrics, fell = _run(job)
         status = "fell" if fell else "ok"
@@ -50,9 +51,8 @@ def _run(job: dict[str, Any]) -> tuple[dict[str, Any], bool]:
         from wpgen.pipeline import plan_scenario
 
         return plan_metrics(plan_scenario(scenario)), False
-    from wpgen.sim.runner import simulate
-
     from wpgen.sim.pushes import stop_at
+    from wpgen.sim.runner import simulate
 
     should_stop = None
     if job.get("stop_after_push") is not None and scenario.pushes:

@@ -121,7 +121,7 @@ class Backend(abc.ABC):
     def solve(self, tick: TickData) -> QpSolution:
         """Solve eq. 19 for one tick."""
 
-    def reset(self) -> None:
+    def reset(self) -> None:  # noqa: B027 (an optional hook: backends without a warm start keep this no-op)
         """Forget the warm start (the next solve starts cold)."""
 
 
