@@ -23,6 +23,10 @@ assets: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -q
 
+lint: $(STAMP)
+	$(VENV)/bin/ruff check wpgen tests setup.py
+	$(VENV)/bin/mypy
+
 demo: install
 	$(WPGEN) validate scenarios/*.yaml
 	$(WPGEN) plan scenarios/turn_right.yaml
