@@ -23,8 +23,8 @@ from wpgen.control.feedback import ComFeedback
 from wpgen.control.state import RobotState
 from wpgen.ik.whole_body import TaskErrors, UnreachableTargetError, WholeBodyIk
 from wpgen.params import DT, IkParams
-from wpgen.robot import Robot
 from wpgen.planner.angles import yaw_difference
+from wpgen.robot import Robot
 from wpgen.timing import Timings
 
 STANCE_OFFSET_DECAY = 0.1

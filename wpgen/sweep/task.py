@@ -21,7 +21,8 @@ def run_job(job: dict[str, Any]) -> dict[str, Any]:
     import wpgen
 
     started = time.perf_counter()
-    status, error, metrics = "failed", None, {}
+    status, error = "failed", None
+    metrics: dict[str, Any] = {}
     try:
         metrics, fell = _run(job)
         status = "fell" if fell else "ok"
@@ -51,7 +52,6 @@ def _run(job: dict[str, Any]) -> tuple[dict[str, Any], bool]:
 
         return plan_metrics(plan_scenario(scenario)), False
     from wpgen.loop.closed_loop import simulate
-
     from wpgen.loop.pushes import stop_at
 
     should_stop = None
