@@ -108,10 +108,10 @@ def test_a_torque_mode_fixed_step_walk_corrects_its_footholds_from_the_measured_
     stance foot (MuJoCo measures the feet; sub-millimetre here), with the sequence's timing."""
     from types import SimpleNamespace
 
+    from wpgen.loop.closed_loop import simulate
     from wpgen.planner import plan_walk
     from wpgen.robot import load_robot
     from wpgen.scenario import parse_scenario, stage_params
-    from wpgen.loop.closed_loop import simulate
 
     scenario = parse_scenario("""
 name: torque_steps

@@ -8,9 +8,17 @@ import pytest
 
 from wpgen.errors import InputError
 from wpgen.mpc.rules import check_mpc_params
-from wpgen.params import ControllerParams, IkParams, MpcParams, PlannerParams, PlantParams, field_problems, parameter_table
-from wpgen.sim.sensor_params import SENSOR_PRESETS, SensorParams
+from wpgen.params import (
+    ControllerParams,
+    IkParams,
+    MpcParams,
+    PlannerParams,
+    PlantParams,
+    field_problems,
+    parameter_table,
+)
 from wpgen.robot import read_robot_yaml
+from wpgen.sim.sensor_params import SENSOR_PRESETS, SensorParams
 
 README = (Path(__file__).parent.parent / "README.md").read_text(encoding="utf-8")
 

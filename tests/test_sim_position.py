@@ -19,9 +19,9 @@ from typer.testing import CliRunner
 
 from wpgen.cli import app
 from wpgen.errors import InputError
+from wpgen.loop.closed_loop import simulate
 from wpgen.robot import load_robot
 from wpgen.scenario import parse_scenario
-from wpgen.loop.closed_loop import simulate
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -12,12 +12,12 @@ import pytest
 from wpgen.control.state import pinocchio_state
 from wpgen.control.torque_qp import TORQUE_LIMIT_TOLERANCE, TorqueQp
 from wpgen.control.torque_types import FootReference, TorqueReference
+from wpgen.loop.closed_loop import simulate
 from wpgen.params import ControllerParams, build_params
 from wpgen.robot import load_robot
 from wpgen.scenario import parse_scenario
 from wpgen.sim.measure import Sensors
 from wpgen.sim.mujoco_model import load_scene, mujoco_index, standing_state, use_actuators
-from wpgen.loop.closed_loop import simulate
 from wpgen.timing import CONTROLLER_MODULES
 
 WALK = """

@@ -186,8 +186,8 @@ def test_largest_push_is_the_sweeps_bisection(monkeypatch: pytest.MonkeyPatch, t
 
 
 def test_stop_at_ends_a_simulation_on_the_control_grid() -> None:
-    from wpgen.params import DT
     from wpgen.loop.pushes import stop_at
+    from wpgen.params import DT
 
     should_stop = stop_at(0.05)
     assert [should_stop() for _ in range(7)] == [False] * round(0.05 / DT) + [True, True]

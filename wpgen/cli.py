@@ -327,8 +327,8 @@ def simulate(
     with _errors():
         import signal
 
-        from wpgen.sim.render import check_snapshot_times, check_video_path
         from wpgen.loop.session import prepare_run, sim_name, simulate_into
+        from wpgen.sim.render import check_snapshot_times, check_video_path
 
         if video is not None:
             check_video_path(video)
@@ -431,8 +431,8 @@ def push(
 ) -> None:
     """Largest lateral chest push (0.1 s) the walk survives, by bisection over the force."""
     with _errors():
-        from wpgen.scenario import load_scenario
         from wpgen.loop.pushes import largest_push
+        from wpgen.scenario import load_scenario
 
         if direction not in (1, -1):
             raise typer.BadParameter("--direction must be 1 or -1")
@@ -464,11 +464,10 @@ def report(
     (default reports/<folder name>/).
     """
     with _errors():
+        from wpgen.provenance import SOURCE_ROOT
         from wpgen.report.build import build_report, default_out
         from wpgen.report.paper import paper_targets
         from wpgen.report.runs import MODES
-        from wpgen.provenance import SOURCE_ROOT
-
         from wpgen.sweep import is_sweep_folder
 
         if targets and len(targets) == 1 and is_sweep_folder(targets[0]):

@@ -29,11 +29,11 @@ from wpgen.control.state import pinocchio_state
 from wpgen.control.torque_qp import TorqueQp
 from wpgen.control.torque_types import FootReference, TorqueReference
 from wpgen.ik.whole_body import mean_yaw
+from wpgen.loop.metrics import LANDING_DELAY
 from wpgen.params import ControllerParams, build_params
 from wpgen.planner.angles import yaw_difference
 from wpgen.robot import Robot, load_robot
 from wpgen.sim.measure import Sensors
-from wpgen.loop.metrics import LANDING_DELAY
 from wpgen.sim.mujoco_model import MujocoIndex, load_scene, mujoco_index, use_actuators
 from wpgen.sim.plant import FallMonitor
 

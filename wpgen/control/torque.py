@@ -18,11 +18,11 @@ from typing import Any
 import numpy as np
 
 from wpgen.architecture import BodyReferences
-from wpgen.errors import InputError
 from wpgen.control.base import PositionCommand
 from wpgen.control.state import RobotState, pinocchio_state
 from wpgen.control.torque_qp import TorqueQp
 from wpgen.control.torque_types import FootReference, TorqueCommand, TorqueReference
+from wpgen.errors import InputError
 from wpgen.ik.whole_body import UnreachableTargetError, WholeBodyIk, mean_yaw
 from wpgen.params import DT, ControllerParams, IkParams
 from wpgen.robot import Robot
@@ -124,7 +124,7 @@ class TorqueController:
     def metrics(self) -> dict[str, Any]:
         """``torque_clipped_ticks`` (QP solves whose own solution exceeded a torque limit beyond the solver's
         tolerance, before clipping; settling included) and ``torque_excess_max`` [N m] (the largest excess)."""
-        limits = self.qp.statistics()["limits"]
+        limits: Any = self.qp.statistics()["limits"]
         return {"torque_clipped_ticks": int(limits["clipped_solves"]), "torque_excess_max": float(limits["excess_max"])}
 
     def stats(self) -> dict[str, Any]:

@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any, Callable, Literal, cast
 
 import numpy as np
 import pandas as pd
@@ -151,7 +151,8 @@ def simulate(
 
         controller = TorqueController(robot, cparams, params["ik"])
     sensing = Sensing(scenario, robot, params, controller.period)
-    plant = MujocoPlant(robot, mode, cparams, controller.period, sensing.sensors, sensing.seed, timings)
+    plant = MujocoPlant(robot, cast(Literal["position", "torque"], mode), cparams, controller.period, sensing.sensors,
+                        sensing.seed, timings)
     for push in scenario.pushes:
         plant.add_push(push.t, push.body, push.force, push.duration)
     if zmp_shift is None and params["mpc"].momentum_correction:

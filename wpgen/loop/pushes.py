@@ -64,8 +64,8 @@ def stop_at(t_stop: float, dt: float = DT) -> Callable[[], bool]:
 def survives(scenario: Any, mode: str, feedback: str | None, t_push: float, force: float, *, duration: float = 0.1,
              watch: float = 2.5, body: str = "chest") -> bool:
     """Whether the walk survives a push of `force` [N] along world y at `t_push` [s] (simulated until t_push + watch)."""
-    from wpgen.scenario.schema import Push
     from wpgen.loop.closed_loop import simulate
+    from wpgen.scenario.schema import Push
 
     pushed = scenario.model_copy(update={"pushes": [Push(t=t_push, body=body, force=[0.0, force, 0.0], duration=duration)]})
     result = simulate(pushed, mode, feedback=feedback, should_stop=stop_at(t_push + watch))

@@ -149,9 +149,9 @@ def simulate_into(scenario: Any, folder: Path, mode: str, *, feedback: str | Non
     ``sim_<mode>.partial.*``, beside a previous complete result, which stays as it was; its stills are
     ``sim_<mode>.partial_snapshot_*``, and no video is rendered (the user asked to stop).
     """
-    from wpgen.robot import load_robot
-    from wpgen.loop.outputs import write_sim
     from wpgen.loop.closed_loop import simulate
+    from wpgen.loop.outputs import write_sim
+    from wpgen.robot import load_robot
 
     result = simulate(scenario, mode, feedback=feedback, zmp_shift=planned_zmp_shift(folder), on_progress=on_progress,
                       should_stop=should_stop)
@@ -183,7 +183,6 @@ def planned_zmp_shift(folder: Path):
     shift from the plan it walks (``PlanningLoop(plan_shift=True)``).
     """
     import pandas as pd
-
     import pyarrow as pa
 
     path = Path(folder) / "trajectory.parquet"

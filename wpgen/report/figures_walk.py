@@ -8,13 +8,13 @@ from pathlib import Path
 import numpy as np
 from matplotlib.patches import Polygon
 
+from wpgen.loop.metrics import cop_margins
 from wpgen.planner.foot_offset import foot_offset, lateral_offset
 from wpgen.report.figure import COLORS, Figure, legend_above, new_figure, save
 from wpgen.report.runs import Run
 from wpgen.report.steps import step_table, timed
 from wpgen.report.support import planned_support
 from wpgen.robot import load_robot
-from wpgen.loop.metrics import cop_margins
 
 
 def unicycle_at_footholds(run: Run) -> np.ndarray:

@@ -169,8 +169,8 @@ def gather_run(target: Path, runs_dir: Path, modes: tuple[str, ...] = MODES,
         InputError: The target is neither a scenario file nor a run folder, a run folder cannot be read or written.
     """
     from wpgen.io import check_plan_readable, read_meta
-    from wpgen.scenario import load_scenario
     from wpgen.loop.session import scenario_of_run, simulate_into
+    from wpgen.scenario import load_scenario
 
     target = Path(target)
     if target.is_dir():

@@ -19,8 +19,9 @@ def with_sensing(scenario: Scenario, *, sensors: str | None = None, seed: int | 
     controller: dict[str, Any] = {k: v for k, v in (("delay", delay), ("state_estimation", estimation)) if v is not None}
     if not plant and not controller:
         return scenario
-    return scenario.model_copy(update={"plant": scenario.plant.model_copy(update=plant),
-                                       "controller": scenario.controller.model_copy(update=controller)})
+    sections: Any = (scenario.plant, scenario.controller)  # pydantic models made at import (schema.py)
+    return scenario.model_copy(update={"plant": sections[0].model_copy(update=plant),
+                                       "controller": sections[1].model_copy(update=controller)})
 
 
 __all__ = ["with_sensing"]

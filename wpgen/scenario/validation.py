@@ -19,7 +19,16 @@ from pydantic import ValidationError
 from wpgen.errors import InputError, ScenarioError, UnknownRobotError
 from wpgen.mpc.backends import backend_chain
 from wpgen.mpc.rules import mpc_param_problems
-from wpgen.params import DT, ControllerParams, IkParams, MpcParams, PlannerParams, PlantParams, build_params, field_problems
+from wpgen.params import (
+    DT,
+    ControllerParams,
+    IkParams,
+    MpcParams,
+    PlannerParams,
+    PlantParams,
+    build_params,
+    field_problems,
+)
 from wpgen.planner.rules import Problem, reference_problems
 from wpgen.robot import read_robot_yaml, urdf_location
 from wpgen.scenario.messages import describe

@@ -27,8 +27,8 @@ from wpgen.observation import Observation
 from wpgen.params import DT, ControllerParams
 from wpgen.robot import Robot
 from wpgen.sim.measure import Measurement, Sensors
-from wpgen.sim.mujoco_model import load_scene, use_actuators
 from wpgen.sim.mujoco_index import mujoco_index
+from wpgen.sim.mujoco_model import load_scene, use_actuators
 from wpgen.sim.sensor_params import SensorParams, sensor_params
 from wpgen.sim.sensors import SensorModel
 from wpgen.timing import Timings

@@ -68,8 +68,8 @@ def _run(job: dict[str, Any]) -> tuple[dict[str, Any], bool]:
 
 def warm_up() -> str:
     """Import the heavy modules once per worker, before the clock of a sweep starts (``Client.run``)."""
-    import wpgen.pipeline  # noqa: F401
     import wpgen.loop.closed_loop  # noqa: F401
+    import wpgen.pipeline  # noqa: F401
 
     return f"{socket.gethostname()}:{os.getpid()}"
 
