@@ -41,8 +41,8 @@ paper's "less than 8 ms" speaks of (IV-A) is their sum per 10 ms tick. ``momentu
 new plan for the MPC's momentum correction (:mod:`wpgen.dynamics.loop_shift`), at replans."""
 
 MODULES = (*CONTROLLER_MODULES, "estimation", "measure", "physics", "tick")
-"""Every module the simulation loop times: the controller's, the floating-base estimator (it runs in every
-simulation, for the log's ``est_*`` columns, and feeds the controllers under ``controller.state_estimation:
+"""Every module the simulation loop times: the controller's, the floating-base estimator (for the log's ``est_*`` columns
+unless the sensors are ideal on the ground truth; it feeds the controllers under ``controller.state_estimation:
 estimated``), the simulated sensors (the truth and the observation read, logging), the MuJoCo physics steps and the
 whole tick (``wpgen.loop.closed_loop``)."""
 

@@ -86,6 +86,9 @@ class Sensing:
         self.preset, self.seed = plant.sensors, plant.seed
         self.sensors = sensor_settings(scenario, robot.defaults)
         self.estimation = state_estimation(cparams.state_estimation, self.preset)
+        self.estimates = self.estimation == "estimated" or self.preset != "ideal"
+        """The estimator runs (the log's ``est_*`` columns): whenever the sensors are not ideal or the controllers
+        run on it; with ideal sensors on the ground truth (the default) it is left out (0.3 ms a tick, measured)."""
         self.delay = cparams.delay
         self.ticks = delay_ticks(cparams.delay * 1e-3, period)
 
@@ -180,7 +183,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
     obs = plant.start(start.base_position, start.base_quat_wxyz, start.q, params["controller"].settle_time,
                       hold=lambda truth: controller.hold(refs, truth))
     estimated = sensing.estimation == "estimated"
-    estimate = estimator.reset(obs, refs.lfoot, refs.rfoot)
+    estimate = estimator.reset(obs, refs.lfoot, refs.rfoot) if sensing.estimates else None
     state: Any = estimate if estimated else plant.truth()
     delay = DelayLine(sensing.ticks, controller.hold(refs, state) if sensing.ticks else start)
     fell_reason: str | None = None
@@ -198,10 +201,13 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
     def act(command: Any) -> Any:
         """Apply a command (through the delay line) for one period; the controllers' next state."""
         nonlocal estimate
-        observation = plant.step(delay.push(command))
-        started = time.perf_counter()
-        estimate = estimator.update(observation)
-        timings.add("estimation", time.perf_counter() - started)
+        if sensing.estimates:
+            observation = plant.step(delay.push(command))
+            started = time.perf_counter()
+            estimate = estimator.update(observation)
+            timings.add("estimation", time.perf_counter() - started)
+        else:
+            plant.actuate(delay.push(command))
         return estimate if estimated else plant.truth()
 
     for k in range(loop.n):
@@ -264,7 +270,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
                            "max_correction": com_feedback.max_correction, "blend": com_feedback.blend},
         "pushes": [{"t": p.t, "body": p.body, "force": list(p.force), "duration": p.duration} for p in scenario.pushes],
         "metrics": {**sim_metrics(frame, plan, robot), **controller.metrics()},
-        "estimator": estimator_metrics(frame),
+        "estimator": estimator_metrics(frame) if sensing.estimates else None,
         "controller": controller.stats(),
         "timings": timings.summary(),
         "feet_corrections": loop.planner.corrections,

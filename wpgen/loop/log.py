@@ -15,7 +15,8 @@ EST_COLUMNS = (["est_base_x", "est_base_y", "est_base_z", "est_base_qw", "est_ba
                + ["est_lfoot_contact", "est_rfoot_contact"])
 """The floating-base estimate of the sample (:class:`~wpgen.estimation.FloatingBaseEstimator`), beside the truth:
 base origin [m] and orientation (w, x, y, z), CoM [m] and its velocity [m/s], soles (x, y, z [m], yaw [rad]) in the
-world frame; ``est_*_contact`` the Schmitt trigger's contact state (0/1)."""
+world frame; ``est_*_contact`` the Schmitt trigger's contact state (0.0/1.0, floats). Every est_ column is NaN where the estimator does not run
+(ideal sensors on the ground truth, :attr:`~wpgen.loop.closed_loop.Sensing.estimates`)."""
 
 STATUS_CODES = {"ok": 0, "solved": 0, "uncorrected": 1, "relaxed": 1, "held": 2, "fallback": 3}
 """``command_status`` column: how the command of each sample was obtained (0 as asked; 1 position: the CoM
@@ -50,7 +51,8 @@ class SimLog:
         )
 
     def append(self, m: Measurement, refs: BodyReferences, com_target: np.ndarray, q_ref: np.ndarray,
-               status: int, zmp: np.ndarray, est: EstimatedState) -> None:
+               status: int, zmp: np.ndarray, est: EstimatedState | None) -> None:
+        """One row: the truth `m`, the references, the command computed for the sample, the estimate (None: NaN)."""
         left, right = m.contacts["left"], m.contacts["right"]
         self.rows.append(np.concatenate([
             [refs.t], m.com, refs.com, com_target, m.com_vel,
@@ -59,14 +61,20 @@ class SimLog:
             [left.fz, right.fz], left.cop, right.cop, m.cop(),
             left.force[:2], left.torque, right.force[:2], right.torque,
             m.base_position, m.base_quat_wxyz, m.q, q_ref, m.tau, [status],
-            est.base_position, est.base_quat_wxyz, est.com, est.com_vel, est.lfoot, est.rfoot,
-            [float(est.contacts["left"].loaded), float(est.contacts["right"].loaded)],
+            self._estimate(est),
         ]))
+
+    @staticmethod
+    def _estimate(est: EstimatedState | None) -> np.ndarray:
+        if est is None:
+            return np.full(len(EST_COLUMNS), np.nan)
+        return np.concatenate([est.base_position, est.base_quat_wxyz, est.com, est.com_vel, est.lfoot, est.rfoot,
+                               [float(est.contacts["left"].loaded), float(est.contacts["right"].loaded)]])
 
     def frame(self) -> pd.DataFrame:
         data = np.vstack(self.rows) if self.rows else np.zeros((0, len(self.columns)))
         frame = pd.DataFrame(data, columns=self.columns)
-        for c in ("lfoot_contact_ref", "rfoot_contact_ref", "command_status", "est_lfoot_contact", "est_rfoot_contact"):
+        for c in ("lfoot_contact_ref", "rfoot_contact_ref", "command_status"):
             frame[c] = frame[c].astype(np.int8)
         return frame
 

@@ -209,8 +209,16 @@ class MujocoPlant:
                 d.xfrc_applied[push.body_id, :3] += push.force
 
     def step(self, command: SetPoints | Torques) -> Observation:
+        """Apply a command for one period (:meth:`actuate`) and read the sensors."""
+        self.actuate(command)
+        started = time.perf_counter()
+        obs = self.observe()
+        self.timings.add("measure", time.perf_counter() - started)
+        return obs
+
+    def actuate(self, command: SetPoints | Torques) -> None:
         """Apply a command for one period (position: set-points ``q`` from the previous ones; torque: ``tau``
-        held) and read the sensors."""
+        held), without reading the sensors (a loop on the ground truth with ideal sensors needs no reading)."""
         started = time.perf_counter()
         if self.mode == "position":
             q = np.asarray(command.q, float)  # type: ignore[union-attr]
@@ -218,11 +226,7 @@ class MujocoPlant:
             self._applied = q
         else:
             self.step_torque(command.tau)  # type: ignore[union-attr]
-        stepped = time.perf_counter()
-        self.timings.add("physics", stepped - started)
-        obs = self.observe()
-        self.timings.add("measure", time.perf_counter() - stepped)
-        return obs
+        self.timings.add("physics", time.perf_counter() - started)
 
     def step_position(self, q_from: np.ndarray, q_to: np.ndarray) -> None:
         """One period of position control: set-points from q_from to q_to (23,) [rad], linear in time."""
