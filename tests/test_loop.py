@@ -74,8 +74,8 @@ def test_a_delay_shifts_the_applied_command_by_as_many_ticks(monkeypatch, short_
     computed: list = []
     applied: list = []
     _spy(monkeypatch, TorqueController, "command", computed)
-    original = MujocoPlant.step
-    monkeypatch.setattr(MujocoPlant, "step", lambda self, command: (applied.append(command.tau), original(self, command))[1])
+    original = MujocoPlant.actuate  # ideal sensors on the truth: the loop actuates without reading the sensors
+    monkeypatch.setattr(MujocoPlant, "actuate", lambda self, command: (applied.append(command.tau), original(self, command))[1])
     result = simulate(with_sensing(short_walk, delay=20.0), "torque", should_stop=stop_at(0.2))
     assert result.info["delay"] == 20.0 and result.info["delay_periods"] == 2
     taus = [r.tau for _, r in computed]
