@@ -61,7 +61,7 @@ def apply_override(data: dict[str, Any], path: str, value: Any) -> dict[str, Any
     return result
 
 
-_STAGES = ("planner", "mpc", "ik", "controller")
+_STAGES = ("planner", "mpc", "ik", "controller", "plant")
 """Top-level scenario sections that may be absent (their overrides are created)."""
 
 
