@@ -169,7 +169,7 @@ def test_largest_push_is_the_sweeps_bisection(monkeypatch: pytest.MonkeyPatch, t
                                               fell: float | None, trials: int) -> None:
     """wpgen.loop.pushes bisects with BisectGroup (one bisection in the code): same brackets, trials counted."""
     import wpgen.pipeline
-    from wpgen.sim import pushes
+    from wpgen.loop import pushes
 
     tried = []
 
