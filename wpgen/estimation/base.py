@@ -218,8 +218,8 @@ class FloatingBaseEstimator:
         com = p + R @ com_base
         com_vel = R @ (v_base + _cross(omega, com_base) + vcom_rel)
         feet, tilts, out_contacts = {}, {}, {}
-        for foot in FEET:  # a pinned foot is where odometry holds it; the others by kinematics
-            R_ws, p_ws = self.pinned[foot] if foot in self.pinned else (R @ R_bs[foot], p + R @ p_bs[foot])
+        for foot in FEET:
+            R_ws, p_ws = R @ R_bs[foot], p + R @ p_bs[foot]
             feet[foot] = np.array([p_ws[0], p_ws[1], p_ws[2], _yaw(R_ws)])
             tilts[foot] = np.array([math.atan2(R_ws[2, 1], R_ws[2, 2]), math.asin(max(-1.0, min(1.0, -R_ws[2, 0])))])
             f_sole, t_sole = wrench[foot]
