@@ -37,22 +37,39 @@ from wpgen.sim.mujoco_index import MOTOR_GROUP, POSITION_GROUP, MujocoIndex, muj
 def load_mjcf(robot: Robot, path: Path) -> mujoco.MjModel:
     """Compile an MJCF file of the robot, resolving its mesh file names in the installed package.
 
+    Raises:
+        ModelError: if the file is missing or does not compile.
+    """
+    return compile_spec(mjcf_spec(robot, path), path)
+
+
+def mjcf_spec(robot: Robot, path: Path) -> mujoco.MjSpec:
+    """The editable spec of an MJCF file of the robot, its mesh file names resolved in the installed package.
+
     Each mesh becomes the absolute path of the installed file, which MuJoCo takes as it is
     (``meshdir`` and ``assets/`` are not used); a name the package does not hold is left to ``meshdir``.
 
     Raises:
-        ModelError: if the file is missing or does not compile.
+        ModelError: if the file is missing or not valid MJCF.
     """
     if not Path(path).is_file():
         raise ModelError(f"MuJoCo model not found: {path} (run `wpgen models build --robot {robot.name}`)")
     folder = mesh_dir(robot)
     try:
         spec = mujoco.MjSpec.from_file(str(path))
-        for mesh in spec.meshes:
-            # <include> prefixes file names with the included file's folder: keep the bare name.
-            installed = folder / Path(mesh.file).name
-            if installed.is_file():
-                mesh.file = str(installed)
+    except ValueError as exc:
+        raise ModelError(f"{path}: {exc}") from exc
+    for mesh in spec.meshes:
+        # <include> prefixes file names with the included file's folder: keep the bare name.
+        installed = folder / Path(mesh.file).name
+        if installed.is_file():
+            mesh.file = str(installed)
+    return spec
+
+
+def compile_spec(spec: mujoco.MjSpec, path: Path) -> mujoco.MjModel:
+    """``spec.compile()``, a failure raised as :class:`ModelError` naming ``path``."""
+    try:
         return spec.compile()
     except ValueError as exc:
         raise ModelError(f"{path}: {exc}") from exc
@@ -60,7 +77,12 @@ def load_mjcf(robot: Robot, path: Path) -> mujoco.MjModel:
 
 def load_scene(robot: Robot) -> mujoco.MjModel:
     """The compiled ``models/<robot>/scene.xml`` (robot + floor), meshes from the installed package."""
-    return load_mjcf(robot, robot.folder / "scene.xml")
+    return load_mjcf(robot, scene_path(robot))
+
+
+def scene_path(robot: Robot) -> Path:
+    """``models/<robot>/scene.xml``: the robot and the floor."""
+    return robot.folder / "scene.xml"
 
 
 def use_actuators(model: mujoco.MjModel, kind: Literal["position", "torque"]) -> None:
@@ -74,9 +96,12 @@ def use_actuators(model: mujoco.MjModel, kind: Literal["position", "torque"]) ->
 __all__ = [
     "STAND_KEY",
     "MujocoIndex",
+    "compile_spec",
     "load_mjcf",
     "load_scene",
+    "mjcf_spec",
     "mujoco_index",
+    "scene_path",
     "standing_state",
     "use_actuators",
 ]
