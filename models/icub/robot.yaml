@@ -79,6 +79,26 @@ actuation:
   # controller.torque_max (50 N m); the legs' URDF efforts (55.5 N m hip pitch, 37 N m the others) are kept.
   effort_placeholder: 1000.0
 
+# The plant's own description (wpgen/sim/plant_model.py, parameters in wpgen/sim/plant_params.py): what the
+# simulated robot is made of beyond the controllers' model. Joint groups share drive values (armature, friction,
+# torque limits): the hip pitch joints have 150:1 drives, the other leg joints 100:1 (research/realism.md).
+joint_groups:
+  hip_pitch: [l_hip_pitch, r_hip_pitch]
+  legs: [l_hip_roll, l_hip_yaw, l_knee, l_ankle_pitch, l_ankle_roll, r_hip_roll, r_hip_yaw, r_knee, r_ankle_pitch,
+         r_ankle_roll]
+  torso: [torso_pitch, torso_roll, torso_yaw]
+  arms: [l_shoulder_pitch, l_shoulder_roll, l_shoulder_yaw, l_elbow, r_shoulder_pitch, r_shoulder_roll, r_shoulder_yaw,
+         r_elbow]
+# The moving links below the hip yaw (thighs, shanks, feet): with plant.self_collision each leg's collide with the
+# other leg's, not with their own (a swing leg cannot pass through the stance leg).
+leg_links:
+  left: [l_upper_leg, l_lower_leg, l_ankle_1, l_ankle_2]
+  right: [r_upper_leg, r_lower_leg, r_ankle_1, r_ankle_2]
+# The visual sole meshes: plant.foot_geometry "sole" widens each foot box to their extent (0.199 x 0.098 m).
+sole_meshes:
+  left: sim_sea_2-5_l_sole_prt-binary
+  right: sim_sea_2-5_r_sole_prt-binary
+
 # Stage defaults: iCub's values, each with its source, are the defaults of wpgen/params.py (one source; the README's
 # parameter table lists them). A section here overrides them for this robot; iCub needs no override.
 planner: {}
