@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from wpgen.errors import InputError
+from wpgen.params import field_problems
 from wpgen.robot import load_robot
 from wpgen.sim.actuator_model import ActuatorModel
 from wpgen.sim.measure import Sensors
@@ -270,7 +271,10 @@ def test_the_icub_plant_stands_on_its_servos(robot, icub) -> None:
     assert np.linalg.norm(data.qvel) < 0.05
 
 
-def test_params_are_declared_for_every_group() -> None:
+def test_params_are_declared_for_every_group_and_the_presets_valid() -> None:
+    for preset in ("ideal", "icub"):
+        assert field_problems(plant_params(preset), "plant") == []
+    assert field_problems(plant_params("icub", {"floor_friction": -1.0}), "plant") != []
     names = {f for f in PlantParams.__dataclass_fields__}
     for group in ("hip_pitch", "legs", "torso", "arms"):
         for quantity in ("armature", "damping", "friction", "torque_limit"):

@@ -92,9 +92,8 @@ def build_plant_model(robot: Robot, mode: Literal["position", "torque"], params:
     model = compile_spec(spec, path)
     use_actuators(model, mode)
     index = mujoco_index(robot, model)
-    dofs = index.qvel
-    motors = index.motor_actuators
-    torque_limit = np.minimum(model.actuator_ctrlrange[motors, 1], model.jnt_actfrcrange[model.dof_jntid[dofs], 1])
+    torque_limit = np.minimum(model.actuator_ctrlrange[index.motor_actuators, 1],
+                              model.jnt_actfrcrange[model.dof_jntid[index.qvel], 1])
     velocity_limit = joint_velocity_limits(robot, params) if params.velocity_limits else None
     gain = (np.random.default_rng((seed, STREAMS["torque_gain"])).uniform(
         1.0 - params.torque_gain_error, 1.0 + params.torque_gain_error, len(robot.joints))
@@ -105,27 +104,12 @@ def build_plant_model(robot: Robot, mode: Literal["position", "torque"], params:
                               params.velocity_limit_band)
     left, right = (tuple(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, g) for g in leg_geoms[s]) for s in SIDES)
     monitor = SelfCollisionMonitor(model.ngeom, left, right)
-    joints = {}
-    for i, name in enumerate(robot.joints):
-        dof = int(dofs[i])
-        joints[name] = {
-            "group": groups.joint_group[name],
-            "armature": float(model.dof_armature[dof]),
-            "damping": float(model.dof_damping[dof]),
-            "frictionloss": float(model.dof_frictionloss[dof]),
-            "torque_limit": float(torque_limit[i]) if mode == "torque" else float(model.jnt_actfrcrange[
-                model.dof_jntid[dof], 1]),
-            "velocity_limit": None if velocity_limit is None else float(velocity_limit[i]),
-        }
-        if mode == "torque":
-            joints[name]["torque_gain"] = float(gain[i])
-    servo = index.position_actuators[0]
-    applied: dict[str, Any] = {
+    applied = {
         "preset": preset,
         "seed": seed,
         "mode": mode,
         "params": to_dict(params),
-        "joints": joints,
+        "joints": joint_record(robot, model, groups, mode, torque_limit, velocity_limit, gain),
         "links": {name: {**draw, "mass": float(model.body_mass[model.body(name).id]),
                          "com": model.body_ipos[model.body(name).id].tolist(),
                          "inertia": model.body_inertia[model.body(name).id].tolist()}
@@ -134,10 +118,10 @@ def build_plant_model(robot: Robot, mode: Literal["position", "torque"], params:
         "placeholder_inertias": links["boxes"],
         "floor_friction": float(model.geom_friction[index.floor_geom, 0]),
         "feet": feet,
-        "self_collision": {"enabled": params.self_collision, "left": list(leg_geoms["left"]) if params.self_collision
-                           else [], "right": list(leg_geoms["right"]) if params.self_collision else []},
-        "actuators": ({"servo_kp": float(model.actuator_gainprm[servo, 0]),
-                       "servo_kv": float(-model.actuator_biasprm[servo, 2]), "servo_lag": params.servo_lag}
+        "self_collision": {side: list(leg_geoms[side]) if params.self_collision else [] for side in SIDES},
+        "actuators": ({"servo_kp": float(model.actuator_gainprm[index.position_actuators[0], 0]),
+                       "servo_kv": float(-model.actuator_biasprm[index.position_actuators[0], 2]),
+                       "servo_lag": params.servo_lag}
                       if mode == "position" else
                       {"torque_bandwidth": params.torque_bandwidth, "time_constant": float(time_constant)}),
     }
@@ -149,6 +133,29 @@ def nominal_scene(robot: Robot) -> mujoco.MjModel:
     """The scene as built, compiled once per robot: read (mesh vertices, geom poses, names), never changed."""
     path = scene_path(robot)
     return compile_spec(mjcf_spec(robot, path), path)
+
+
+def joint_record(robot: Robot, model: mujoco.MjModel, groups: PlantGroups, mode: str, torque_limit: np.ndarray,
+                 velocity_limit: np.ndarray | None, gain: np.ndarray) -> dict[str, dict[str, Any]]:
+    """Per joint, read back from the compiled model: group, armature [kg m^2], damping [N m s/rad], frictionloss and
+    torque limit [N m] (torque mode: the motor's; position mode: the servo's URDF peak), velocity limit [rad/s] or
+    None, and in torque mode the drawn torque gain [-]."""
+    dofs = mujoco_index(robot, model).qvel
+    out = {}
+    for i, name in enumerate(robot.joints):
+        dof = int(dofs[i])
+        peak = float(model.jnt_actfrcrange[model.dof_jntid[dof], 1])
+        out[name] = {
+            "group": groups.joint_group[name],
+            "armature": float(model.dof_armature[dof]),
+            "damping": float(model.dof_damping[dof]),
+            "frictionloss": float(model.dof_frictionloss[dof]),
+            "torque_limit": float(torque_limit[i]) if mode == "torque" else peak,
+            "velocity_limit": None if velocity_limit is None else float(velocity_limit[i]),
+        }
+        if mode == "torque":
+            out[name]["torque_gain"] = float(gain[i])
+    return out
 
 
 def set_drives(spec: mujoco.MjSpec, robot: Robot, groups: PlantGroups, params: PlantParams,
