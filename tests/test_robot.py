@@ -63,5 +63,5 @@ def test_paper_planner_defaults(robot) -> None:
 
 @pytest.mark.parametrize("name", ["../icub", "icub/../icub", "/etc", "ICUB", "nao", ""])
 def test_bad_robot_names(name: str) -> None:
-    with pytest.raises(UnknownRobotError, match="available: icub"):
+    with pytest.raises(UnknownRobotError, match="available: g1, icub, talos"):
         robot_folder(name)

@@ -130,7 +130,7 @@ def _mutated(path: str, value: object, delete: bool = False) -> str:
         ("name", "Turn Right", "name", "must match"),
         ("name", "../../etc", "name", "must match"),
         ("robot", "../icub", "robot", "must match"),
-        ("robot", "nao", "robot", "unknown robot 'nao'; available: icub"),
+        ("robot", "nao", "robot", "unknown robot 'nao'; available: g1, icub, talos"),
         ("reference.kind", "teleport", "reference", "expected one of: joystick, waypoints, steps"),
         ("reference.keyframes", [], "reference.keyframes", "at least 1"),
         ("reference.keyframes.1.x", 1.5, "reference.keyframes.1.x", "less than or equal to 1"),

@@ -88,3 +88,10 @@ class Terminated(BaseException):
     """
 
     exit_code = 143
+
+
+class RobotDescriptionError(ModelError, InputError):
+    """A robot.yaml that names what its URDF lacks (a joint, link or geometry) or is malformed: exit code 2.
+
+    A :class:`ModelError` (the robot model is inconsistent) that is also bad input: the user's description file.
+    """

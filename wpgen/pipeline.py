@@ -193,6 +193,7 @@ def meta_dict(result: PlanResult) -> dict[str, Any]:
         "reference_kind": plan.reference_kind,
         "joints": list(result.joints.joints),
         "foot_polygon": {"left": robot.soles["left"].to_dict(), "right": robot.soles["right"].to_dict()},
+        "robot_description": robot.description(),
         "planner": to_dict(result.params["planner"]),
         "mpc": to_dict(result.params["mpc"]),
         "ik": to_dict(result.params["ik"]),

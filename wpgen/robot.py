@@ -1,8 +1,9 @@
-"""The robot: Pinocchio model of the 23 controlled joints, frames, soles, defaults.
+"""The robot: Pinocchio model of the controlled joints, frames, soles, defaults.
 
 A robot is a folder ``models/<name>/`` holding ``robot.yaml`` (joints, frames,
 nominal posture, stage defaults) and the MuJoCo files built from the same URDF.
-The URDF itself comes from an installed package (``icub-models`` for iCub),
+The URDF itself comes from an installed package (``icub-models`` for iCub,
+``example-robot-data`` for Talos and the Unitree G1: :mod:`wpgen.urdf_source`),
 never from a hand-written copy.
 
 In the checkout (and its editable install) the robot folders are ``models/`` beside the
@@ -12,9 +13,9 @@ package; a wheel carries a copy in ``wpgen/_data/models/`` (setup.py), found the
 from __future__ import annotations
 
 import functools
-import importlib
 import math
 import re
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -23,8 +24,10 @@ import numpy as np
 import yaml
 
 from wpgen.actuation import Actuation, read_actuation
-from wpgen.errors import ModelError, UnknownRobotError
+from wpgen.errors import ModelError, RobotDescriptionError, UnknownRobotError
 from wpgen.params import ControllerParams, build_params
+from wpgen.robot_feet import SoleRectangle, foot_points, sole_rectangle
+from wpgen.urdf_source import OffsetFrame, UrdfSource, link_names, offset_frame, urdf_source, urdf_tree, without_meshes
 from wpgen.yaml12 import safe_load
 
 PACKAGED_MODELS_DIR = Path(__file__).resolve().parent / "_data" / "models"
@@ -45,43 +48,44 @@ MODELS_DIR = _models_dir()
 ROBOT_NAME_PATTERN = re.compile(r"^[a-z0-9_-]+$")
 
 
-@dataclass(frozen=True)
-class SoleRectangle:
-    """Sole rectangle in the sole frame [m] (x forward, y left)."""
-
-    x_min: float
-    x_max: float
-    y_min: float
-    y_max: float
-
-    def corners(self) -> np.ndarray:
-        """(4, 2) corners, counter-clockwise, in the sole frame [m]."""
-        return np.array(
-            [[self.x_min, self.y_min], [self.x_max, self.y_min], [self.x_max, self.y_max], [self.x_min, self.y_max]]
-        )
-
-    def corners_world(self, x: float, y: float, yaw: float) -> np.ndarray:
-        """(4, 2) corners in the world for a sole at (x, y) with yaw [rad]."""
-        c, s = math.cos(yaw), math.sin(yaw)
-        rot = np.array([[c, -s], [s, c]])
-        return self.corners() @ rot.T + np.array([x, y])
-
-    def shrunk(self, margin: float) -> "SoleRectangle":
-        """The rectangle moved `margin` [m] inwards on every side."""
-        return SoleRectangle(self.x_min + margin, self.x_max - margin, self.y_min + margin, self.y_max - margin)
-
-    def to_dict(self) -> dict[str, float]:
-        return {"x_min": self.x_min, "x_max": self.x_max, "y_min": self.y_min, "y_max": self.y_max}
+BASE_FORWARD = {"+x": 0.0, "-x": math.pi}
+"""robot.yaml ``frames.base_forward``: the base axis the robot faces, and the base yaw [rad] of a robot facing world +x."""
 
 
 @dataclass(frozen=True)
 class RobotFrames:
+    """Frame and geometry names of robot.yaml ``frames`` (URDF links, or frames added by an offset).
+
+    Attributes:
+        base: The URDF root link (the free joint's body).
+        left_sole, right_sole: Sole frames: x forward, z up, origin on the contact surface's plane or above it.
+        chest: Link whose orientation the IK keeps upright (pushes act on it too).
+        left_foot, right_foot: Pinocchio names (``<link>_<k>``) of the collision primitives each foot touches
+            the floor with: one box (iCub, Talos) or several spheres (G1).
+        base_forward: ``+x`` or ``-x``: the base axis the robot faces (iCub's root_link x axis points backwards).
+    """
+
     base: str
     left_sole: str
     right_sole: str
     chest: str
-    left_foot_box: str
-    right_foot_box: str
+    left_foot: tuple[str, ...]
+    right_foot: tuple[str, ...]
+    base_forward: str = "+x"
+
+    @property
+    def left_foot_box(self) -> str:
+        """The first contact geometry of the left foot (the box, for a one-box foot)."""
+        return self.left_foot[0]
+
+    @property
+    def right_foot_box(self) -> str:
+        """The first contact geometry of the right foot (the box, for a one-box foot)."""
+        return self.right_foot[0]
+
+    def foot(self, side: str) -> tuple[str, ...]:
+        """The contact geometries of foot `side` ("left" or "right")."""
+        return self.left_foot if side == "left" else self.right_foot
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,8 +103,10 @@ class Robot:
         nominal_posture: Joint angles [rad] of the nominal standing posture, in ``joints`` order.
         defaults: Stage defaults from robot.yaml ("planner", "mpc", "ik", "controller").
         model: Pinocchio model with a free-flyer root and only ``joints`` (others locked at 0 rad).
-        collision_model: Pinocchio collision model of ``model``: primitive shapes only (the foot boxes), no meshes.
+        collision_model: Pinocchio collision model of ``model``: primitive shapes only (the feet), no meshes.
         actuation: Joint drives (armature, damping, torque limits) from robot.yaml ``actuation`` and the URDF.
+        source: Where the URDF and its meshes are installed.
+        added_frames: Frames robot.yaml defines by a parent link and an offset (added to the URDF text).
     """
 
     name: str
@@ -115,11 +121,47 @@ class Robot:
     model: Any = field(repr=False)
     collision_model: Any = field(repr=False)
     actuation: Actuation = field(repr=False)
+    source: UrdfSource | None = field(default=None, repr=False)
+    added_frames: tuple[OffsetFrame, ...] = ()
 
     @property
     def mass(self) -> float:
         """Total mass [kg]."""
         return float(sum(inertia.mass for inertia in self.model.inertias))
+
+    @property
+    def base_yaw(self) -> float:
+        """Yaw [rad] of the base of a robot facing world +x: 0, or pi for a base whose x axis points backwards."""
+        return BASE_FORWARD[self.frames.base_forward]
+
+    @property
+    def mesh_root(self) -> Path:
+        """Folder the MJCF's mesh file names are relative to (the installed package's mesh folder)."""
+        if self.source is None:
+            raise ModelError(f"robot '{self.name}' has no URDF source")
+        return self.source.mesh_root
+
+    def urdf_root(self) -> ET.Element:
+        """The URDF as every stage reads it: the package's file plus ``added_frames`` (a fresh tree)."""
+        return urdf_tree(self.urdf_path, self.added_frames)
+
+    def description(self) -> dict[str, Any]:
+        """What an independent check needs to rebuild this model (meta.json ``robot_description``).
+
+        The URDF's package, version and file, the controlled joints (every other joint locked at 0 rad),
+        the frames (a frame robot.yaml adds: its parent link and offset [m]) and the feet's contact geometries.
+        """
+        spec = read_robot_yaml(self.name, self.folder.parent).get("urdf") or {}
+        frames = self.frames
+        return {
+            "urdf": {**{k: v for k, v in spec.items() if isinstance(v, str)}, "label": self.source.label if self.source else None},
+            "locked_joints_at": 0.0,
+            "frames": {"base": frames.base, "base_forward": frames.base_forward, "left_sole": frames.left_sole,
+                       "right_sole": frames.right_sole, "chest": frames.chest, "left_foot": list(frames.left_foot),
+                       "right_foot": list(frames.right_foot)},
+            "added_frames": [{"name": f.name, "parent": f.parent, "offset": list(f.offset)} for f in self.added_frames],
+            "nominal_posture": dict(zip(self.joints, self.nominal_posture.tolist())),
+        }
 
     def q_from_joints(self, base_position: np.ndarray, base_quat_xyzw: np.ndarray, joints: np.ndarray) -> np.ndarray:
         """Pinocchio configuration from a base pose (world) and joint angles in ``joints`` order."""
@@ -167,81 +209,131 @@ def read_robot_yaml(name: str, models_dir: Path = MODELS_DIR) -> dict[str, Any]:
 
 def urdf_location(spec: dict[str, Any]) -> tuple[Path, Path]:
     """(URDF path, package dir) of a robot.yaml ``urdf`` section."""
-    package = spec["urdf"]["package"]
-    if package != "icub_models":
-        raise ModelError(f"unsupported URDF package '{package}'; supported: icub_models")
-    module = importlib.import_module(package)
-    urdf = Path(module.get_model_file(spec["urdf"]["model"]))
-    share = Path(module.get_models_path()).parent.parent
-    if not urdf.is_file():
-        raise ModelError(f"URDF not found: {urdf}")
-    return urdf, share
+    source = urdf_source(spec.get("urdf"))
+    return source.urdf, source.package_dir
 
 
-def urdf_without_meshes(urdf_path: Path, *, keep_primitive_collisions: bool = True) -> str:
-    """The URDF text without visuals and without mesh collision geometry.
+def urdf_without_meshes(urdf: Path | ET.Element, *, keep_primitive_collisions: bool = True) -> str:
+    """The URDF text (a file, or a tree such as :meth:`Robot.urdf_root`) without visuals and mesh collisions."""
+    root = urdf if isinstance(urdf, ET.Element) else ET.parse(urdf).getroot()
+    return without_meshes(root, keep_primitive_collisions=keep_primitive_collisions)
 
-    Planning needs joints, frames, inertias and the foot collision boxes only;
-    dropping the meshes spares parsing some hundred STL files (1.7 s for iCub).
-    Primitive collision shapes (the foot boxes) keep their place, hence their
-    Pinocchio names ``<link>_<index>``, as long as no mesh precedes them in their link.
+
+def read_frames(section: Any, where: str) -> tuple[RobotFrames, tuple[OffsetFrame, ...]]:
+    """robot.yaml ``frames``: the names, and the frames given by a parent link and an offset.
+
+    Raises:
+        RobotDescriptionError: a missing key, a malformed entry, an unknown ``base_forward``.
     """
-    import xml.etree.ElementTree as ET
+    if not isinstance(section, dict):
+        raise RobotDescriptionError(f"{where}: frames must be a mapping")
+    added = []
+    names: dict[str, Any] = {}
+    for key in ("base", "left_sole", "right_sole", "chest"):
+        value = section.get(key)
+        if isinstance(value, dict):
+            frame = offset_frame(key, value, f"{where}: frames.{key}")
+            added.append(frame)
+            value = frame.name
+        if not isinstance(value, str):
+            raise RobotDescriptionError(f"{where}: frames.{key} must name a URDF link (or give parent and offset)")
+        names[key] = value
+    for side in ("left", "right"):
+        geoms = section.get(f"{side}_foot_geoms", section.get(f"{side}_foot_box"))
+        geoms = [geoms] if isinstance(geoms, str) else geoms
+        if not isinstance(geoms, list) or not geoms or not all(isinstance(g, str) for g in geoms):
+            raise RobotDescriptionError(f"{where}: frames.{side}_foot_box (one name) or frames.{side}_foot_geoms "
+                                        "(a list) must name the foot's collision geometries (<link>_<k>)")
+        names[f"{side}_foot"] = tuple(geoms)
+    forward = section.get("base_forward", "+x")
+    if forward not in BASE_FORWARD:
+        raise RobotDescriptionError(f"{where}: frames.base_forward must be one of {', '.join(BASE_FORWARD)}, got {forward!r}")
+    unknown = set(section) - {"base", "left_sole", "right_sole", "chest", "base_forward", "left_foot_box",
+                              "right_foot_box", "left_foot_geoms", "right_foot_geoms"}
+    if unknown:
+        raise RobotDescriptionError(f"{where}: unknown frames entries {sorted(unknown)}")
+    return RobotFrames(base_forward=forward, **names), tuple(added)
 
-    root = ET.parse(urdf_path).getroot()
-    for link in root.iter("link"):
-        for element in link.findall("visual"):
-            link.remove(element)
-        for element in link.findall("collision"):
-            if not keep_primitive_collisions or element.find("geometry/mesh") is not None:
-                link.remove(element)
-    return ET.tostring(root, encoding="unicode")
+
+def check_names(spec: dict[str, Any], root: ET.Element, frames: RobotFrames, where: str) -> None:
+    """Every joint and frame robot.yaml names exists in the URDF (the message lists the valid names).
+
+    Raises:
+        RobotDescriptionError: an unknown or non-revolute joint, an unknown link.
+    """
+    revolute = [str(j.get("name")) for j in root.iter("joint") if j.get("type") in ("revolute", "continuous")]
+    joints = spec.get("joints")
+    if not isinstance(joints, list) or not joints:
+        raise RobotDescriptionError(f"{where}: joints must be a list of the URDF's revolute joints")
+    for section, names in (("joints", joints), ("nominal_posture", list(spec.get("nominal_posture") or {}))):
+        unknown = [j for j in names if j not in revolute]
+        if unknown:
+            raise RobotDescriptionError(f"{where}: {section} names joints not revolute in the URDF: {unknown}; "
+                                        f"valid: {', '.join(revolute)}")
+    not_controlled = [j for j in (spec.get("nominal_posture") or {}) if j not in joints]
+    if not_controlled:
+        raise RobotDescriptionError(f"{where}: nominal_posture names joints that are not controlled: {not_controlled}")
+    links = link_names(root)
+    for key in ("base", "left_sole", "right_sole", "chest"):
+        name = getattr(frames, key)
+        if name not in links:
+            raise RobotDescriptionError(f"{where}: frames.{key}: no link '{name}' in the URDF; valid: {', '.join(links)}")
+
+
+def foot_geometry(model: Any, collision: Any, frames: RobotFrames, where: str) -> dict[str, SoleRectangle]:
+    """Sole rectangles from the URDF's foot collision primitives, in each sole frame [m]."""
+    out = {}
+    for side, sole in (("left", frames.left_sole), ("right", frames.right_sole)):
+        try:
+            out[side] = sole_rectangle(foot_points(model, collision, sole, frames.foot(side)))
+        except ModelError as exc:
+            raise RobotDescriptionError(f"{where}: frames.{side}_foot: {exc}") from None
+    return out
 
 
 def sole_rectangles_from_urdf(model: Any, collision_model: Any, frames: RobotFrames) -> dict[str, SoleRectangle]:
-    """Sole rectangles from the URDF foot collision boxes, in each sole frame [m]."""
+    """Sole rectangles from the URDF foot collision primitives, in each sole frame [m]."""
+    return foot_geometry(model, collision_model, frames, "robot.yaml")
+
+
+def check_base_forward(model: Any, frames: RobotFrames, posture: np.ndarray, where: str) -> None:
+    """The soles of the nominal posture face ``frames.base_forward`` (within 45 deg), or RobotDescriptionError."""
     import pinocchio as pin
 
     data = model.createData()
     q = pin.neutral(model)
-    pin.forwardKinematics(model, data, q)
-    pin.updateFramePlacements(model, data)
-    gdata = pin.GeometryData(collision_model)
-    pin.updateGeometryPlacements(model, data, collision_model, gdata)
-    out: dict[str, SoleRectangle] = {}
-    for side, sole, box in (("left", frames.left_sole, frames.left_foot_box), ("right", frames.right_sole, frames.right_foot_box)):
-        T_world_sole = data.oMf[model.getFrameId(sole)]
-        gid = collision_model.getGeometryId(box)
-        if gid >= len(collision_model.geometryObjects):
-            raise ModelError(f"no collision geometry '{box}' in the URDF")
-        T_sole_box = T_world_sole.actInv(gdata.oMg[gid])
-        half = np.asarray(collision_model.geometryObjects[gid].geometry.halfSide)
-        # Box axes may be flipped w.r.t. the sole; take the extent of the box in the sole x-y plane.
-        extent = np.abs(T_sole_box.rotation) @ half
-        c = T_sole_box.translation
-        out[side] = SoleRectangle(
-            float(c[0] - extent[0]), float(c[0] + extent[0]), float(c[1] - extent[1]), float(c[1] + extent[1])
-        )
-    return out
+    q[7:] = posture
+    pin.framesForwardKinematics(model, data, q)
+    x_sole = data.oMf[model.getFrameId(frames.left_sole)].rotation[:, 0]
+    facing = "+x" if x_sole[0] > 0 else "-x"
+    if abs(x_sole[0]) < math.cos(math.pi / 4) or facing != frames.base_forward:
+        raise RobotDescriptionError(f"{where}: frames.base_forward is {frames.base_forward}, but in the nominal posture "
+                                    f"the left sole's x axis is {np.round(x_sole, 3).tolist()} in the base frame")
 
 
 @functools.lru_cache(maxsize=4)
 def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
-    """Load robot `name` from ``models/<name>/robot.yaml`` and its package URDF."""
+    """Load robot `name` from ``models/<name>/robot.yaml`` and its package URDF.
+
+    Raises:
+        UnknownRobotError: no such robot folder.
+        RobotDescriptionError: robot.yaml names a joint, link or geometry the URDF lacks (listing the valid
+            names), or is malformed (exit code 2 through the CLI).
+    """
     import pinocchio as pin
 
     folder = robot_folder(name, models_dir)
+    where = str(folder / "robot.yaml")
     spec = read_robot_yaml(name, models_dir)
-    urdf, share = urdf_location(spec)
-    frames = RobotFrames(**spec["frames"])
+    source = urdf_source(spec.get("urdf"), where)
+    frames, added = read_frames(spec.get("frames"), where)
+    root = urdf_tree(source.urdf, added)
+    check_names(spec, root, frames, where)
     joints = tuple(spec["joints"])
-    text = urdf_without_meshes(urdf)
+    text = without_meshes(root)
     full = pin.buildModelFromXML(text, pin.JointModelFreeFlyer())
     full_collision = pin.buildGeomFromUrdfString(full, text, pin.GeometryType.COLLISION)
     full_joint_names = list(full.names)
-    unknown = [j for j in joints if j not in full_joint_names]
-    if unknown:
-        raise ModelError(f"robot.yaml joints not in the URDF: {unknown}")
     lock = [full.getJointId(n) for n in full_joint_names[2:] if n not in joints]
     q_lock = pin.neutral(full)  # every locked joint at 0 rad
     model, collision = pin.buildReducedModel(full, full_collision, lock, q_lock)
@@ -250,18 +342,17 @@ def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
     joints_in_model = tuple(model.names[j] for j in range(2, model.njoints))
     posture = np.zeros(len(joints_in_model))
     for jname, value in (spec.get("nominal_posture") or {}).items():
-        if jname not in joints_in_model:
-            raise ModelError(f"nominal_posture names unknown joint '{jname}'")
         posture[joints_in_model.index(jname)] = float(value)
-    soles = sole_rectangles_from_urdf(model, collision, frames)
+    soles = foot_geometry(model, collision, frames, where)
+    check_base_forward(model, frames, posture, where)
     defaults = {k: dict(spec.get(k) or {}) for k in ("planner", "mpc", "ik", "controller")}
     torque_max = build_params(ControllerParams, defaults["controller"], where="controller").torque_max
-    actuation = read_actuation(spec.get("actuation"), model, torque_max, str(folder / "robot.yaml"))
+    actuation = read_actuation(spec.get("actuation"), model, torque_max, where)
     return Robot(
         name=name,
         folder=folder,
-        urdf_path=urdf,
-        package_dir=share,
+        urdf_path=source.urdf,
+        package_dir=source.package_dir,
         joints=joints_in_model,
         frames=frames,
         soles=soles,
@@ -270,10 +361,13 @@ def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
         model=model,
         collision_model=collision,
         actuation=actuation,
+        source=source,
+        added_frames=added,
     )
 
 
 __all__ = [
+    "BASE_FORWARD",
     "MODELS_DIR",
     "Robot",
     "RobotFrames",
@@ -281,5 +375,6 @@ __all__ = [
     "available_robots",
     "load_robot",
     "read_robot_yaml",
+    "urdf_location",
     "urdf_without_meshes",
 ]

@@ -6,7 +6,8 @@ urdf:
   model: iCubGazeboV2_5         # icub_models.get_model_file(model)
 
 frames:
-  base: root_link               # URDF root link; its x axis points backwards (the robot faces -x of its base)
+  base: root_link               # URDF root link
+  base_forward: -x              # root_link's x axis points backwards: the robot faces -x of its base (checked at load)
   left_sole: l_sole
   right_sole: r_sole
   chest: chest

@@ -14,6 +14,7 @@ import pinocchio as pin
 
 from wpgen.actuation import BASE_NV
 from wpgen.robot import Robot
+from wpgen.robot_feet import foot_points
 
 
 @dataclass(frozen=True, eq=False)
@@ -54,25 +55,13 @@ def control_model(robot: Robot) -> ControlModel:
 
 
 def contact_depth(robot: Robot) -> float:
-    """Height [m] of the lowest corner of the foot collision boxes (URDF, Pinocchio) in their sole frames.
+    """Height [m] of the lowest contact point of the feet (URDF collision primitives) in their sole frames.
 
-    The lower of the two feet (iCub's agree); the boxes lie flat under the soles, so the four bottom corners
-    share this height: the MJCF's foot boxes are these boxes.
+    The lower of the two feet (iCub's agree): a box's bottom corners, or the bottom of the lowest sphere
+    (:func:`wpgen.robot_feet.foot_points`); the MJCF's foot geometry is this geometry.
     """
-    model, collision = robot.model, robot.collision_model
-    data = model.createData()
-    pin.framesForwardKinematics(model, data, pin.neutral(model))
-    geometry = pin.GeometryData(collision)
-    pin.updateGeometryPlacements(model, data, collision, geometry)
-    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
-    depths = []
-    for sole, box in ((robot.frames.left_sole, robot.frames.left_foot_box),
-                      (robot.frames.right_sole, robot.frames.right_foot_box)):
-        T_sole_box = data.oMf[model.getFrameId(sole)].actInv(geometry.oMg[collision.getGeometryId(box)])
-        half_sides = np.asarray(collision.geometryObjects[collision.getGeometryId(box)].geometry.halfSide)
-        corners_sole = T_sole_box.translation + (signs * half_sides) @ T_sole_box.rotation.T
-        depths.append(float(corners_sole[:, 2].min()))
-    return min(depths)
+    return min(float(foot_points(robot.model, robot.collision_model, sole, robot.frames.foot(side))[:, 2].min())
+               for side, sole in (("left", robot.frames.left_sole), ("right", robot.frames.right_sole)))
 
 
 def upright_chest_rotation(robot: Robot) -> np.ndarray:

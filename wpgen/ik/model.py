@@ -1,6 +1,6 @@
 """The robot as placo sees it: the full URDF, kinematics and inertias only.
 
-placo's ``RobotWrapper`` loads every joint of the URDF (32 for iCub) and its
+placo's ``RobotWrapper`` loads every joint of the URDF (32 for iCub; plus the frames robot.yaml adds) and its
 own configuration layout ``[x, y, z, qx, qy, qz, qw, joints in placo's order]``.
 The joints wpgen does not control are masked in the solver so they stay at
 0 rad, which makes this model and :attr:`wpgen.robot.Robot.model` (those
@@ -19,7 +19,7 @@ from wpgen.robot import Robot, urdf_without_meshes
 def placo_robot(robot: Robot) -> placo.RobotWrapper:
     """A fresh placo model of `robot` (neutral configuration: every joint at 0 rad)."""
     wrapper = placo.RobotWrapper(
-        "", placo.Flags.ignore_collisions, urdf_without_meshes(robot.urdf_path, keep_primitive_collisions=False)
+        "", placo.Flags.ignore_collisions, urdf_without_meshes(robot.urdf_root(), keep_primitive_collisions=False)
     )
     missing = [name for name in robot.joints if name not in set(wrapper.joint_names())]
     if missing:

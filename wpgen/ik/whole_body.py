@@ -208,8 +208,8 @@ class WholeBodyIk:
     def _upright_chest_rotation(self) -> np.ndarray:
         """R_world_chest at the nominal posture with the soles flat and facing +x (yaw 0).
 
-        iCub's root_link faces -x, so that is the base yawed by pi; the chest
-        frame is not aligned with the world there (its z axis points forward).
+        The base is yawed by ``robot.base_yaw`` (pi for iCub, whose root_link faces -x; 0 for Talos
+        and the G1); the chest frame need not be aligned with the world there (iCub's z axis points forward).
         """
         self._place_nominal(np.zeros(2), 0.0)
         return self.wrapper.get_T_world_frame(self.frames.chest)[:3, :3].copy()
@@ -219,7 +219,7 @@ class WholeBodyIk:
         for name, value in self.nominal_joints().items():
             self.wrapper.set_joint(name, value)
         T_world_base = np.eye(4)
-        T_world_base[:3, :3] = yaw_rotation(yaw + math.pi)
+        T_world_base[:3, :3] = yaw_rotation(yaw + self.robot.base_yaw)
         self.wrapper.set_T_world_fbase(T_world_base)
         self.wrapper.update_kinematics()
         mid = 0.5 * (

@@ -1,8 +1,8 @@
 """``models/<robot>/assets/``: the robot's meshes beside its MJCF, so that plain MuJoCo loads the scene.
 
 The generated ``<robot>.xml`` names its meshes by file name under ``<compiler meshdir="assets"/>``
-(mujoco_menagerie's layout). The meshes themselves are not committed (14 MB, and icub-models ships
-them); ``wpgen models assets`` (run by ``make install``) links each mesh the MJCF names from the
+(mujoco_menagerie's layout). The meshes themselves are not committed (14 MB for iCub; icub-models and
+example-robot-data ship them); ``wpgen models assets`` (run by ``make install``) links each mesh the MJCF names from the
 installed package into the folder, or copies it with ``copy=True``. Then
 ``mujoco.MjModel.from_xml_path("models/icub/scene.xml")`` and ``python -m mujoco.viewer --mjcf
 models/icub/scene.xml`` work. wpgen itself never reads the folder (:func:`wpgen.sim.mujoco_model.load_mjcf`
@@ -21,8 +21,9 @@ from pathlib import Path
 
 from wpgen.errors import InputError, ModelError
 from wpgen.io import describe_os_error
-from wpgen.robot import MODELS_DIR, read_robot_yaml, robot_folder, urdf_location
-from wpgen.sim.mjcf_names import ASSETS_DIR, MESH_SUBDIR
+from wpgen.robot import MODELS_DIR, read_robot_yaml, robot_folder
+from wpgen.sim.mjcf_names import ASSETS_DIR
+from wpgen.urdf_source import urdf_source
 
 
 @dataclass(frozen=True)
@@ -43,7 +44,9 @@ class Assets:
 
 
 def mesh_files(mjcf: Path) -> list[str]:
-    """The mesh file names an MJCF file names (``<asset><mesh file=...>``), sorted, without folders.
+    """The mesh files an MJCF file names (``<asset><mesh file=...>``), sorted, relative to its meshdir.
+
+    Bare names for iCub; Talos' keep their sub-folder of the package's mesh folder (``torso/base_link.STL``).
 
     Raises:
         InputError: the file is missing or cannot be read.
@@ -57,15 +60,19 @@ def mesh_files(mjcf: Path) -> list[str]:
         raise InputError(f"{mjcf}: cannot be read ({describe_os_error(exc)})") from None
     except ET.ParseError as exc:
         raise ModelError(f"{mjcf}: not valid XML ({exc}); run `wpgen models build`") from None
-    return sorted({Path(mesh.attrib["file"]).name for mesh in root.iter("mesh") if "file" in mesh.attrib})
+    files = {Path(mesh.attrib["file"]) for mesh in root.iter("mesh") if "file" in mesh.attrib}
+    unsafe = [str(f) for f in files if f.is_absolute() or ".." in f.parts]
+    if unsafe:
+        raise ModelError(f"{mjcf}: mesh files must be relative to meshdir, got {', '.join(sorted(unsafe)[:3])}")
+    return sorted(f.as_posix() for f in files)
 
 
 def installed_mesh_dir(name: str, models_dir: Path = MODELS_DIR) -> Path:
-    """The installed folder holding robot `name`'s mesh files (``<share>/iCub/meshes/simmechanics``)."""
-    _, share = urdf_location(read_robot_yaml(name, models_dir))
-    folder = share / MESH_SUBDIR
+    """The installed folder holding robot `name`'s mesh files (robot.yaml ``urdf.meshes``; iCub: ``<share>/iCub/meshes/simmechanics``)."""
+    source = urdf_source(read_robot_yaml(name, models_dir).get("urdf"))
+    folder = source.mesh_root
     if not folder.is_dir():
-        raise ModelError(f"mesh folder not found: {folder} (is icub-models installed?)")
+        raise ModelError(f"mesh folder not found: {folder} (is {source.package} installed?)")
     return folder
 
 
@@ -124,6 +131,7 @@ def install_assets(name: str = "icub", folder: Path | None = None, *, copy: bool
             raise InputError(f"{target}: exists and is not a folder; remove it, then run `wpgen models assets`")
         target.mkdir(exist_ok=True)
         for file in files:
+            (target / file).parent.mkdir(parents=True, exist_ok=True)
             copied = _place(source / file, target / file, copy) or copied
     except OSError as exc:
         raise InputError(f"{target}: cannot be written ({describe_os_error(exc)})") from None

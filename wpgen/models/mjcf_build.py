@@ -156,7 +156,7 @@ def add_classes(spec: mujoco.MjSpec, settings: MjcfSettings) -> dict[str, mujoco
 
 def assign_geom_classes(spec: mujoco.MjSpec, robot: Robot, classes: dict[str, mujoco.MjsDefault]) -> None:
     """Give every geom its class and the class's values (the writer then omits them)."""
-    feet = {robot.frames.left_foot_box, robot.frames.right_foot_box}
+    feet = set(robot.frames.left_foot + robot.frames.right_foot)
     for geom in spec.geoms:
         colliding = bool(geom.contype or geom.conaffinity)
         kind = ("foot" if geom.name in feet else "collision") if colliding else "visual"
@@ -168,7 +168,7 @@ def assign_geom_classes(spec: mujoco.MjSpec, robot: Robot, classes: dict[str, mu
             geom.density = 0
     missing = feet - {g.name for g in spec.geoms}
     if missing:
-        raise ModelError(f"{robot.urdf_path}: no foot collision box {sorted(missing)}")
+        raise ModelError(f"{robot.urdf_path}: no foot collision geometry {sorted(missing)}")
 
 
 def add_actuators(spec: mujoco.MjSpec, robot: Robot, efforts: dict[str, float]) -> None:
@@ -207,13 +207,14 @@ def add_camera(spec: mujoco.MjSpec, robot: Robot, settings: MjcfSettings) -> Non
 
 
 def floor_height(robot: Robot, model: mujoco.MjModel) -> float:
-    """Height [m] of the foot box bottoms when the robot stands with its soles on z=0.
+    """Height [m] of the feet's lowest contact points when the robot stands with its soles on z=0.
 
-    The nominal posture leaves the two soles a few tens of micrometres apart in height (the URDF
-    legs are not exactly mirrored); the floor is at the mean of the two box bottoms.
+    A box's bottom face, a sphere's lowest point (the G1's four per foot). The nominal posture leaves
+    the two soles a few tens of micrometres apart in height (iCub's URDF legs are not exactly mirrored);
+    the floor is at the mean of the two feet's lowest points.
 
     Raises:
-        ModelError: if the two box bottoms differ by more than :data:`FLOOR_TOLERANCE`.
+        ModelError: if the two feet's lowest points differ by more than :data:`FLOOR_TOLERANCE`.
     """
     data = mujoco.MjData(model)
     data.qpos[:] = standing_state(robot, model)
@@ -221,23 +222,30 @@ def floor_height(robot: Robot, model: mujoco.MjModel) -> float:
     index = mujoco_index(robot, model)
     bottoms = []
     for side in ("left", "right"):
-        geom = index.foot_geoms[side]
-        extent_z = np.abs(data.geom_xmat[geom].reshape(3, 3)) @ model.geom_size[geom]
-        bottoms.append(float(data.geom_xpos[geom][2] - extent_z[2]))
+        lowest = []
+        for geom in index.foot_geom_sets[side]:
+            if model.geom_type[geom] == mujoco.mjtGeom.mjGEOM_SPHERE:
+                extent_z = float(model.geom_size[geom][0])
+            else:
+                extent_z = float((np.abs(data.geom_xmat[geom].reshape(3, 3)) @ model.geom_size[geom])[2])
+            lowest.append(float(data.geom_xpos[geom][2]) - extent_z)
+        bottoms.append(min(lowest))
     if abs(bottoms[0] - bottoms[1]) > FLOOR_TOLERANCE:
-        raise ModelError(f"standing in the nominal posture, the foot box bottoms are at z = {bottoms} m, not level")
+        raise ModelError(f"standing in the nominal posture, the feet's lowest points are at z = {bottoms} m, not level")
     return float(np.mean(bottoms))
 
 
 def urdf_label(robot: Robot) -> str:
     """Origin of the model (package, version, URDF), without paths of this machine."""
+    if robot.source is not None:
+        return robot.source.label
     package = read_robot_yaml(robot.name, robot.folder.parent)["urdf"]["package"]
     return f"{package} {importlib.metadata.version(package)} {robot.urdf_path.parent.name}/{robot.urdf_path.name}"
 
 
 def scene_xml(robot: Robot, robot_file: str, floor_z: float) -> str:
     """Text of ``scene.xml``: the robot file included, floor at ``floor_z`` [m] (kept to 1 nm), light and sky."""
-    scene = SCENE_TEMPLATE.format(name=robot.name, robot_file=robot_file, floor=FLOOR, floor_z=round(floor_z, 9))
+    scene = SCENE_TEMPLATE.format(name=robot.name, robot_file=robot_file, floor=FLOOR, floor_z=round(floor_z, 9) + 0.0)  # + 0.0: no "-0.0"
     return HEADER.format(urdf=urdf_label(robot)) + scene
 
 

@@ -10,7 +10,7 @@ poses of their children, so the tree holds one body per moving link.
 
 Frames that wpgen needs (the soles, the chest) become sites before the fusion,
 and every collision geometry is named as in Pinocchio (``<link>_<k>``), so the
-foot boxes keep the names ``l_foot_0`` / ``r_foot_0`` of robot.yaml.
+foot geometries keep the names of robot.yaml (iCub's boxes ``l_foot_0`` / ``r_foot_0``).
 """
 
 from __future__ import annotations
@@ -32,12 +32,13 @@ def urdf_for_mujoco(robot: Robot) -> str:
     """The robot's URDF text with non-controlled joints fixed and MuJoCo compiler options.
 
     Returns:
-        URDF text for ``mujoco.MjSpec.from_string``: joints of ``robot.joints`` stay revolute,
-        every other revolute joint is ``fixed`` (locked at 0 rad), and a ``<mujoco><compiler/>``
-        element keeps the visual meshes, strips ``package://`` paths down to file names and
-        leaves the fusion of static bodies to :func:`fused_tree`.
+        URDF text for ``mujoco.MjSpec.from_string``: the frames robot.yaml adds (:meth:`Robot.urdf_root`),
+        joints of ``robot.joints`` revolute, every other revolute joint ``fixed`` (locked at 0 rad), each mesh
+        named by its path relative to ``robot.mesh_root`` (:func:`relative_mesh_file`), and a
+        ``<mujoco><compiler/>`` element that keeps the visual meshes, keeps those relative paths and leaves
+        the fusion of static bodies to :func:`fused_tree`.
     """
-    root = ET.parse(robot.urdf_path).getroot()
+    root = robot.urdf_root()
     revolute = {j.get("name"): j for j in root.findall("joint") if j.get("type") in ("revolute", "continuous")}
     missing = [name for name in robot.joints if name not in revolute]
     if missing:
@@ -45,9 +46,33 @@ def urdf_for_mujoco(robot: Robot) -> str:
     for name, joint in revolute.items():
         if name not in robot.joints:
             joint.set("type", "fixed")
+            joint.attrib.pop("mimic", None)
+    for joint in root.findall("joint"):
+        for mimic in joint.findall("mimic"):  # a mimic of a locked joint: welded as well
+            joint.remove(mimic)
+    for mesh in root.iter("mesh"):
+        mesh.set("filename", relative_mesh_file(robot, mesh.get("filename", "")))
     extension = ET.SubElement(root, "mujoco")
-    ET.SubElement(extension, "compiler", discardvisual="false", fusestatic="false", strippath="true")
+    ET.SubElement(extension, "compiler", discardvisual="false", fusestatic="false", strippath="false")
     return ET.tostring(root, encoding="unicode")
+
+
+def relative_mesh_file(robot: Robot, uri: str) -> str:
+    """A URDF mesh URI (``package://<package>/<path>``) as a path relative to ``robot.mesh_root``.
+
+    iCub's meshes are bare file names (its mesh folder is flat); Talos' keep their sub-folder
+    (``torso/base_link.STL`` and ``gripper/base_link.STL`` are different meshes).
+
+    Raises:
+        ModelError: a URI that is not ``package://`` or lies outside the mesh folder.
+    """
+    if not uri.startswith("package://"):
+        raise ModelError(f"{robot.urdf_path}: mesh '{uri}' is not a package:// URI")
+    path = robot.package_dir / uri.removeprefix("package://")
+    try:
+        return path.relative_to(robot.mesh_root).as_posix()
+    except ValueError:
+        raise ModelError(f"{robot.urdf_path}: mesh '{uri}' lies outside the mesh folder {robot.mesh_root}") from None
 
 
 def name_collision_geoms(spec: mujoco.MjSpec) -> None:
@@ -139,4 +164,4 @@ def set_pose(element: ET.Element, pos: np.ndarray, quat: np.ndarray) -> None:
         element.set("quat", " ".join(repr(float(v)) for v in quat))
 
 
-__all__ = ["FREE_JOINT", "MESH_SUBDIR", "fused_tree", "mesh_dir", "urdf_for_mujoco"]
+__all__ = ["FREE_JOINT", "MESH_SUBDIR", "fused_tree", "mesh_dir", "relative_mesh_file", "urdf_for_mujoco"]

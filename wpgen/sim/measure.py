@@ -126,7 +126,7 @@ class Sensors:
         self._root = int(model.body_rootid[index.base_body])
         self._floor_z = float(model.geom_pos[index.floor_geom, 2]) if index.floor_geom >= 0 else 0.0
         # (floor, geom) and (geom, floor) for every geom but the feet: a fall, checked at every physics step
-        feet = {index.floor_geom, index.foot_geoms["left"], index.foot_geoms["right"]}
+        feet = {index.floor_geom, *index.all_foot_geoms()}
         others = [g for g in range(model.ngeom) if g not in feet] if index.floor_geom >= 0 else []
         self._fall_pairs = frozenset([(index.floor_geom, g) for g in others] + [(g, index.floor_geom) for g in others])
 
@@ -211,8 +211,7 @@ class Sensors:
     def floor_touchers(self) -> np.ndarray:
         """Body ids other than the feet that touch the floor in the current (last step's) contacts."""
         _, _, others = self._floor_contacts()
-        feet = (self.index.foot_geoms["left"], self.index.foot_geoms["right"])
-        others = others[(others != feet[0]) & (others != feet[1])]
+        others = others[~np.isin(others, self.index.all_foot_geoms())]
         return self.model.geom_bodyid[others] if others.size else others
 
     def body_names(self, bodies: Any) -> list[str]:

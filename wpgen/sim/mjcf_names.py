@@ -8,7 +8,8 @@ from wpgen.errors import ModelError
 from wpgen.robot import Robot
 
 MESH_SUBDIR = Path("iCub") / "meshes" / "simmechanics"
-"""Folder of the iCub meshes inside ``robot.package_dir`` (``package://iCub/meshes/simmechanics/...``)."""
+"""Folder of the iCub meshes inside ``robot.package_dir`` (``package://iCub/meshes/simmechanics/...``); a robot's own
+mesh folder is ``robot.mesh_root`` (robot.yaml ``urdf.meshes``)."""
 
 ASSETS_DIR = "assets"
 """``<compiler meshdir>`` of the generated MJCF: the robot folder's ``assets/`` (mujoco_menagerie's layout).
@@ -30,9 +31,10 @@ CAMERA = "track"
 
 def mesh_dir(robot: Robot) -> Path:
     """Installed folder holding the robot's mesh files (resolves the mesh file names of the MJCF)."""
-    folder = robot.package_dir / MESH_SUBDIR
+    folder = robot.mesh_root
     if not folder.is_dir():
-        raise ModelError(f"mesh folder not found: {folder} (is icub-models installed?)")
+        raise ModelError(f"mesh folder not found: {folder} (is {robot.source.package if robot.source else 'its package'} "
+                         "installed?)")
     return folder
 
 

@@ -49,7 +49,9 @@ class MujocoIndex:
         chest_body: Body id of the chest link (pushes are applied there).
         chest_site: Site id at the chest frame origin.
         sole_sites: Site id of the sole frame per foot ("left", "right").
-        foot_geoms: Geom id of the foot collision box per foot ("left", "right").
+        foot_geoms: Geom id of the foot's first contact geometry per foot ("left", "right"): the box of a one-box
+            foot (iCub, Talos).
+        foot_geom_sets: Geom ids of every contact geometry per foot (the G1's four spheres).
         floor_geom: Geom id of the floor (-1 when the model has no floor).
     """
 
@@ -66,6 +68,11 @@ class MujocoIndex:
     sole_sites: dict[str, int]
     foot_geoms: dict[str, int]
     floor_geom: int
+    foot_geom_sets: dict[str, tuple[int, ...]]
+
+    def all_foot_geoms(self) -> tuple[int, ...]:
+        """Every contact geometry of both feet (geom ids)."""
+        return self.foot_geom_sets["left"] + self.foot_geom_sets["right"]
 
 
 def mujoco_index(robot: Robot, model: mujoco.MjModel) -> MujocoIndex:
@@ -104,14 +111,16 @@ def mujoco_index(robot: Robot, model: mujoco.MjModel) -> MujocoIndex:
             "right": find(mujoco.mjtObj.mjOBJ_GEOM, frames.right_foot_box),
         },
         floor_geom=mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, FLOOR),
+        foot_geom_sets={side: tuple(find(mujoco.mjtObj.mjOBJ_GEOM, g) for g in frames.foot(side))
+                        for side in ("left", "right")},
     )
 
 
 def standing_state(robot: Robot, model: mujoco.MjModel) -> np.ndarray:
     """``qpos`` of the robot standing in the nominal posture at t=0 (CONTRACT.md world frame).
 
-    Both soles flat on z=0, their midpoint at (0, 0), sole x axes along world +x (so the base,
-    whose x axis points backwards, has yaw pi).
+    Both soles flat on z=0, their midpoint at (0, 0), sole x axes along world +x (so iCub's base,
+    whose x axis points backwards, has yaw pi; Talos' and the G1's yaw 0).
 
     Raises:
         ModelError: if the nominal posture does not put both soles parallel.

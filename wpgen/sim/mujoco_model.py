@@ -7,7 +7,7 @@ and ``scene.xml`` (floor, light, sky; includes the robot). Both are committed;
 they hold mesh *file names* only under ``<compiler meshdir="assets"/>`` (mujoco_menagerie's
 layout: plain MuJoCo loads ``scene.xml`` once ``wpgen models assets`` has linked the meshes
 into ``models/<robot>/assets/``, which ``make install`` does). :func:`load_mjcf` does not need
-that folder: it resolves every mesh file name in the installed icub-models package, so an
+that folder: it resolves every mesh file name in the installed package (icub-models, example-robot-data), so an
 installed wheel loads the scene as the checkout does.
 
 Actuators: for every joint a position actuator ``<joint>_position`` (group 0,
@@ -48,9 +48,12 @@ def load_mjcf(robot: Robot, path: Path) -> mujoco.MjModel:
     folder = mesh_dir(robot)
     try:
         spec = mujoco.MjSpec.from_file(str(path))
+        included_from = Path(spec.modelfiledir)
         for mesh in spec.meshes:
-            # <include> prefixes file names with the included file's folder: keep the bare name.
-            installed = folder / Path(mesh.file).name
+            # <include> prefixes file names with the included file's folder: keep the name relative to meshdir.
+            file = Path(mesh.file)
+            relative = file.relative_to(included_from) if file.is_relative_to(included_from) else Path(file.name)
+            installed = folder / relative
             if installed.is_file():
                 mesh.file = str(installed)
         return spec.compile()
