@@ -1,4 +1,5 @@
-"""The MuJoCo model of iCub: same robot as Pinocchio's, stands under position control, committed XML up to date."""
+"""The MuJoCo models of every robot (iCub, Talos, G1): same robot as Pinocchio's, stand under position control,
+committed XML up to date."""
 
 from __future__ import annotations
 
@@ -28,11 +29,12 @@ from wpgen.sim.mujoco_model import (
 
 N_RANDOM_CONFIGURATIONS = 20
 SCENES = sorted(MODELS_DIR.glob("*/scene*.xml"))
+ROBOTS = ("icub", "talos", "g1")
 
 
-@pytest.fixture(scope="module")
-def robot():
-    return load_robot("icub")
+@pytest.fixture(scope="module", params=ROBOTS)
+def robot(request):
+    return load_robot(request.param)
 
 
 @pytest.fixture(scope="module")
@@ -72,13 +74,15 @@ def rotation_error(R_a: np.ndarray, R_b: np.ndarray) -> float:
     return float(np.linalg.norm(pin.log3(R_a.T @ R_b)))
 
 
-def test_model_has_free_base_and_the_23_joints(robot, model, index) -> None:
-    assert (model.nq, model.nv) == (7 + 23, 6 + 23)
-    assert model.njnt == 1 + 23 and model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
+def test_model_has_free_base_and_the_controlled_joints(robot, model, index) -> None:
+    n = len(robot.joints)  # iCub 23, Talos 22, G1 23
+    assert (model.nq, model.nv) == (7 + n, 6 + n)
+    assert model.njnt == 1 + n and model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
     assert model.body(model.jnt_bodyid[0]).name == robot.frames.base
     assert sorted(model.joint(j).name for j in range(1, model.njnt)) == sorted(robot.joints)
-    assert model.nu == 2 * 23
-    assert len(set(index.qpos)) == len(set(index.qvel)) == 23
+    assert model.nu == 2 * n
+    assert len(set(index.qpos)) == len(set(index.qvel)) == n
+    assert model.nbody == 2 + n  # world, base, one body per moving link
 
 
 def test_total_mass_matches_pinocchio(robot, model) -> None:
@@ -116,21 +120,26 @@ def test_joint_space_inertia_matches_pinocchio(robot, model, index) -> None:
         assert np.abs(M_joints - M_pin).max() <= 1e-4 * np.abs(M_pin).max()
 
 
-def test_foot_boxes_equal_the_urdf_collision_boxes(robot, model, index) -> None:
+def test_foot_geometry_equals_the_urdf_collision_primitives(robot, model, index) -> None:
+    """iCub's and Talos' foot boxes, the G1's four spheres per foot: the URDF's, in place."""
     q, position, quat_wxyz, joints = next(random_configurations(robot, 1, seed=2))
     data = mujoco_state(model, index, position, quat_wxyz, joints)
     data_pin = robot.model.createData()
     pin.forwardKinematics(robot.model, data_pin, q)
     geometry_data = pin.GeometryData(robot.collision_model)
     pin.updateGeometryPlacements(robot.model, data_pin, robot.collision_model, geometry_data)
-    for side, box in (("left", robot.frames.left_foot_box), ("right", robot.frames.right_foot_box)):
-        geom = index.foot_geoms[side]
-        gid = robot.collision_model.getGeometryId(box)
-        T_world_box = geometry_data.oMg[gid]
-        assert model.geom_type[geom] == mujoco.mjtGeom.mjGEOM_BOX
-        assert np.allclose(model.geom_size[geom], robot.collision_model.geometryObjects[gid].geometry.halfSide)
-        assert np.linalg.norm(data.geom_xpos[geom] - T_world_box.translation) <= 1e-6
-        assert rotation_error(data.geom_xmat[geom].reshape(3, 3), T_world_box.rotation) <= 1e-5
+    for side in ("left", "right"):
+        assert len(index.foot_geom_sets[side]) == len(robot.frames.foot(side))
+        for geom, name in zip(index.foot_geom_sets[side], robot.frames.foot(side)):
+            gid = robot.collision_model.getGeometryId(name)
+            T_world_geom = geometry_data.oMg[gid]
+            shape = robot.collision_model.geometryObjects[gid].geometry
+            if model.geom_type[geom] == mujoco.mjtGeom.mjGEOM_BOX:
+                assert np.allclose(model.geom_size[geom], shape.halfSide)
+            else:
+                assert model.geom_type[geom] == mujoco.mjtGeom.mjGEOM_SPHERE and model.geom_size[geom][0] == shape.radius
+            assert np.linalg.norm(data.geom_xpos[geom] - T_world_geom.translation) <= 1e-6
+            assert rotation_error(data.geom_xmat[geom].reshape(3, 3), T_world_geom.rotation) <= 1e-5
 
 
 def test_foot_contacts_are_elliptic_and_only_the_floor_touches_the_robot(model, index) -> None:
@@ -138,7 +147,7 @@ def test_foot_contacts_are_elliptic_and_only_the_floor_touches_the_robot(model, 
     robot_geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] != 0]
     for g in robot_geoms:
         assert model.geom_contype[g] == 0, model.geom(g).name  # never collides with another robot geom
-    for geom in index.foot_geoms.values():
+    for geom in index.all_foot_geoms():
         assert model.geom_conaffinity[geom] & model.geom_contype[index.floor_geom]
         assert model.geom_condim[geom] == 3 and model.geom_priority[geom] > model.geom_priority[index.floor_geom]
 
@@ -153,8 +162,9 @@ def test_effort_limits_come_from_the_urdf_or_torque_max(robot, model, index) -> 
         assert model.actuator_ctrlrange[index.motor_actuators[k]] == pytest.approx([-expected, expected])
         assert model.actuator_forcerange[index.position_actuators[k]] == pytest.approx([-expected, expected])
         assert model.jnt_actfrcrange[model.dof_jntid[index.qvel[k]]] == pytest.approx([-expected, expected])
-    legs = [effort[n] for n in robot.joints if "hip" in n or "knee" in n or "ankle" in n]
-    assert 37.0 <= min(legs) and max(legs) <= 55.5
+    legs = [effort[n] for n in robot.joints if "hip" in n or "knee" in n or "ankle" in n or n.startswith("leg_")]
+    low, high = {"icub": (37.0, 55.5), "talos": (100.0, 300.0), "g1": (35.0, 139.0)}[robot.name]  # URDF efforts [N m]
+    assert min(legs) == low and max(legs) == high
 
 
 def test_standing_state_puts_soles_flat_on_the_ground_facing_x(robot, model, index) -> None:
@@ -200,8 +210,8 @@ def test_robot_stands_2s_under_position_control(robot, model, index) -> None:
             touching.update({model.geom(contact.geom1).name, model.geom(contact.geom2).name})
 
     step_without_warnings(model, data, 2.0, record)
-    assert lowest[0] > 0.95 * base_height_start
-    assert touching == {"floor", robot.frames.left_foot_box, robot.frames.right_foot_box}
+    assert lowest[0] > 0.98 * base_height_start  # within 2 %
+    assert touching == {"floor", *robot.frames.left_foot, *robot.frames.right_foot}  # nothing else touches the floor
     slip = np.linalg.norm(data.site_xpos[list(index.sole_sites.values())] - soles_start, axis=1)
     assert slip.max() <= 1e-3  # [m] the feet do not creep
 
@@ -228,7 +238,7 @@ def test_mujoco_index_names_what_is_missing(robot, model) -> None:
 
 
 def test_missing_mjcf_says_how_to_build_it(robot, tmp_path) -> None:
-    with pytest.raises(ModelError, match="run `wpgen models build --robot icub`"):
+    with pytest.raises(ModelError, match=f"run `wpgen models build --robot {robot.name}`"):
         load_mjcf(robot, tmp_path / "scene.xml")
 
 
@@ -263,7 +273,10 @@ def test_committed_mjcf_is_what_models_build_generates(robot, tmp_path) -> None:
     files = mjcf_files_section(robot.folder / f"{robot.name}.xml")
     assert files == mjcf_files_section(tmp_path / f"{robot.name}.xml"), "compiler/meshes differ: run `wpgen models build`"
     assert files[0].get("meshdir") == ASSETS_DIR and files[1]
-    assert all("/" not in file for _, file in files[1])  # bare names, found in assets/ beside the XML
+    # relative to assets/ beside the XML: iCub's bare names, Talos' with their package sub-folder (torso/base_link.STL)
+    assert all(not Path(file).is_absolute() and ".." not in Path(file).parts for _, file in files[1])
+    if robot.name in ("icub", "g1"):
+        assert all("/" not in file for _, file in files[1])
     for name in dir(fresh):
         value = getattr(fresh, name)
         if isinstance(value, np.ndarray) and value.dtype.kind in "fiub":
@@ -282,31 +295,39 @@ def mjcf_files_section(path: Path) -> tuple[dict[str, str], list[tuple[str, str]
     return (dict(compiler.attrib) if compiler is not None else {}), meshes
 
 
-def test_plain_mujoco_loads_the_scene_after_the_set_up(robot, model) -> None:
+@pytest.mark.parametrize("name", ["icub", "talos"])  # a flat mesh folder and one with sub-folders (the G1's is flat)
+def test_plain_mujoco_loads_the_scene_after_the_set_up(name: str) -> None:
     """`make install` runs `wpgen models assets`; then MuJoCo alone loads models/<robot>/scene.xml, meshes included."""
+    robot = load_robot(name)
+    model = load_scene(robot)
     assets = install_assets(robot.name)  # what the set-up does (idempotent; models/*/assets/ is ignored by git)
-    assert assets.folder == robot.folder / ASSETS_DIR and len(assets.files) == model.nmesh
+    assert assets.folder == robot.folder / ASSETS_DIR and list(assets.files) == mesh_files(robot.folder / f"{robot.name}.xml")
+    # one file per mesh, but for a mirrored mesh (Talos' right leg: the left's file with scale="1 -1 1")
+    assert len(assets.files) <= model.nmesh == len(mjcf_files_section(robot.folder / f"{robot.name}.xml")[1])
     plain = mujoco.MjModel.from_xml_path(str(robot.folder / "scene.xml"))
     assert plain.names == model.names
     for name in ("mesh_vert", "mesh_face", "body_mass", "geom_size", "actuator_gainprm", "key_qpos"):
         np.testing.assert_array_equal(getattr(plain, name), getattr(model, name), err_msg=name)
 
 
-def test_assets_are_refreshed_and_can_be_copies(robot, tmp_path) -> None:
+@pytest.mark.parametrize("name", ["icub", "talos"])  # a flat mesh folder and one with sub-folders (the G1's is flat)
+def test_assets_are_refreshed_and_can_be_copies(name: str, tmp_path) -> None:
+    robot = load_robot(name)
     for name in (f"{robot.name}.xml", "scene.xml"):
         (tmp_path / name).write_bytes((robot.folder / name).read_bytes())
     with pytest.raises(ValueError, match="Error opening file"):  # what a MuJoCo user met before the set-up
         mujoco.MjModel.from_xml_path(str(tmp_path / "scene.xml"))
     (tmp_path / ASSETS_DIR).mkdir()
     first = mesh_files(tmp_path / f"{robot.name}.xml")[0]
+    (tmp_path / ASSETS_DIR / first).parent.mkdir(parents=True, exist_ok=True)
     (tmp_path / ASSETS_DIR / first).symlink_to(tmp_path / "removed-venv" / first)  # dangling, as after `make clean`
     linked = install_assets(robot.name, tmp_path)
     assert not linked.copied and all((linked.folder / f).is_symlink() for f in linked.files)
-    assert mujoco.MjModel.from_xml_path(str(tmp_path / "scene.xml")).nmesh == len(linked.files)
+    assert mujoco.MjModel.from_xml_path(str(tmp_path / "scene.xml")).nmesh >= len(linked.files)  # mirrored meshes share
     copied = install_assets(robot.name, tmp_path, copy=True)
     assert copied.copied and not any((copied.folder / f).is_symlink() for f in copied.files)
     assert all((copied.folder / f).read_bytes() == (copied.source / f).read_bytes() for f in copied.files)
-    assert not [p for p in copied.folder.iterdir() if p.name.startswith(".")]  # no temporary left
+    assert not [p for p in copied.folder.rglob(".*")]  # no temporary left
 
 
 def test_assets_of_a_folder_without_mjcf_is_bad_input(tmp_path) -> None:

@@ -1,12 +1,18 @@
-"""The iCub model for planning: 23 joints, sole rectangles from the URDF, nominal posture, safe robot names."""
+"""The robots for planning (iCub, Talos, G1): joints, sole rectangles from the URDF, nominal posture, robot.yaml errors.
+
+iCub's 23 joints as in the paper, then every robot's figures, its robot.yaml errors (named with the URDF's valid
+names, exit code 2) and a short planned walk of Talos and the G1 within every stage's checks.
+"""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from wpgen.errors import UnknownRobotError
+from wpgen.errors import RobotDescriptionError, UnknownRobotError
 from wpgen.params import ControllerParams, IkParams, MpcParams, PlannerParams, build_params
 from wpgen.robot import load_robot, read_robot_yaml, robot_folder
 
@@ -65,3 +71,163 @@ def test_paper_planner_defaults(robot) -> None:
 def test_bad_robot_names(name: str) -> None:
     with pytest.raises(UnknownRobotError, match="available: g1, icub, talos"):
         robot_folder(name)
+
+
+# --- every robot: Talos and the Unitree G1 beside iCub (issue 20) -------------------------------------------------
+
+ROBOTS = ("icub", "talos", "g1")
+EXPECTED = {  # (controlled joints, mass [kg], nominal CoM height [m], sole rectangle x and y sizes [m])
+    "icub": (23, 33.06, 0.519, 0.16, 0.072),
+    "talos": (22, 90.27, 0.877, 0.21, 0.13),
+    "g1": (23, 33.34, 0.663, 0.17, 0.05),
+}
+
+
+def nominal_com_in_sole(robot) -> tuple[np.ndarray, pin.SE3, pin.SE3]:
+    """(CoM in the left sole frame, measured from the soles' midpoint [m], left sole, right sole) at the nominal posture."""
+    data = robot.model.createData()
+    q = pin.neutral(robot.model)
+    q[7:] = robot.nominal_posture
+    com = pin.centerOfMass(robot.model, data, q)
+    pin.updateFramePlacements(robot.model, data)
+    lsole, rsole = data.oMf[robot.frame_id(robot.frames.left_sole)], data.oMf[robot.frame_id(robot.frames.right_sole)]
+    return lsole.rotation.T @ (com - (lsole.translation + rsole.translation) / 2), lsole, rsole
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_every_robot_loads_with_its_figures(name: str) -> None:
+    robot = load_robot(name)
+    joints, mass, height, length, width = EXPECTED[name]
+    assert len(robot.joints) == joints and robot.model.nq == 7 + joints
+    assert robot.mass == pytest.approx(mass, abs=0.01)
+    spec = read_robot_yaml(name)
+    for side in ("left", "right"):
+        rect = robot.soles[side]
+        assert (rect.x_max - rect.x_min, rect.y_max - rect.y_min) == pytest.approx((length, width), abs=1e-6)
+        for key, value in rect.to_dict().items():
+            assert value == pytest.approx(spec["sole_rectangle"][side][key], abs=1e-6), (side, key)
+    com, lsole, rsole = nominal_com_in_sole(robot)
+    assert np.allclose(lsole.rotation, rsole.rotation, atol=1e-6)
+    assert com[2] == pytest.approx(height, abs=0.001)
+    assert com[2] == pytest.approx(build_params(MpcParams, robot.defaults["mpc"]).com_height, abs=0.005)
+    rect = robot.soles["left"]
+    assert abs(com[0] - (rect.x_min + rect.x_max) / 2) < 0.01  # over the sole rectangle's centre
+    planner = build_params(PlannerParams, robot.defaults["planner"])
+    assert (lsole.rotation.T @ (lsole.translation - rsole.translation))[1] == pytest.approx(planner.nominal_width, abs=0.001)
+    assert planner.zmp_offset_x == pytest.approx((rect.x_min + rect.x_max) / 2, abs=0.001)
+
+
+def test_base_forward_is_a_property_of_the_robot() -> None:
+    assert load_robot("icub").base_yaw == pytest.approx(np.pi)
+    assert load_robot("talos").base_yaw == 0.0 and load_robot("g1").base_yaw == 0.0
+
+
+def test_g1_sole_frame_is_added_below_the_ankle_and_seen_by_every_stage() -> None:
+    robot = load_robot("g1")
+    assert [f.name for f in robot.added_frames] == ["left_sole", "right_sole"]
+    data = robot.model.createData()
+    pin.framesForwardKinematics(robot.model, data, pin.neutral(robot.model))
+    ankle, sole = data.oMf[robot.frame_id("left_ankle_roll_link")], data.oMf[robot.frame_id("left_sole")]
+    assert np.allclose(ankle.actInv(sole).translation, [0.0, 0.0, -0.035]) and np.allclose(ankle.actInv(sole).rotation, np.eye(3))
+    from wpgen.ik.model import placo_robot
+
+    wrapper = placo_robot(robot)
+    assert "left_sole" in [wrapper.model.frames[i].name for i in range(wrapper.model.nframes)]
+
+
+# --- robot.yaml errors: named, with the URDF's valid names, exit code 2 ------------------------------------------
+
+
+def broken_robot(tmp_path, name: str, edit) -> Path:
+    """A models folder holding a copy of robot `name`'s robot.yaml changed by `edit` (a function of the dict)."""
+    import yaml
+
+    folder = tmp_path / "models" / f"broken_{name}"
+    folder.mkdir(parents=True)
+    spec = read_robot_yaml(name)
+    edit(spec)
+    (folder / "robot.yaml").write_text(yaml.safe_dump(spec))
+    return tmp_path / "models"
+
+
+@pytest.mark.parametrize(("edit", "message"), [
+    (lambda s: s["joints"].__setitem__(0, "leg_left_9_joint"), r"joints not revolute in the URDF: \['leg_left_9_joint'\]; "
+                                                               r"valid: torso_1_joint, torso_2_joint, head_1_joint"),
+    (lambda s: s["nominal_posture"].__setitem__("knee", 0.3), r"nominal_posture names joints .*\['knee'\]; valid: .*leg_left_4_joint"),
+    (lambda s: s["frames"].__setitem__("chest", "torso_3_link"), r"frames.chest: no link 'torso_3_link' in the URDF; valid: .*torso_2_link"),
+    (lambda s: s["frames"].__setitem__("left_foot_box", "leg_left_6_link_1"),
+     r"frames.left_foot: no collision geometry 'leg_left_6_link_1' in the URDF; valid: .*leg_left_6_link_0"),
+    (lambda s: s["frames"].__setitem__("base_forward", "-x"), r"base_forward is -x, but .* left sole's x axis is \[1.0, 0.0, 0.0\]"),
+    (lambda s: s["urdf"].__setitem__("package", "talos_models"), r"unsupported URDF package 'talos_models'; supported: "
+                                                                 r"icub_models, example-robot-data"),
+])
+def test_robot_yaml_errors_name_the_valid_names(tmp_path, edit, message: str) -> None:
+    models = broken_robot(tmp_path, "talos", edit)
+    with pytest.raises(RobotDescriptionError, match=message):
+        load_robot("broken_talos", models)
+
+
+def test_g1_offset_frame_with_an_unknown_parent_is_named(tmp_path) -> None:
+    models = broken_robot(tmp_path, "g1", lambda s: s["frames"]["left_sole"].__setitem__("parent", "left_foot_link"))
+    with pytest.raises(RobotDescriptionError, match="frame 'left_sole': no link 'left_foot_link' in .*valid: pelvis, "):
+        load_robot("broken_g1", models)
+
+
+def test_a_robot_yaml_error_exits_2_through_the_cli(tmp_path, monkeypatch) -> None:
+    from typer.testing import CliRunner
+
+    import wpgen.robot
+    from wpgen.cli import app
+
+    models = broken_robot(tmp_path, "talos", lambda s: s["joints"].__setitem__(0, "leg_left_9_joint"))
+    monkeypatch.setattr(wpgen.robot, "MODELS_DIR", models)
+    result = CliRunner().invoke(app, ["models", "build", "--robot", "broken_talos", "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2, result.output
+    assert "leg_left_9_joint" in result.output and "valid: torso_1_joint" in result.output
+
+
+# --- wpgen plan of a short walk for Talos and the G1 passes the stages' own checks ------------------------------
+
+SHORT_WALK = """
+name: {name}_short
+robot: {name}
+duration: 7.0
+reference:
+  kind: joystick
+  keyframes:
+    - {{t: 0.0, x: 0.0, y: 0.0}}
+    - {{t: 0.5, x: 1.0, y: 0.0}}
+    - {{t: 2.5, x: 0.0, y: 0.0}}
+"""
+
+
+@pytest.mark.parametrize("name", ["talos", "g1"])
+def test_short_straight_walk_plans_within_every_check(name: str) -> None:
+    from wpgen.pipeline import meta_dict, plan_scenario, trajectory_frame
+    from wpgen.scenario.validation import parse_scenario
+
+    result = plan_scenario(parse_scenario(SHORT_WALK.format(name=name)))
+    robot, meta = result.robot, meta_dict(result)
+    planner = result.params["planner"]
+    mpc, ik, multibody = meta["solver"]["mpc"], meta["solver"]["ik"], meta["solver"]["multibody_zmp"]
+    assert meta["planner_stats"]["steps"] >= 2 and result.plan.stats["steps"] == meta["planner_stats"]["steps"]
+    assert meta["planner_stats"]["swing_length_max"] <= 2 * planner.d_max
+    assert mpc["support_margin"]["samples_outside"] == 0 and mpc["support_margin"]["min"] > 0
+    assert multibody["samples_outside"] == 0
+    tolerance = result.params["ik"]
+    assert ik["max"]["com"] <= tolerance.com_tolerance and max(ik["max"]["lfoot"], ik["max"]["rfoot"]) <= tolerance.foot_tolerance
+    assert ik["joint_limit_margin_min"] >= 0 and ik["joint_speed_limit_ratio_max"] <= 1
+    assert meta["robot_description"]["frames"]["left_sole"] == robot.frames.left_sole
+    # The planned joints put the CoM and the soles where the MPC and the planner said (Pinocchio FK, 1 mm).
+    frame = trajectory_frame(result)
+    data = robot.model.createData()
+    for k in range(0, len(frame), 25):
+        row = frame.iloc[k]
+        q = robot.q_from_joints(row[["base_x", "base_y", "base_z"]].to_numpy(float),
+                                row[["base_qx", "base_qy", "base_qz", "base_qw"]].to_numpy(float),
+                                row[[f"q_{j}" for j in robot.joints]].to_numpy(float))
+        com = pin.centerOfMass(robot.model, data, q)
+        pin.updateFramePlacements(robot.model, data)
+        assert np.linalg.norm(com - row[["com_x", "com_y", "com_z"]].to_numpy(float)) <= 1e-3
+        sole = data.oMf[robot.frame_id(robot.frames.left_sole)].translation
+        assert np.linalg.norm(sole - row[["lfoot_x", "lfoot_y", "lfoot_z"]].to_numpy(float)) <= 1e-3

@@ -312,8 +312,12 @@ def check_base_forward(model: Any, frames: RobotFrames, posture: np.ndarray, whe
 
 
 @functools.lru_cache(maxsize=4)
-def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
+def load_robot(name: str = "icub", models_dir: Path | None = None) -> Robot:
     """Load robot `name` from ``models/<name>/robot.yaml`` and its package URDF.
+
+    Args:
+        name: The robot folder's name.
+        models_dir: The robot folders; default :data:`MODELS_DIR` (read when called).
 
     Raises:
         UnknownRobotError: no such robot folder.
@@ -322,6 +326,7 @@ def load_robot(name: str = "icub", models_dir: Path = MODELS_DIR) -> Robot:
     """
     import pinocchio as pin
 
+    models_dir = MODELS_DIR if models_dir is None else models_dir
     folder = robot_folder(name, models_dir)
     where = str(folder / "robot.yaml")
     spec = read_robot_yaml(name, models_dir)

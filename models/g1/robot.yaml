@@ -98,6 +98,9 @@ planner:
 mpc:
   com_height: 0.663         # CoM height of the nominal posture
   horizon_samples: 115      # 1.15 s = iCub's 1 s preview x sqrt(s): the same number of pendulum time constants
+  # The whole-body ZMP passes stop this far inside the soles: iCub's 5 mm scaled by the soles' half-widths (0.025 / 0.036
+  # m). Measured: a short walk reaches 3.9 mm after 3 passes, and a 4th pass falls back to -1.2 mm (0.005 is never met).
+  momentum_margin: 0.0035
 ik: {}                      # iCub's weights and tolerances (dimensionless ratios and accuracies, not robot sizes)
 controller:
   # Position servo stiffness scaled with the gravity torque m g h the legs hold: (33.3 kg x 0.663 m) / (33.1 kg x 0.519 m)

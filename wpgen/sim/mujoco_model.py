@@ -50,9 +50,12 @@ def load_mjcf(robot: Robot, path: Path) -> mujoco.MjModel:
         spec = mujoco.MjSpec.from_file(str(path))
         included_from = Path(spec.modelfiledir)
         for mesh in spec.meshes:
-            # <include> prefixes file names with the included file's folder: keep the name relative to meshdir.
+            # <include> may prefix file names with the model file's folder: keep the name relative to meshdir.
             file = Path(mesh.file)
-            relative = file.relative_to(included_from) if file.is_relative_to(included_from) else Path(file.name)
+            if file.is_relative_to(included_from):
+                relative = file.relative_to(included_from)
+            else:
+                relative = Path(file.name) if file.is_absolute() else file
             installed = folder / relative
             if installed.is_file():
                 mesh.file = str(installed)
