@@ -15,10 +15,12 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP) assets
 
-# models/<robot>/assets/: links to the installed icub-models meshes, so that plain MuJoCo loads
-# models/icub/scene.xml (python -m mujoco.viewer --mjcf models/icub/scene.xml); git ignores the folder.
+ROBOTS = icub talos g1
+
+# models/<robot>/assets/: links to the installed meshes (icub-models, example-robot-data), so that plain MuJoCo
+# loads models/<robot>/scene.xml (python -m mujoco.viewer --mjcf models/icub/scene.xml); git ignores the folder.
 assets: $(STAMP)
-	$(WPGEN) models assets > /dev/null
+	for robot in $(ROBOTS); do $(WPGEN) models assets --robot $$robot > /dev/null || exit 1; done
 
 test: $(STAMP)
 	$(PY) -m pytest -q
@@ -31,7 +33,7 @@ demo: install
 	MUJOCO_GL=$${MUJOCO_GL:-egl} $(WPGEN) report runs/turn_right --modes position,torque
 
 models: $(STAMP)
-	$(WPGEN) models build
+	for robot in $(ROBOTS); do $(WPGEN) models build --robot $$robot || exit 1; done
 
 # the wheel `pip install .` builds (robot descriptions included as package data: setup.py)
 wheel: $(STAMP)

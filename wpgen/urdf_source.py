@@ -103,12 +103,19 @@ def urdf_source(section: Any, where: str = "robot.yaml") -> UrdfSource:
 
 
 def offset_frame(name: str, value: Any, where: str) -> OffsetFrame:
-    """An :class:`OffsetFrame` from robot.yaml's ``{parent: link, offset: [x, y, z]}`` (frame named `name`)."""
+    """An :class:`OffsetFrame` from robot.yaml's ``{parent: link, offset: [x, y, z]}`` (frame named `name`).
+
+    Raises:
+        RobotDescriptionError: anything else.
+    """
+    parent = value.get("parent") if isinstance(value, dict) else None
     offset = value.get("offset") if isinstance(value, dict) else None
-    ok = isinstance(value, dict) and isinstance(value.get("parent"), str) and isinstance(offset, list) and len(offset) == 3
-    if not ok or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in offset):  # type: ignore[union-attr]
+    numbers = isinstance(offset, list) and len(offset) == 3 and all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) for v in offset)
+    if not isinstance(parent, str) or not isinstance(offset, list) or not numbers:
         raise RobotDescriptionError(f"{where}: expected a link name or {{parent: <link>, offset: [x, y, z]}}, got {value!r}")
-    return OffsetFrame(name=str(value.get("name", name)), parent=value["parent"], offset=tuple(float(v) for v in offset))  # type: ignore[arg-type]
+    x, y, z = (float(v) for v in offset)
+    return OffsetFrame(name=str(value.get("name", name)), parent=parent, offset=(x, y, z))
 
 
 def urdf_tree(urdf: Path, added: tuple[OffsetFrame, ...] = ()) -> ET.Element:
