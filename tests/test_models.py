@@ -137,7 +137,8 @@ def test_foot_geometry_equals_the_urdf_collision_primitives(robot, model, index)
             if model.geom_type[geom] == mujoco.mjtGeom.mjGEOM_BOX:
                 assert np.allclose(model.geom_size[geom], shape.halfSide)
             else:
-                assert model.geom_type[geom] == mujoco.mjtGeom.mjGEOM_SPHERE and model.geom_size[geom][0] == shape.radius
+                assert model.geom_type[geom] == mujoco.mjtGeom.mjGEOM_SPHERE
+                assert model.geom_size[geom][0] == shape.radius
             assert np.linalg.norm(data.geom_xpos[geom] - T_world_geom.translation) <= 1e-6
             assert rotation_error(data.geom_xmat[geom].reshape(3, 3), T_world_geom.rotation) <= 1e-5
 
@@ -301,7 +302,8 @@ def test_plain_mujoco_loads_the_scene_after_the_set_up(name: str) -> None:
     robot = load_robot(name)
     model = load_scene(robot)
     assets = install_assets(robot.name)  # what the set-up does (idempotent; models/*/assets/ is ignored by git)
-    assert assets.folder == robot.folder / ASSETS_DIR and list(assets.files) == mesh_files(robot.folder / f"{robot.name}.xml")
+    assert assets.folder == robot.folder / ASSETS_DIR
+    assert list(assets.files) == mesh_files(robot.folder / f"{robot.name}.xml")
     # one file per mesh, but for a mirrored mesh (Talos' right leg: the left's file with scale="1 -1 1")
     assert len(assets.files) <= model.nmesh == len(mjcf_files_section(robot.folder / f"{robot.name}.xml")[1])
     plain = mujoco.MjModel.from_xml_path(str(robot.folder / "scene.xml"))

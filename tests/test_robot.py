@@ -84,7 +84,7 @@ EXPECTED = {  # (controlled joints, mass [kg], nominal CoM height [m], sole rect
 
 
 def nominal_com_in_sole(robot) -> tuple[np.ndarray, pin.SE3, pin.SE3]:
-    """(CoM in the left sole frame, measured from the soles' midpoint [m], left sole, right sole) at the nominal posture."""
+    """(CoM from the soles' midpoint in the left sole frame [m], left sole, right sole) in the nominal posture."""
     data = robot.model.createData()
     q = pin.neutral(robot.model)
     q[7:] = robot.nominal_posture
@@ -113,7 +113,8 @@ def test_every_robot_loads_with_its_figures(name: str) -> None:
     rect = robot.soles["left"]
     assert abs(com[0] - (rect.x_min + rect.x_max) / 2) < 0.01  # over the sole rectangle's centre
     planner = build_params(PlannerParams, robot.defaults["planner"])
-    assert (lsole.rotation.T @ (lsole.translation - rsole.translation))[1] == pytest.approx(planner.nominal_width, abs=0.001)
+    width = (lsole.rotation.T @ (lsole.translation - rsole.translation))[1]
+    assert width == pytest.approx(planner.nominal_width, abs=0.001)
     assert planner.zmp_offset_x == pytest.approx((rect.x_min + rect.x_max) / 2, abs=0.001)
 
 
@@ -128,7 +129,8 @@ def test_g1_sole_frame_is_added_below_the_ankle_and_seen_by_every_stage() -> Non
     data = robot.model.createData()
     pin.framesForwardKinematics(robot.model, data, pin.neutral(robot.model))
     ankle, sole = data.oMf[robot.frame_id("left_ankle_roll_link")], data.oMf[robot.frame_id("left_sole")]
-    assert np.allclose(ankle.actInv(sole).translation, [0.0, 0.0, -0.035]) and np.allclose(ankle.actInv(sole).rotation, np.eye(3))
+    T_ankle_sole = ankle.actInv(sole)
+    assert np.allclose(T_ankle_sole.translation, [0.0, 0.0, -0.035]) and np.allclose(T_ankle_sole.rotation, np.eye(3))
     from wpgen.ik.model import placo_robot
 
     wrapper = placo_robot(robot)
@@ -151,15 +153,18 @@ def broken_robot(tmp_path, name: str, edit) -> Path:
 
 
 @pytest.mark.parametrize(("edit", "message"), [
-    (lambda s: s["joints"].__setitem__(0, "leg_left_9_joint"), r"joints not revolute in the URDF: \['leg_left_9_joint'\]; "
-                                                               r"valid: torso_1_joint, torso_2_joint, head_1_joint"),
-    (lambda s: s["nominal_posture"].__setitem__("knee", 0.3), r"nominal_posture names joints .*\['knee'\]; valid: .*leg_left_4_joint"),
-    (lambda s: s["frames"].__setitem__("chest", "torso_3_link"), r"frames.chest: no link 'torso_3_link' in the URDF; valid: .*torso_2_link"),
+    (lambda s: s["joints"].__setitem__(0, "leg_left_9_joint"),
+     r"joints not revolute in the URDF: \['leg_left_9_joint'\]; valid: torso_1_joint, torso_2_joint, head_1_joint"),
+    (lambda s: s["nominal_posture"].__setitem__("knee", 0.3),
+     r"nominal_posture names joints .*\['knee'\]; valid: .*leg_left_4_joint"),
+    (lambda s: s["frames"].__setitem__("chest", "torso_3_link"),
+     r"frames.chest: no link 'torso_3_link' in the URDF; valid: .*torso_2_link"),
     (lambda s: s["frames"].__setitem__("left_foot_box", "leg_left_6_link_1"),
      r"frames.left_foot: no collision geometry 'leg_left_6_link_1' in the URDF; valid: .*leg_left_6_link_0"),
-    (lambda s: s["frames"].__setitem__("base_forward", "-x"), r"base_forward is -x, but .* left sole's x axis is \[1.0, 0.0, 0.0\]"),
-    (lambda s: s["urdf"].__setitem__("package", "talos_models"), r"unsupported URDF package 'talos_models'; supported: "
-                                                                 r"icub_models, example-robot-data"),
+    (lambda s: s["frames"].__setitem__("base_forward", "-x"),
+     r"base_forward is -x, but .* left sole's x axis is \[1.0, 0.0, 0.0\]"),
+    (lambda s: s["urdf"].__setitem__("package", "talos_models"),
+     r"unsupported URDF package 'talos_models'; supported: icub_models, example-robot-data"),
 ])
 def test_robot_yaml_errors_name_the_valid_names(tmp_path, edit, message: str) -> None:
     models = broken_robot(tmp_path, "talos", edit)
@@ -215,7 +220,8 @@ def test_short_straight_walk_plans_within_every_check(name: str) -> None:
     assert mpc["support_margin"]["samples_outside"] == 0 and mpc["support_margin"]["min"] > 0
     assert multibody["samples_outside"] == 0
     tolerance = result.params["ik"]
-    assert ik["max"]["com"] <= tolerance.com_tolerance and max(ik["max"]["lfoot"], ik["max"]["rfoot"]) <= tolerance.foot_tolerance
+    assert ik["max"]["com"] <= tolerance.com_tolerance
+    assert max(ik["max"]["lfoot"], ik["max"]["rfoot"]) <= tolerance.foot_tolerance
     assert ik["joint_limit_margin_min"] >= 0 and ik["joint_speed_limit_ratio_max"] <= 1
     assert meta["robot_description"]["frames"]["left_sole"] == robot.frames.left_sole
     # The planned joints put the CoM and the soles where the MPC and the planner said (Pinocchio FK, 1 mm).

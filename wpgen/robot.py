@@ -49,7 +49,7 @@ ROBOT_NAME_PATTERN = re.compile(r"^[a-z0-9_-]+$")
 
 
 BASE_FORWARD = {"+x": 0.0, "-x": math.pi}
-"""robot.yaml ``frames.base_forward``: the base axis the robot faces, and the base yaw [rad] of a robot facing world +x."""
+"""robot.yaml ``frames.base_forward``: the base axis the robot faces -> base yaw [rad] of the robot facing world +x."""
 
 
 @dataclass(frozen=True)
@@ -154,7 +154,8 @@ class Robot:
         spec = read_robot_yaml(self.name, self.folder.parent).get("urdf") or {}
         frames = self.frames
         return {
-            "urdf": {**{k: v for k, v in spec.items() if isinstance(v, str)}, "label": self.source.label if self.source else None},
+            "urdf": {**{k: v for k, v in spec.items() if isinstance(v, str)},
+                     "label": self.source.label if self.source else None},
             "locked_joints_at": 0.0,
             "frames": {"base": frames.base, "base_forward": frames.base_forward, "left_sole": frames.left_sole,
                        "right_sole": frames.right_sole, "chest": frames.chest, "left_foot": list(frames.left_foot),
@@ -247,7 +248,8 @@ def read_frames(section: Any, where: str) -> tuple[RobotFrames, tuple[OffsetFram
         names[f"{side}_foot"] = tuple(geoms)
     forward = section.get("base_forward", "+x")
     if forward not in BASE_FORWARD:
-        raise RobotDescriptionError(f"{where}: frames.base_forward must be one of {', '.join(BASE_FORWARD)}, got {forward!r}")
+        raise RobotDescriptionError(f"{where}: frames.base_forward must be one of {', '.join(BASE_FORWARD)}, "
+                                    f"got {forward!r}")
     unknown = set(section) - {"base", "left_sole", "right_sole", "chest", "base_forward", "left_foot_box",
                               "right_foot_box", "left_foot_geoms", "right_foot_geoms"}
     if unknown:
@@ -277,7 +279,8 @@ def check_names(spec: dict[str, Any], root: ET.Element, frames: RobotFrames, whe
     for key in ("base", "left_sole", "right_sole", "chest"):
         name = getattr(frames, key)
         if name not in links:
-            raise RobotDescriptionError(f"{where}: frames.{key}: no link '{name}' in the URDF; valid: {', '.join(links)}")
+            raise RobotDescriptionError(f"{where}: frames.{key}: no link '{name}' in the URDF; "
+                                        f"valid: {', '.join(links)}")
 
 
 def foot_geometry(model: Any, collision: Any, frames: RobotFrames, where: str) -> dict[str, SoleRectangle]:
@@ -307,7 +310,8 @@ def check_base_forward(model: Any, frames: RobotFrames, posture: np.ndarray, whe
     x_sole = data.oMf[model.getFrameId(frames.left_sole)].rotation[:, 0]
     facing = "+x" if x_sole[0] > 0 else "-x"
     if abs(x_sole[0]) < math.cos(math.pi / 4) or facing != frames.base_forward:
-        raise RobotDescriptionError(f"{where}: frames.base_forward is {frames.base_forward}, but in the nominal posture "
+        raise RobotDescriptionError(f"{where}: frames.base_forward is {frames.base_forward}, but in the nominal "
+                                    "posture "
                                     f"the left sole's x axis is {np.round(x_sole, 3).tolist()} in the base frame")
 
 

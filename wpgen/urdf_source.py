@@ -75,7 +75,8 @@ def urdf_source(section: Any, where: str = "robot.yaml") -> UrdfSource:
         ModelError: an unsupported package, a package not installed, a missing file.
     """
     if not isinstance(section, dict) or "package" not in section:
-        raise RobotDescriptionError(f"{where}: urdf must be a mapping with 'package'; supported: {', '.join(SUPPORTED_PACKAGES)}")
+        raise RobotDescriptionError(f"{where}: urdf must be a mapping with 'package'; "
+                                    f"supported: {', '.join(SUPPORTED_PACKAGES)}")
     package = section["package"]
     if package == ICUB_MODELS:
         module = importlib.import_module(package)
@@ -86,7 +87,8 @@ def urdf_source(section: Any, where: str = "robot.yaml") -> UrdfSource:
     elif package == EXAMPLE_ROBOT_DATA:
         for key in ("path", "meshes"):
             if not isinstance(section.get(key), str):
-                raise RobotDescriptionError(f"{where}: urdf.{key} (a path under {ERD_ROBOTS}) is required for {package}")
+                raise RobotDescriptionError(f"{where}: urdf.{key} (a path under {ERD_ROBOTS}) is required "
+                                            f"for {package}")
         try:
             dist = importlib.metadata.distribution(package)
         except importlib.metadata.PackageNotFoundError:
@@ -96,7 +98,8 @@ def urdf_source(section: Any, where: str = "robot.yaml") -> UrdfSource:
         mesh_root = share / ERD_ROBOTS / section["meshes"]
         label = f"{package} {dist.version} {section['path']}"
     else:
-        raise RobotDescriptionError(f"{where}: unsupported URDF package '{package}'; supported: {', '.join(SUPPORTED_PACKAGES)}")
+        raise RobotDescriptionError(f"{where}: unsupported URDF package '{package}'; "
+                                    f"supported: {', '.join(SUPPORTED_PACKAGES)}")
     if not urdf.is_file():
         raise ModelError(f"URDF not found: {urdf}")
     return UrdfSource(package=package, urdf=urdf, package_dir=share, mesh_root=mesh_root, label=label)
@@ -113,7 +116,8 @@ def offset_frame(name: str, value: Any, where: str) -> OffsetFrame:
     numbers = isinstance(offset, list) and len(offset) == 3 and all(
         isinstance(v, (int, float)) and not isinstance(v, bool) for v in offset)
     if not isinstance(parent, str) or not isinstance(offset, list) or not numbers:
-        raise RobotDescriptionError(f"{where}: expected a link name or {{parent: <link>, offset: [x, y, z]}}, got {value!r}")
+        raise RobotDescriptionError(f"{where}: expected a link name or {{parent: <link>, offset: [x, y, z]}}, "
+                                    f"got {value!r}")
     x, y, z = (float(v) for v in offset)
     return OffsetFrame(name=str(value.get("name", name)), parent=parent, offset=(x, y, z))
 
@@ -128,9 +132,11 @@ def urdf_tree(urdf: Path, added: tuple[OffsetFrame, ...] = ()) -> ET.Element:
     links = [link.get("name") for link in root.iter("link")]
     for frame in added:
         if frame.parent not in links:
-            raise RobotDescriptionError(f"frame '{frame.name}': no link '{frame.parent}' in {urdf.name}; valid: {', '.join(map(str, links))}")
+            raise RobotDescriptionError(f"frame '{frame.name}': no link '{frame.parent}' in {urdf.name}; "
+                                        f"valid: {', '.join(map(str, links))}")
         if frame.name in links:
-            raise RobotDescriptionError(f"frame '{frame.name}': {urdf.name} has a link of that name already (use it directly)")
+            raise RobotDescriptionError(f"frame '{frame.name}': {urdf.name} has a link of that name already "
+                                        "(name it directly)")
         ET.SubElement(root, "link", name=frame.name)
         joint = ET.SubElement(root, "joint", name=f"{frame.name}_joint", type="fixed")
         ET.SubElement(joint, "origin", xyz=" ".join(repr(v) for v in frame.offset), rpy="0 0 0")

@@ -68,7 +68,8 @@ def mesh_files(mjcf: Path) -> list[str]:
 
 
 def installed_mesh_dir(name: str, models_dir: Path = MODELS_DIR) -> Path:
-    """The installed folder holding robot `name`'s mesh files (robot.yaml ``urdf.meshes``; iCub: ``<share>/iCub/meshes/simmechanics``)."""
+    """The installed folder holding robot `name`'s mesh files (robot.yaml ``urdf.meshes``; iCub's default
+    ``<share>/iCub/meshes/simmechanics``)."""
     source = urdf_source(read_robot_yaml(name, models_dir).get("urdf"))
     folder = source.mesh_root
     if not folder.is_dir():

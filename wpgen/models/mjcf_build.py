@@ -245,7 +245,8 @@ def urdf_label(robot: Robot) -> str:
 
 def scene_xml(robot: Robot, robot_file: str, floor_z: float) -> str:
     """Text of ``scene.xml``: the robot file included, floor at ``floor_z`` [m] (kept to 1 nm), light and sky."""
-    scene = SCENE_TEMPLATE.format(name=robot.name, robot_file=robot_file, floor=FLOOR, floor_z=round(floor_z, 9) + 0.0)  # + 0.0: no "-0.0"
+    floor_z = round(floor_z, 9) + 0.0  # + 0.0: a floor at z = 0 (the G1's) is written 0.0, not -0.0
+    scene = SCENE_TEMPLATE.format(name=robot.name, robot_file=robot_file, floor=FLOOR, floor_z=floor_z)
     return HEADER.format(urdf=urdf_label(robot)) + scene
 
 

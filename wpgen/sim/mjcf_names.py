@@ -33,8 +33,8 @@ def mesh_dir(robot: Robot) -> Path:
     """Installed folder holding the robot's mesh files (resolves the mesh file names of the MJCF)."""
     folder = robot.mesh_root
     if not folder.is_dir():
-        raise ModelError(f"mesh folder not found: {folder} (is {robot.source.package if robot.source else 'its package'} "
-                         "installed?)")
+        package = robot.source.package if robot.source else "its package"
+        raise ModelError(f"mesh folder not found: {folder} (is {package} installed?)")
     return folder
 
 
