@@ -237,3 +237,31 @@ def test_short_straight_walk_plans_within_every_check(name: str) -> None:
         assert np.linalg.norm(com - row[["com_x", "com_y", "com_z"]].to_numpy(float)) <= 1e-3
         sole = data.oMf[robot.frame_id(robot.frames.left_sole)].translation
         assert np.linalg.norm(sole - row[["lfoot_x", "lfoot_y", "lfoot_z"]].to_numpy(float)) <= 1e-3
+
+
+STAGE_PACKAGES = ("planner", "mpc", "ik", "control", "dynamics", "loop", "estimation")
+"""Stages that must take everything robot-specific from :class:`wpgen.robot.Robot` (issue 20)."""
+
+
+def test_no_icub_name_is_written_into_the_stages() -> None:
+    """No string constant of the stages is one of iCub's URDF joint or link names (robot.yaml's, and the sensors').
+
+    ``chest`` is left out: it is also the name of a frame role (``robot.frames.chest``) and of the IK's residual.
+    wpgen/sim is not scanned: its push search still defaults to the body ``chest`` (sim/pushes.py).
+    """
+    import ast
+
+    import wpgen
+
+    spec = read_robot_yaml("icub")
+    names = set(spec["joints"]) | {v for k, v in spec["frames"].items() if isinstance(v, str) and k != "base_forward"}
+    names |= {"root_link_ems_gyro_eb5", "l_foot_ft_sensor", "r_foot_ft_sensor"}
+    names -= {"chest"}
+    root = Path(wpgen.__file__).parent
+    found = []
+    for package in STAGE_PACKAGES:
+        for path in sorted((root / package).rglob("*.py")):
+            for node in ast.walk(ast.parse(path.read_text())):
+                if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in names:
+                    found.append(f"{path.relative_to(root)}:{node.lineno} {node.value!r}")
+    assert not found, found
