@@ -46,7 +46,6 @@ def urdf_for_mujoco(robot: Robot) -> str:
     for name, joint in revolute.items():
         if name not in robot.joints:
             joint.set("type", "fixed")
-            joint.attrib.pop("mimic", None)
     for joint in root.findall("joint"):
         for mimic in joint.findall("mimic"):  # a mimic of a locked joint: welded as well
             joint.remove(mimic)
