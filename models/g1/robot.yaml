@@ -107,3 +107,7 @@ controller:
   # = 1.3 x iCub's 10000 N m/rad.
   position_kp: 13000.0
   position_kv: 260.0        # kv / kp = 20 ms as iCub's 200 / 10000
+  # The torque QP bounds each joint by min(URDF effort, torque_max); iCub's 50 N m (WBC's tau_max) would cap this robot's
+  # legs far below their URDF efforts (measured on Talos: knees saturated at 50 N m, fell at 0.7 s). At the largest URDF
+  # effort (hip roll's and knee's 139 N m) it leaves every URDF effort in force; no effort is a placeholder, so the MJCF is unchanged.
+  torque_max: 139.0

@@ -106,3 +106,7 @@ controller:
   # = 4.6 x iCub's 10000 N m/rad, so the stance joints sag as little as iCub's (standing: 1.2 mrad at 46000, 5.5 at 10000).
   position_kp: 46000.0
   position_kv: 920.0        # kv / kp = 20 ms as iCub's 200 / 10000
+  # The torque QP bounds each joint by min(URDF effort, torque_max); iCub's 50 N m (WBC's tau_max) would cap this robot's
+  # legs far below their URDF efforts (measured on Talos: knees saturated at 50 N m, fell at 0.7 s). At the largest URDF
+  # effort (the knee's 300 N m) it leaves every URDF effort in force; no effort is a placeholder, so the MJCF is unchanged.
+  torque_max: 300.0
