@@ -7,7 +7,7 @@ and ``scene.xml`` (floor, light, sky; includes the robot). Both are committed;
 they hold mesh *file names* only under ``<compiler meshdir="assets"/>`` (mujoco_menagerie's
 layout: plain MuJoCo loads ``scene.xml`` once ``wpgen models assets`` has linked the meshes
 into ``models/<robot>/assets/``, which ``make install`` does). :func:`load_mjcf` does not need
-that folder: it resolves every mesh file name in the installed icub-models package, so an
+that folder: it resolves every mesh file name in the installed package (icub-models, example-robot-data), so an
 installed wheel loads the scene as the checkout does.
 
 Actuators: for every joint a position actuator ``<joint>_position`` (group 0,
@@ -59,9 +59,15 @@ def mjcf_spec(robot: Robot, path: Path) -> mujoco.MjSpec:
         spec = mujoco.MjSpec.from_file(str(path))
     except ValueError as exc:
         raise ModelError(f"{path}: {exc}") from exc
+    included_from = Path(spec.modelfiledir)
     for mesh in spec.meshes:
-        # <include> prefixes file names with the included file's folder: keep the bare name.
-        installed = folder / Path(mesh.file).name
+        # <include> may prefix file names with the model file's folder: keep the name relative to meshdir.
+        file = Path(mesh.file)
+        if file.is_relative_to(included_from):
+            relative = file.relative_to(included_from)
+        else:
+            relative = Path(file.name) if file.is_absolute() else file
+        installed = folder / relative
         if installed.is_file():
             mesh.file = str(installed)
     return spec
