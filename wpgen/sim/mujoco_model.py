@@ -7,7 +7,7 @@ and ``scene.xml`` (floor, light, sky; includes the robot). Both are committed;
 they hold mesh *file names* only under ``<compiler meshdir="assets"/>`` (mujoco_menagerie's
 layout: plain MuJoCo loads ``scene.xml`` once ``wpgen models assets`` has linked the meshes
 into ``models/<robot>/assets/``, which ``make install`` does). :func:`load_mjcf` does not need
-that folder: it resolves every mesh file name in the installed icub-models package, so an
+that folder: it resolves every mesh file name in the installed package (icub-models, example-robot-data), so an
 installed wheel loads the scene as the checkout does.
 
 Actuators: for every joint a position actuator ``<joint>_position`` (group 0,
@@ -37,22 +37,45 @@ from wpgen.sim.mujoco_index import MOTOR_GROUP, POSITION_GROUP, MujocoIndex, muj
 def load_mjcf(robot: Robot, path: Path) -> mujoco.MjModel:
     """Compile an MJCF file of the robot, resolving its mesh file names in the installed package.
 
+    Raises:
+        ModelError: if the file is missing or does not compile.
+    """
+    return compile_spec(mjcf_spec(robot, path), path)
+
+
+def mjcf_spec(robot: Robot, path: Path) -> mujoco.MjSpec:
+    """The editable spec of an MJCF file of the robot, its mesh file names resolved in the installed package.
+
     Each mesh becomes the absolute path of the installed file, which MuJoCo takes as it is
     (``meshdir`` and ``assets/`` are not used); a name the package does not hold is left to ``meshdir``.
 
     Raises:
-        ModelError: if the file is missing or does not compile.
+        ModelError: if the file is missing or not valid MJCF.
     """
     if not Path(path).is_file():
         raise ModelError(f"MuJoCo model not found: {path} (run `wpgen models build --robot {robot.name}`)")
     folder = mesh_dir(robot)
     try:
         spec = mujoco.MjSpec.from_file(str(path))
-        for mesh in spec.meshes:
-            # <include> prefixes file names with the included file's folder: keep the bare name.
-            installed = folder / Path(mesh.file).name
-            if installed.is_file():
-                mesh.file = str(installed)
+    except ValueError as exc:
+        raise ModelError(f"{path}: {exc}") from exc
+    included_from = Path(spec.modelfiledir)
+    for mesh in spec.meshes:
+        # <include> may prefix file names with the model file's folder: keep the name relative to meshdir.
+        file = Path(mesh.file)
+        if file.is_relative_to(included_from):
+            relative = file.relative_to(included_from)
+        else:
+            relative = Path(file.name) if file.is_absolute() else file
+        installed = folder / relative
+        if installed.is_file():
+            mesh.file = str(installed)
+    return spec
+
+
+def compile_spec(spec: mujoco.MjSpec, path: Path) -> mujoco.MjModel:
+    """``spec.compile()``, a failure raised as :class:`ModelError` naming ``path``."""
+    try:
         return spec.compile()
     except ValueError as exc:
         raise ModelError(f"{path}: {exc}") from exc
@@ -60,7 +83,12 @@ def load_mjcf(robot: Robot, path: Path) -> mujoco.MjModel:
 
 def load_scene(robot: Robot) -> mujoco.MjModel:
     """The compiled ``models/<robot>/scene.xml`` (robot + floor), meshes from the installed package."""
-    return load_mjcf(robot, robot.folder / "scene.xml")
+    return load_mjcf(robot, scene_path(robot))
+
+
+def scene_path(robot: Robot) -> Path:
+    """``models/<robot>/scene.xml``: the robot and the floor."""
+    return robot.folder / "scene.xml"
 
 
 def use_actuators(model: mujoco.MjModel, kind: Literal["position", "torque"]) -> None:
@@ -74,9 +102,12 @@ def use_actuators(model: mujoco.MjModel, kind: Literal["position", "torque"]) ->
 __all__ = [
     "STAND_KEY",
     "MujocoIndex",
+    "compile_spec",
     "load_mjcf",
     "load_scene",
+    "mjcf_spec",
     "mujoco_index",
+    "scene_path",
     "standing_state",
     "use_actuators",
 ]
