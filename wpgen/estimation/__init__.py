@@ -7,8 +7,8 @@ sensor frames) and :class:`~wpgen.observation.Observation`, so it could run on t
 Wired into the loop by :mod:`wpgen.loop.closed_loop` (one command period; ``wpgen/sim/sensors.py`` is the
 plant side, ``wpgen/loop/delay.py`` the latency)::
 
-    obs = plant.start(...)                       # settling on the truth, then the first observation
-    state = estimator.reset(obs, refs.lfoot, refs.rfoot)   # the planned initial feet
+    plant.start(...)                             # settling on the truth
+    state = estimator.reset(plant.observe(), refs.lfoot, refs.rfoot)   # the planned initial feet
     for k in ticks:
         log(plant.truth(), est_* = state)        # the log's and the metrics' channel, never a controller's
         command = controller.command(refs_next, refs, state)   # state: the estimate, or the truth (ground_truth)

@@ -164,13 +164,13 @@ def simulate(
         zmp_shift = plan_scenario(scenario).com.zmp_shift
     shifted = zmp_shift is not None and bool(np.any(zmp_shift))
     loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=controller.foot_motion, plan_shift=shifted)
-    estimator = FloatingBaseEstimator(robot, EstimatorParams(), controller.period)
+    estimator = FloatingBaseEstimator(robot, EstimatorParams(), controller.period) if sensing.estimates else None
     return _run(scenario, robot, params, loop, plant, controller, estimator, sensing, com_feedback, timings,
                 on_progress, should_stop, shifted)
 
 
 def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: PlanningLoop, plant: MujocoPlant,
-         controller: Controller, estimator: FloatingBaseEstimator, sensing: Sensing, com_feedback: ComFeedback,
+         controller: Controller, estimator: FloatingBaseEstimator | None, sensing: Sensing, com_feedback: ComFeedback,
          timings: Timings, on_progress: ProgressCallback | None, should_stop: Callable[[], bool] | None,
          shifted: bool = False) -> SimResult:
     """The loop of both modes (one controller interface, :class:`~wpgen.control.base.Controller`). Position: the
@@ -180,10 +180,10 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
     log = SimLog(robot.joints)
     refs = loop.references(0)
     start = controller.start(refs)
-    obs = plant.start(start.base_position, start.base_quat_wxyz, start.q, params["controller"].settle_time,
-                      hold=lambda truth: controller.hold(refs, truth))
+    plant.start(start.base_position, start.base_quat_wxyz, start.q, params["controller"].settle_time,
+                hold=lambda truth: controller.hold(refs, truth))
     estimated = sensing.estimation == "estimated"
-    estimate = estimator.reset(obs, refs.lfoot, refs.rfoot) if sensing.estimates else None
+    estimate = estimator.reset(plant.observe(), refs.lfoot, refs.rfoot) if estimator is not None else None
     state: Any = estimate if estimated else plant.truth()
     delay = DelayLine(sensing.ticks, controller.hold(refs, state) if sensing.ticks else start)
     fell_reason: str | None = None
@@ -201,7 +201,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
     def act(command: Any) -> Any:
         """Apply a command (through the delay line) for one period; the controllers' next state."""
         nonlocal estimate
-        if sensing.estimates:
+        if estimator is not None:
             observation = plant.step(delay.push(command))
             started = time.perf_counter()
             estimate = estimator.update(observation)
@@ -270,7 +270,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
                            "max_correction": com_feedback.max_correction, "blend": com_feedback.blend},
         "pushes": [{"t": p.t, "body": p.body, "force": list(p.force), "duration": p.duration} for p in scenario.pushes],
         "metrics": {**sim_metrics(frame, plan, robot), **controller.metrics()},
-        "estimator": estimator_metrics(frame) if sensing.estimates else None,
+        "estimator": estimator_metrics(frame) if estimator is not None else None,
         "controller": controller.stats(),
         "timings": timings.summary(),
         "feet_corrections": loop.planner.corrections,

@@ -131,9 +131,8 @@ class MujocoPlant:
         self.data = mujoco.MjData(self.model)
         self.sensors = Sensors(self.model, self.data, self.index)
         """The exact state (the truth channel)."""
-        self.sensor_model = SensorModel(robot, self.model, self.data, self.index, sensors or sensor_params("ideal"),
-                                        seed, sensors=self.sensors, dt=period)
-        """The robot's sensors (the controllers' channel)."""
+        self._sensor_settings = (sensors or sensor_params("ideal"), seed)
+        self._sensor_model: SensorModel | None = None
         self.pushes: list[Push] = []
         self.base_height0 = float("nan")
         self.falls = FallMonitor(self.sensors)
@@ -158,9 +157,8 @@ class MujocoPlant:
         self.pushes.append(Push(float(t), float(t) + float(duration), self.body_id(body), np.asarray(force, float)))
 
     def start(self, base_position: np.ndarray, base_quat_wxyz: np.ndarray, q: np.ndarray, settle_time: float,
-              hold: Callable[[Measurement], Torques] | None = None) -> Observation:
-        """Put the robot at rest in a configuration, hold it there `settle_time` [s], start the clock at 0; the
-        sensors' first reading.
+              hold: Callable[[Measurement], Torques] | None = None) -> None:
+        """Put the robot at rest in a configuration, hold it there `settle_time` [s], then start the clock at 0.
 
         Args:
             base_position: (3,) [m] and base_quat_wxyz: (4,): the base pose of the start (world).
@@ -193,7 +191,6 @@ class MujocoPlant:
         self.base_height0 = float(d.qpos[ix.base_qpos + 2])
         self.falls.reset(self.base_height0)
         self._truth = None
-        return self.observe()
 
     def _gravity_hold(self) -> np.ndarray:
         """A stiff joint PD around the start configuration (settling in torque mode only)."""
@@ -258,6 +255,16 @@ class MujocoPlant:
         if self._truth is None:
             self._truth = self.sensors.read()
         return self._truth
+
+    @property
+    def sensor_model(self) -> SensorModel:
+        """The robot's sensors (the controllers' channel), built at the first reading: a loop on the ground truth with
+        ideal sensors never reads them, and a robot whose URDF has no IMU or F/T frame can still be simulated so."""
+        if self._sensor_model is None:
+            params, seed = self._sensor_settings
+            self._sensor_model = SensorModel(self.robot, self.model, self.data, self.index, params, seed,
+                                             sensors=self.sensors, dt=self.period)
+        return self._sensor_model
 
     def observe(self) -> Observation:
         """What the robot's sensors read now (:meth:`step` returns it)."""
