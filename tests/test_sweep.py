@@ -167,9 +167,9 @@ def test_bisection_brackets_the_threshold() -> None:
                                                               (3.0, 0.0, 4.6875, 7)])
 def test_largest_push_is_the_sweeps_bisection(monkeypatch: pytest.MonkeyPatch, threshold: float, survived: float,
                                               fell: float | None, trials: int) -> None:
-    """wpgen.sim.pushes bisects with BisectGroup (one bisection in the code): same brackets, trials counted."""
+    """wpgen.loop.pushes bisects with BisectGroup (one bisection in the code): same brackets, trials counted."""
     import wpgen.pipeline
-    from wpgen.sim import pushes
+    from wpgen.loop import pushes
 
     tried = []
 
@@ -186,8 +186,8 @@ def test_largest_push_is_the_sweeps_bisection(monkeypatch: pytest.MonkeyPatch, t
 
 
 def test_stop_at_ends_a_simulation_on_the_control_grid() -> None:
+    from wpgen.loop.pushes import stop_at
     from wpgen.params import DT
-    from wpgen.sim.pushes import stop_at
 
     should_stop = stop_at(0.05)
     assert [should_stop() for _ in range(7)] == [False] * round(0.05 / DT) + [True, True]

@@ -163,6 +163,14 @@ class ControllerParams:
                                "1-2 drive the IK target out of reach at 6-8 s)", bounds=(0.0, 100.0, True))
     feedback_kd: float = param(0.1, "s", "IK-level CoM correction, derivative on v_mpc - v_meas", bounds=(0.0, 10.0, True))
     feedback_ki: float = param(2.0, "1/s", "IK-level CoM correction, integral", bounds=(0.0, 100.0, True))
+    estimated_feedback_kc: float = param(2.0, "-", "feedback_kc when the controllers run on the estimate "
+                                         "(controller.state_estimation: estimated); measured on short_walk, icub "
+                                         "sensors, 10 ms delay: kc 3 with kd 0.02 leaves 30 mm CoM error, 1-2 walk",
+                                         bounds=(0.0, 100.0, True))
+    estimated_feedback_kd: float = param(0.02, "s", "feedback_kd on the estimate: the stance-leg odometry's CoM "
+                                         "velocity carries the soft contacts' motion, and kd >= 0.05 topples short_walk "
+                                         "within 3 s even with ideal sensors (a low-pass of 20-50 ms does not help)",
+                                         bounds=(0.0, 10.0, True))
     feedback_max_correction: float = param(0.02, "m", "clamp of the IK-level correction (unclamped, a push makes the "
                                            "target jump further than the joint speed limits follow)", bounds=(0.0, 0.2, True))
     feedback_blend: float = param(0.05, "-", "mpc-blend: share of the measured CoM state in the MPC state (0.2 and "
@@ -215,6 +223,24 @@ class ControllerParams:
                                           bounds=(0.0, 0.02, True))
     torque_cop_margin: float = param(0.01, "m", "torque QP keeps each foot's CoP this far inside the sole",
                                      bounds=(0.0, 0.03, True))
+    delay: float = param(0.0, "ms", "measurement-to-actuation delay: the command computed from the observation "
+                         "of tick k acts from tick k + delay / period (a whole number of command periods: 10 ms, "
+                         "or controller.torque_qp_period in torque mode; realism: 20 ms topples both modes today)",
+                         bounds=(0.0, 1000.0, True))
+    state_estimation: str = param("auto", "-", "what the controllers run on: the plant's ground truth, or the "
+                                  "floating-base estimate from the observation (wpgen/estimation/); auto: "
+                                  "estimated unless plant.sensors is ideal (noisy sensors read by nobody would "
+                                  "change nothing)", choices=("auto", "ground_truth", "estimated"))
+
+
+@dataclass(frozen=True)
+class PlantParams:
+    """The simulated robot's sensing (``plant:`` section; per-field overrides in ``plant.sensor_params``)."""
+
+    sensors: str = param("ideal", "-", "sensor preset (wpgen/sim/sensor_params.py): ideal (exact, immediate: "
+                         "every figure before issue 17) or icub (realism: IMU, F/T, encoder noise, biases, "
+                         "100 Hz IMU and F/T)", choices=("ideal", "icub"))
+    seed: int = param(0, "-", "seed of every sensor noise stream (same seed, same run)", bounds=(0, 2**32 - 1, True))
 
 
 P = TypeVar("P")
@@ -324,6 +350,7 @@ __all__ = [
     "ControllerParams",
     "IkParams",
     "MpcParams",
+    "PlantParams",
     "PlannerParams",
     "build_params",
     "field_kind",

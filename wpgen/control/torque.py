@@ -11,6 +11,7 @@ one sample ahead.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from typing import Any
 
@@ -21,6 +22,7 @@ from wpgen.control.base import PositionCommand
 from wpgen.control.state import RobotState, pinocchio_state
 from wpgen.control.torque_qp import TorqueQp
 from wpgen.control.torque_types import FootReference, TorqueCommand, TorqueReference
+from wpgen.errors import InputError
 from wpgen.ik.whole_body import UnreachableTargetError, WholeBodyIk, mean_yaw
 from wpgen.params import DT, ControllerParams, IkParams
 from wpgen.robot import Robot
@@ -38,8 +40,15 @@ class TorqueController:
     """
 
     mode = "torque"
+    foot_motion = True
 
     def __init__(self, robot: Robot, params: ControllerParams, ik_params: IkParams, dt: float = DT) -> None:
+        substeps = dt / params.torque_qp_period
+        if abs(substeps - round(substeps)) > 1e-9:
+            raise InputError(f"controller.torque_qp_period: {params.torque_qp_period} s does not divide the control "
+                             f"period {dt} s")
+        self.substeps = int(round(substeps))
+        self.period = params.torque_qp_period
         self.robot = robot
         self.qp = TorqueQp(robot, params, dt)
         self.ik = WholeBodyIk(robot, ik_params, dt=dt)
@@ -65,8 +74,21 @@ class TorqueController:
                                right=feet["right"], left_load=refs.left_load, posture=self.posture,
                                torso_yaw=mean_yaw(float(refs.lfoot[3]), float(refs.rfoot[3])))
 
+    def hold(self, refs: BodyReferences, state: RobotState) -> TorqueCommand:
+        """The QP standing on the references of sample 0 (settling before t = 0; not timed)."""
+        return self.torque(refs, state)
+
+    def inner(self, refs_now: BodyReferences, state: RobotState, timings: Timings | None = None) -> TorqueCommand:
+        """A QP solve between two ticks (``torque_qp_period`` below 10 ms), on the references of the tick."""
+        return self.torque(refs_now, state, timings)
+
     def torque(self, refs_now: BodyReferences, measured: RobotState, timings: Timings | None = None) -> TorqueCommand:
         """Torques for the period starting at refs_now.t, from the state measured then.
+
+        The QP's contacts are its own decision (planned AND the state's normal force ``contacts[foot].fz`` above
+        ``contact_force_min``: MuJoCo's force, or the F/T's under estimation), not the estimator's Schmitt trigger:
+        measured, a 100 N make threshold never lets a landing foot become a contact (the QP loads a foot only once
+        it is one) and ``straight_torque`` falls at its first landing.
 
         Args:
             timings: Receives "qp_model" (the dynamics terms, eq. 12) and "qp" (state conversion, tasks eq.
@@ -97,7 +119,13 @@ class TorqueController:
             self.ik_failures += 1  # keep the last posture reference
         if timings is not None:
             timings.add("ik_posture", time.perf_counter() - started)
-        return command
+        return dataclasses.replace(command, q_ref=self.posture, com_target=np.asarray(refs_next.com, float))
+
+    def metrics(self) -> dict[str, Any]:
+        """``torque_clipped_ticks`` (QP solves whose own solution exceeded a torque limit beyond the solver's
+        tolerance, before clipping; settling included) and ``torque_excess_max`` [N m] (the largest excess)."""
+        limits: Any = self.qp.statistics()["limits"]
+        return {"torque_clipped_ticks": int(limits["clipped_solves"]), "torque_excess_max": float(limits["excess_max"])}
 
     def stats(self) -> dict[str, Any]:
         """QP statuses, fallbacks, structures, torque limits, its own timings [ms] (clarabel alone as "qp",
