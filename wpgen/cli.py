@@ -32,7 +32,7 @@ from wpgen.errors import InputError, Terminated, WpgenError
 class _Group(TyperGroup):
     """Lists commands with their whole first sentence, wrapped to the width, never cut with "..."."""
 
-    def format_commands(self, ctx, formatter) -> None:  # type: ignore[no-untyped-def]
+    def format_commands(self, ctx, formatter) -> None:
         rows = []
         for name in self.list_commands(ctx):
             command = self.get_command(ctx, name)
@@ -504,8 +504,8 @@ class ReportProgress:
     def __init__(self, quiet: bool) -> None:
         self.quiet = quiet
         self.start = time.perf_counter()
-        self._progress = None
-        self._task = None
+        self._progress: Any = None  # rich.progress.Progress once shown (imported only then)
+        self._task: Any = None
 
     def __call__(self, line: str) -> None:
         if self.quiet:

@@ -16,7 +16,10 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
 
 from wpgen.errors import InputError
 
@@ -243,7 +246,7 @@ class PlantParams:
     seed: int = param(0, "-", "seed of every sensor noise stream (same seed, same run)", bounds=(0, 2**32 - 1, True))
 
 
-P = TypeVar("P")
+P = TypeVar("P", bound="DataclassInstance")
 
 
 def build_params(cls: type[P], defaults: dict[str, Any], overrides: dict[str, Any] | None = None, *, where: str = "") -> P:
@@ -258,7 +261,7 @@ def build_params(cls: type[P], defaults: dict[str, Any], overrides: dict[str, An
             if key not in types:
                 raise InputError(f"{where or cls.__name__}: unknown parameter '{key}'; valid: {', '.join(types)}")
             merged[key] = _typed(value, types[key], f"{where or cls.__name__}.{key}")
-    return cls(**merged)  # type: ignore[call-arg]
+    return cls(**merged)
 
 
 def field_kind(f: dataclasses.Field) -> type:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from typing import Annotated, Any, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, create_model, model_validator
@@ -104,16 +105,16 @@ def _override_model(cls: type, name: str) -> type[BaseModel]:
             annotation = Annotated[float, Field(**constraint)]
         elif isinstance(default, str):
             choices = meta.get("choices")
-            annotation = Literal[choices] if choices else Annotated[str, Field(pattern=r"^[a-z0-9_-]+$", max_length=32)]  # type: ignore[valid-type]
+            annotation = Literal[choices] if choices else Annotated[str, Field(pattern=r"^[a-z0-9_-]+$", max_length=32)]
         elif isinstance(default, tuple):
             item = Annotated[float, Field(**constraint)]
-            annotation = Annotated[list[item], Field(min_length=len(default), max_length=len(default))]  # type: ignore[valid-type]
+            annotation = Annotated[list[item], Field(min_length=len(default), max_length=len(default))]
         else:  # pragma: no cover - a new parameter type must be added here
             raise TypeError(f"unsupported parameter type for {cls.__name__}.{f.name}")
         description = f"{meta['description']} [{meta['unit']}]" if "unit" in meta else None
         # omitted: robot default; an explicit null is refused
         fields[f.name] = (annotation, Field(default=None, description=description))
-    return create_model(name, __config__=_STRICT, **fields)  # type: ignore[call-overload]
+    return create_model(name, __config__=_STRICT, **fields)
 
 
 PlannerOverrides = _override_model(PlannerParams, "PlannerOverrides")
@@ -148,7 +149,9 @@ class Scenario(_Model):
     @model_validator(mode="after")
     def _times_within_duration(self) -> "Scenario":
         ref = self.reference
-        items = ref.keyframes if isinstance(ref, JoystickReference) else ref.points if isinstance(ref, WaypointsReference) else []
+        items: Sequence[JoystickKeyframe | Waypoint] = (
+            ref.keyframes if isinstance(ref, JoystickReference) else ref.points if isinstance(ref, WaypointsReference)
+            else [])
         what = "keyframes" if isinstance(ref, JoystickReference) else "points"
         for i in range(1, len(items)):
             if not items[i].t > items[i - 1].t:

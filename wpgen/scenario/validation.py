@@ -99,7 +99,7 @@ def push_problems(scenario: Scenario, spec: dict[str, Any]) -> list[Problem]:
 
 def stage_problems(scenario: Scenario, spec: dict[str, Any]) -> list[Problem]:
     """Every rule the scenario breaks once merged with the robot's defaults `spec` (robot.yaml), in stage order."""
-    built = {}
+    built: dict[str, Any] = {}
     for stage, cls in STAGES.items():
         try:
             built[stage] = build_params(cls, _defaults(spec, stage), scenario.overrides(stage), where=stage)
