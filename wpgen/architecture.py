@@ -10,6 +10,13 @@ Every 10 ms tick k:
    active plan) go to a whole-body controller: the IK (``wpgen plan``, position control)
    or the torque QP.
 
+With ``planner.step_adjustment`` (issue 19), before step 1 the DCM of the measured CoM is compared with the
+plan's (the MPC's predicted state); beyond ``step_adjustment_threshold`` during a swing, the swing's foothold
+and impact are moved to capture it (:class:`~wpgen.planner.step_adjustment.StepAdjuster`, Khadiv et al. 2020)
+and the planner replaces its plan from the next sample (:meth:`~wpgen.planner.stepper.RecedingPlanner.adjust`),
+so the MPC previews the new support polygons and the body follows the retargeted swing foot; during the
+recovery the MPC solves from the measured CoM (:class:`~wpgen.planner.recovery.PushRecovery`).
+
 ``wpgen plan`` is this loop with no plant: the measured state is the predicted one, so the
 IK's output *is* the plan. ``wpgen simulate`` runs the same loop with MuJoCo measuring.
 """
@@ -23,6 +30,8 @@ import numpy as np
 
 from wpgen.mpc.zmp_mpc import ZmpMpc
 from wpgen.params import DT
+from wpgen.planner.recovery import PushRecovery
+from wpgen.planner.step_adjustment import StepAdjuster
 from wpgen.planner.stepper import RecedingPlanner
 from wpgen.planner.types import ContactSchedule, WalkPlan
 from wpgen.robot import Robot
@@ -136,6 +145,9 @@ class PlanningLoop:
             zmp_shift = self.shift.shift
         self.mpc = ZmpMpc(params["mpc"], robot.soles, dt=dt, timings=timings, zmp_shift=zmp_shift)
         self.com_height = params["mpc"].com_height
+        self.recovery: PushRecovery | None = None
+        if params["planner"].step_adjustment:
+            self.recovery = PushRecovery(StepAdjuster(params["planner"], self.com_height, dt), self.planner, self.n)
         first = self.planner.segment.schedule
         self.mpc.start(0.0, first.zmp_ref[0])
         if self.shift is not None:
@@ -162,8 +174,8 @@ class PlanningLoop:
             **motion,
         )
 
-    def tick(self, k: int, *, mpc_state: np.ndarray | None = None,
-             measured_feet: dict[str, Any] | None = None) -> BodyReferences:
+    def tick(self, k: int, *, mpc_state: np.ndarray | None = None, measured_feet: dict[str, Any] | None = None,
+             measured_com: tuple[np.ndarray, np.ndarray] | None = None) -> BodyReferences:
         """Advance from sample k to k+1 and return the references of sample k+1.
 
         Args:
@@ -171,7 +183,13 @@ class PlanningLoop:
             mpc_state: State (3, 2) the MPC solves from (default: its own prediction).
             measured_feet: Sole poses {"left": (x, y, yaw), ...} [m, rad] the planner replans from when
                 t_{k+1} is a merge point (default: the plan's).
+            measured_com: (position (3,) [m], velocity (3,) [m/s]) of the CoM the controllers see at t_k; with
+                step adjustment on, its DCM may move the swing in progress and the MPC then solves from it
+                (:class:`~wpgen.planner.recovery.PushRecovery`).
         """
+        if self.recovery is not None and measured_com is not None and self.recovery.tick(k, self.mpc.state, *measured_com):
+            mpc_state = self.mpc.state.copy()
+            mpc_state[0], mpc_state[1] = measured_com[0][:2], measured_com[1][:2]
         self.mpc.tick(k * self.dt, self.planner.segment, mpc_state)
         if self.shift is not None:
             self.shift.record(k + 1, self.mpc.state)

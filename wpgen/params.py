@@ -99,6 +99,21 @@ class PlannerParams:
     steps_lead_in: float = param(0.5, "s", "standing before the first switch of a fixed steps walk (wpgen, measured: "
                                  "a start at t = 0 cannot be balanced with double supports <= 0.25 s)",
                                  bounds=(0.0, 30.0, True))
+    step_adjustment: bool = param(False, "-", "push recovery: move the swing foot's foothold and impact when the "
+                                  "measured DCM leaves the plan's (Khadiv et al. 2020; wpgen/planner/step_adjustment.py)")
+    step_adjustment_threshold: float = param(0.02, "m", "DCM error |xi - xi_nominal| above which the step is adjusted "
+                                             "(wpgen: above the unpushed walks' tracking error)",
+                                             bounds=(0.0, 1.0, False))
+    step_adjustment_steps: int = param(1, "-", "swings adjusted after the DCM error passes the threshold: the one in "
+                                       "progress (or the next) and the ones after it", bounds=(1, 2, True))
+    step_adjustment_weight_position: float = param(1.0, "1/m^2", "QP weight on the foothold's move from the plan's",
+                                                   bounds=(0.0, 1e6, True))
+    step_adjustment_weight_timing: float = param(0.1, "-", "QP weight on tau - tau_nominal, tau = exp(omega T)",
+                                                 bounds=(0.0, 1e6, True))
+    step_adjustment_weight_offset: float = param(1000.0, "1/m^2", "QP weight on the next DCM offset's error (the "
+                                                 "capture; Khadiv et al. 2020 alpha_3)", bounds=(0.0, 1e9, False))
+    step_adjustment_min_swing: float = param(0.15, "s", "shortest swing time left after an adjustment (the foot "
+                                             "needs time to reach the new foothold)", bounds=(0.01, 5.0, True))
 
 
 @dataclass(frozen=True)

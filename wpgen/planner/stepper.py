@@ -7,6 +7,11 @@ one plan cut at its merge points; given measured feet at a merge point its remai
 corrected the same way (the sequence's step lengths and turns kept relative to the measured stance
 foot, the timing unchanged). ``plan_walk`` is the offline special case: every replan starts from the
 predicted state.
+
+Step adjustment (issue 19) moves the swing in progress at any sample (:meth:`RecedingPlanner.adjust`): the
+active plan is replaced from that sample by one whose swing lands at the adjusted foothold and impact, the
+rest of the plan moved with it (:mod:`wpgen.planner.adjusted_step`), the swing foot's reference retargeted
+without a jump (:mod:`wpgen.planner.retarget`); the next replan starts from the adjusted footholds.
 """
 
 from __future__ import annotations
@@ -18,10 +23,12 @@ from typing import Any
 import numpy as np
 
 from wpgen.errors import InfeasibleError
+from wpgen.planner.adjusted_step import Swing, adjusted_timeline, swing_at
 from wpgen.params import DT, PlannerParams
 from wpgen.planner.fixed_steps import corrected_timeline, fixed_steps_timeline
-from wpgen.planner.interpolation import concatenate, interpolate, load_profile, slice_schedule
+from wpgen.planner.interpolation import concatenate, interpolate, load_profile, local_zmp, slice_schedule
 from wpgen.planner.lag import lag_metrics, stitch_unicycles
+from wpgen.planner.retarget import retarget_swing
 from wpgen.planner.references import reference_kind
 from wpgen.planner.rules import reference_problems, refuse, stop_sample
 from wpgen.planner.segment import MergeState, Replan, initial_state, measured_sole, replan
@@ -163,6 +170,8 @@ class RecedingPlanner:
         self._fixed_done: list[Step] = []  # its steps landed before the last correction
         self._segment_index = 0
         self.corrections: list[dict[str, Any]] = []
+        self.adjustments: list[dict[str, Any]] = []
+        self._nominal_steps: dict[tuple[str, int], Step] = {}  # (foot, lift) -> the step as planned, before adjusting
         if self.kind == "steps":
             self._plan_fixed(state)
         else:
@@ -214,16 +223,63 @@ class RecedingPlanner:
         self._replan(state)
         return True
 
+    def swing(self, k: int) -> tuple[Swing, Step] | None:
+        """(the swing in progress at sample k in the active plan, that step as planned before any adjustment);
+        None in a double support."""
+        timeline = self._fixed_timeline if self._fixed is not None else self._timeline
+        assert timeline is not None
+        swing = swing_at(timeline, k)
+        if swing is None:
+            return None
+        return swing, self._nominal_steps.get((swing.step.foot, swing.step.lift), swing.step)
+
+    def zmp_preview(self, k: int) -> np.ndarray:
+        """(L, 2) the active plan's ZMP reference [m] from sample k to its end (on the stance foot in a swing)."""
+        segment = self.segment
+        return np.asarray(segment.schedule.zmp_ref[k - round(segment.t_merge / self.dt):], float)
+
+    def landing_zmp(self, foot: Foot, target: SolePose) -> np.ndarray:
+        """(2,) world offset [m] from a foothold of `foot` to its local ZMP (paper III-A zmp_offset)."""
+        pose = np.array([[target.x, target.y, 0.0, target.yaw]])
+        return local_zmp(pose, -1.0 if foot == "left" else 1.0, self.params)[0] - pose[0, :2]
+
+    def adjust(self, k: int, target: SolePose, impact: int, record: dict[str, Any]) -> None:
+        """Land the swing in progress at sample k at `target` at sample `impact` (> k + 1): the plan from k+1 on.
+
+        The references of samples <= k are kept; from k+1 the swing foot follows :func:`retarget_swing` and the
+        rest of the plan is :func:`adjusted_timeline`'s. `record` (DCM error, reason) goes to ``adjustments``
+        with the old and new footholds.
+        """
+        found = self.swing(k)
+        assert found is not None and impact > k + 1
+        swing, nominal = found
+        step = swing.step
+        self._nominal_steps.setdefault((step.foot, step.lift), nominal)
+        self.adjustments.append({
+            "t": round(k * self.dt, 6), "foot": step.foot,
+            "old": [step.target.x, step.target.y, step.target.yaw, round(step.impact * self.dt, 6)],
+            "new": [target.x, target.y, target.yaw, round(impact * self.dt, 6)], **record,
+        })
+        started = time.perf_counter()
+        if self._fixed is not None:
+            self._adjust_fixed(k, step, target, impact)
+        else:
+            self._adjust_receding(k, step, target, impact)
+        if self.timings is not None:
+            self.timings.add("planner", time.perf_counter() - started)
+
     def result(self) -> WalkPlan:
         """The executed walk so far: footholds, stitched schedule, every replan, lag and stats."""
         if self._fixed is not None:
-            return self._fixed if not self.corrections else self._corrected_result()
+            return self._fixed if not (self.corrections or self.adjustments) else self._corrected_result()
         footholds = footholds_of(self.start_feet, self._executed, self.dt)
         final_left = next((s.target for s in reversed(self._executed) if s.foot == "left"), self.start_feet["left"])
         lag = lag_metrics(stitch_unicycles(self._pieces), final_left, self.params, self.dt)
         stats = {"replans": len(self.segments), **step_stats(footholds, self._executed, self.dt)}
         if self.corrections:
             stats["feet_corrections"] = len(self.corrections)
+        if self.adjustments:
+            stats["step_adjustments"] = len(self.adjustments)
         return WalkPlan(footholds, concatenate(self._parts), tuple(self.segments), self.kind, lag=lag, stats=stats)
 
     # -- internals --------------------------------------------------------------------------------
@@ -264,9 +320,64 @@ class RecedingPlanner:
         assert self._fixed is not None and self._fixed_timeline is not None
         steps = self._fixed_done + list(self._fixed_timeline.steps)
         footholds = footholds_of(self.start_feet, steps, self.dt)
-        stats = {"replans": len(self.segments), **step_stats(footholds, steps, self.dt),
-                 "feet_corrections": len(self.corrections)}
+        stats = {"replans": len(self.segments), **step_stats(footholds, steps, self.dt)}
+        if self.corrections:
+            stats["feet_corrections"] = len(self.corrections)
+        if self.adjustments:
+            stats["step_adjustments"] = len(self.adjustments)
         return WalkPlan(footholds, self._fixed.schedule, tuple(self.segments), "steps", lag={}, stats=stats)
+
+    def _retargeted(self, old: ContactSchedule, new: ContactSchedule, k: int, step: Step,
+                    old_impact: int) -> ContactSchedule:
+        """Rows 0..k of `old`, then `new`'s with the adjusted swing `step` retargeted at k (:func:`retarget_swing`
+        from `old`'s swing, which lands at sample `old_impact`); both schedules start at the same sample."""
+        i = k - round(float(old.t[0]) / self.dt)
+        merged = concatenate([slice_schedule(old, 0, i + 1), slice_schedule(new, i + 1, len(new))])
+        poses = merged.lfoot if step.foot == "left" else merged.rfoot
+        previous = old.lfoot if step.foot == "left" else old.rfoot
+        samples = step.impact - k
+        rows = previous[i - 1 : i + old_impact - k + 1]
+        poses[i + 1 : i + samples] = retarget_swing(rows, step.target, samples, self.dt)
+        return merged
+
+    def _adjust_fixed(self, k: int, step: Step, target: SolePose, impact: int) -> None:
+        """A fixed walk's rest moved with the adjusted swing (segments from k, the later ones shifted)."""
+        assert self._fixed is not None and self._fixed_timeline is not None
+        timeline = adjusted_timeline(self._fixed_timeline, step, target, impact)
+        new_step = next(s for s in timeline.steps if s.foot == step.foot and s.lift == step.lift)
+        rows = interpolate(timeline, self.params, self.dt)
+        old = slice_schedule(self._fixed.schedule, timeline.start, len(self._fixed.schedule))
+        rest = self._retargeted(old, rows, k, new_step, step.impact)
+        schedule = concatenate([slice_schedule(self._fixed.schedule, 0, timeline.start), rest])
+        starts = [k] + [m.k for m in timeline.merges if k < m.k < self.n]
+        self.segments[self._segment_index:] = fixed_segments(schedule, starts, self.n, self.horizon, self.dt)
+        self._fixed_timeline = timeline
+        self._fixed = WalkPlan(self._fixed.footholds, schedule, tuple(self.segments), "steps", lag={},
+                               stats=self._fixed.stats)
+
+    def _adjust_receding(self, k: int, step: Step, target: SolePose, impact: int) -> None:
+        """The active replan's rest moved with the adjusted swing: a new segment from k, its part, steps and
+        next merge point."""
+        assert self._timeline is not None
+        old_timeline = self._timeline
+        timeline = adjusted_timeline(old_timeline, step, target, impact)
+        new_step = next(s for s in timeline.steps if s.foot == step.foot and s.lift == step.lift)
+        segment = self.segment
+        first = round(segment.t_merge / self.dt)
+        rows = slice_schedule(interpolate(timeline, self.params, self.dt), first - timeline.start, timeline.end + 1)
+        schedule = self._retargeted(segment.schedule, rows, k, new_step, step.impact)
+        self.segments.append(PlanSegment(k * self.dt, slice_schedule(schedule, k - first, len(schedule))))
+        merge = next((m for m in timeline.merges if k < m.k < self.n), None)
+        stop = merge.k if merge is not None else self.n + 1
+        unicycle, part_start, _ = self._pieces[-1]
+        part = self._parts[-1]
+        self._parts[-1] = concatenate([slice_schedule(part, 0, k + 1 - part_start),
+                                       slice_schedule(schedule, k + 1 - first, stop - first)])
+        replaced = [s for s in old_timeline.steps if s.impact > k]
+        self._executed = [s for s in self._executed if not any(s is r for r in replaced)]
+        self._executed += [s for s in timeline.steps if k < s.impact <= stop]
+        self._pieces[-1] = (unicycle, part_start, min(stop, unicycle.k0 + len(unicycle)))
+        self._timeline, self._merge = timeline, merge
 
     def _replan(self, state: MergeState) -> None:
         started = time.perf_counter()

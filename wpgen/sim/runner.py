@@ -208,7 +208,8 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
             break
         mpc_state = com_feedback.mpc_state(loop.mpc.state, measured.com, measured.com_vel)
         try:  # times "mpc" and (at merge points) "planner" itself
-            refs_next = loop.tick(k, mpc_state=mpc_state, measured_feet=measured.feet_xy_yaw() if torque_mode else None)
+            refs_next = loop.tick(k, mpc_state=mpc_state, measured_feet=measured.feet_xy_yaw() if torque_mode else None,
+                                  measured_com=(measured.com, measured.com_vel))
         except InfeasibleError as exc:  # e.g. a push the MPC cannot balance from the measured state: the run ends here
             failure = str(exc)
             break
@@ -271,6 +272,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         "controller": controller.stats(),
         "timings": timings.summary(),
         "feet_corrections": loop.planner.corrections,
+        "adjustments": loop.planner.adjustments,
     }
     return SimResult(frame, info, plan)
 

@@ -1,0 +1,103 @@
+"""When the loop adjusts steps: the push-recovery state between the planner and the MPC (issue 19).
+
+A recovery starts when the DCM of the measured CoM, ``xi = c + c_dot / omega``, leaves the DCM of the MPC's
+predicted state (the plan the body is asked to follow) by more than ``planner.step_adjustment_threshold``; below
+it nothing changes, so an unpushed walk is the walk without step adjustment. The recovery then adjusts the swing
+in progress (or the next one, when it starts in a double support) and the ``step_adjustment_steps - 1`` swings
+after it: at every sample of those swings, up to ``step_adjustment_min_swing`` before their impact, the capture
+QP (:class:`~wpgen.planner.step_adjustment.StepAdjuster`) chooses the foothold and impact and the planner moves
+the step (:meth:`~wpgen.planner.stepper.RecedingPlanner.adjust`). While it lasts the MPC solves from the measured
+CoM (position and velocity): the plan's CoM is one the pushed body cannot return to, and the MPC has to move the
+ZMP onto the adjusted support polygons from where the body is.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from wpgen.planner.adjusted_step import Swing
+from wpgen.planner.step_adjustment import CaptureProblem, StepAdjuster, plan_dcm
+from wpgen.planner.stepper import RecedingPlanner
+from wpgen.planner.timeline import Step
+
+ADJUSTMENT_RESOLUTION = 0.001
+"""[m] a capture that moves the foothold less than this (and keeps the impact) is not applied."""
+
+
+class PushRecovery:
+    """The recovery state of one walk (module docstring).
+
+    Args:
+        adjuster: The capture QP.
+        planner: The receding planner whose swings it moves.
+        n: Samples of the walk (no impact after the last one).
+    """
+
+    def __init__(self, adjuster: StepAdjuster, planner: RecedingPlanner, n: int) -> None:
+        self.adjuster = adjuster
+        self.planner = planner
+        self.n = n
+        self.dt = planner.dt
+        self.params = planner.params
+        self._remaining = 0  # swings still to adjust (0: no recovery under way)
+        self._active: tuple[str, int] | None = None  # (foot, lift) of the swing being adjusted
+
+    def tick(self, k: int, chi: np.ndarray, com: np.ndarray, com_vel: np.ndarray) -> bool:
+        """Start, continue or end a recovery at sample k; True when the MPC should solve from the measured CoM.
+
+        Args:
+            k: Current sample.
+            chi: (3, 2) the MPC's predicted state at k.
+            com, com_vel: Measured CoM position [m] and velocity [m/s] at k.
+        """
+        xi = self.adjuster.dcm(com, com_vel)
+        found = self.planner.swing(k)
+        key = None if found is None else (found[0].step.foot, found[0].step.lift)
+        if self._remaining == 0:
+            if float(np.linalg.norm(xi - self.adjuster.dcm(chi[0], chi[1]))) <= self.adjuster.threshold:
+                return False
+            self._remaining, self._active = self.params.step_adjustment_steps, key
+        elif key is not None and key != self._active:
+            if self._active is not None:
+                self._remaining -= 1
+                if self._remaining == 0:
+                    self._active = None
+                    return False
+            self._active = key
+        if found is not None:
+            self._adjust(k, *found, xi)
+        return True
+
+    def _adjust(self, k: int, swing: Swing, nominal: Step, xi: np.ndarray) -> None:
+        """Solve the capture QP for the swing at k and move it (unless within min_swing of its impact).
+
+        The time to the impact T is bounded by eq. 16 (t_min <= elapsed + T <= t_max, the step counted from the
+        stance foot's impact) and by ``step_adjustment_min_swing`` <= T.
+        """
+        p, dt, step = self.params, self.dt, swing.step
+        if (step.impact - k) * dt < p.step_adjustment_min_swing:
+            return
+        elapsed = (k - swing.stance_impact) * dt
+        low = max(p.step_adjustment_min_swing, p.t_min - elapsed)
+        high = max(low, min(p.t_max - elapsed, (self.n - 1 - k) * dt))
+        zmp = self.planner.zmp_preview(k)
+        xi_ref = plan_dcm(zmp, self.adjuster.omega, dt)
+        landing = self.planner.landing_zmp(step.foot, step.target)
+        offset = xi_ref[min(step.impact - k, len(xi_ref) - 1)] - np.array([step.target.x, step.target.y]) - landing
+        problem = CaptureProblem(xi, offset, zmp[0], swing.stance, step.foot, nominal.target, landing,
+                                 (nominal.impact - k) * dt, (low, high))
+        capture = self.adjuster.solve(problem)
+        impact = k + round(capture.remaining / dt)
+        moved = math.hypot(capture.target.x - step.target.x, capture.target.y - step.target.y)
+        if moved <= ADJUSTMENT_RESOLUTION and impact == step.impact:
+            return
+        record: dict[str, Any] = {"dcm_error": float(np.linalg.norm(xi - xi_ref[0])),
+                                  "offset_error": capture.offset_error, "saturated": capture.saturated,
+                                  "reason": capture.status}
+        self.planner.adjust(k, capture.target, impact, record)
+
+
+__all__ = ["ADJUSTMENT_RESOLUTION", "PushRecovery"]
