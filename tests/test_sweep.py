@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import pandas as pd
@@ -174,13 +175,17 @@ def test_largest_push_is_the_sweeps_bisection(monkeypatch: pytest.MonkeyPatch, t
     tried = []
 
     def survives(scenario, mode, feedback, t_push, force, **kwargs) -> bool:
-        tried.append(force)
+        tried.append(force * math.sin(math.radians(kwargs["angle"])))
         return abs(force) < threshold
 
     monkeypatch.setattr(pushes, "survives", survives)
     monkeypatch.setattr(pushes, "push_time", lambda plan, phase: 3.62)
     monkeypatch.setattr(wpgen.pipeline, "plan_scenario", lambda scenario: type("P", (), {"plan": None})())
-    result = pushes.largest_push(object(), "torque", "single", -1)
+    monkeypatch.setattr(pushes, "with_step_adjustment", lambda scenario, on: scenario)
+    from wpgen.scenario import load_scenario
+
+    straight = load_scenario(Path(__file__).resolve().parent.parent / "scenarios" / "straight.yaml")
+    result = pushes.largest_push(straight, "torque", "single", -90.0)
     assert (result.survived, result.fell, result.trials) == (survived, fell, trials)
     assert tried[0] == -300.0 and len(tried) == trials and all(f < 0 for f in tried)
 

@@ -381,23 +381,29 @@ def push(
     scenario: Path = typer.Argument(..., help="Scenario YAML (its own pushes are replaced)."),
     mode: SimMode = typer.Option(SimMode.position, "--mode", help="position | torque."),
     phase: PushPhase = typer.Option(PushPhase.double, "--phase", help="Push mid double support or mid single support."),
-    direction: int = typer.Option(1, "--direction", help="+1: towards +y (the robot's left at the start), -1: -y."),
+    direction: str = typer.Option("+y", "--direction", help="+y (the robot's left at the start), -y, +x, -x, or an "
+                                  "angle [deg] from world x; 1 and -1 are +y and -y."),
+    duration: float = typer.Option(0.1, "--duration", min=0.01, max=2.0, help="How long the push lasts [s]."),
+    step_adjustment: Optional[bool] = typer.Option(None, "--step-adjustment/--no-step-adjustment",
+                                                   help="Push recovery by step adjustment (default: the scenario's "
+                                                   "planner.step_adjustment)."),
     feedback: Optional[Feedback] = typer.Option(None, "--feedback", help="Position-mode CoM loop (default controller.feedback)."),
     high: float = typer.Option(200.0, "--high", min=1.0, max=2000.0, help="Largest force tried [N]."),
     tolerance: float = typer.Option(5.0, "--tolerance", min=0.5, max=100.0, help="Bisection stops within this [N]."),
 ) -> None:
-    """Largest lateral chest push (0.1 s) the walk survives, by bisection over the force."""
+    """Largest chest push the walk survives, by bisection over the force; reports the impulse [N s] too."""
     with _errors():
         from wpgen.scenario import load_scenario
-        from wpgen.sim.pushes import largest_push
+        from wpgen.sim.pushes import direction_angle, direction_name, largest_push
 
-        if direction not in (1, -1):
-            raise typer.BadParameter("--direction must be 1 or -1")
-        result = largest_push(load_scenario(scenario), mode.value, phase.value, direction,
-                              feedback=feedback.value if feedback else None, high=high, tolerance=tolerance)
+        angle = direction_angle(direction)
+        result = largest_push(load_scenario(scenario), mode.value, phase.value, angle,
+                              feedback=feedback.value if feedback else None, high=high, tolerance=tolerance,
+                              duration=duration, step_adjustment=step_adjustment)
         fell = f", falls at {result.fell:.1f} N" if result.fell is not None else " (the most tried)"
-        out.print(f"{result.mode} ({result.feedback}), {result.phase} support at t={result.t_push:.2f} s, "
-                  f"{'+' if direction > 0 else '-'}y: survives {result.survived:.1f} N{fell}; {result.trials} simulations",
+        out.print(f"{result.mode} ({result.feedback}), step adjustment {'on' if result.step_adjustment else 'off'}, "
+                  f"{result.phase} support at t={result.t_push:.2f} s, {direction_name(angle)}, {result.duration:g} s: "
+                  f"survives {result.survived:.1f} N ({result.impulse:.2f} N s){fell}; {result.trials} simulations",
                   soft_wrap=True)
 
 
