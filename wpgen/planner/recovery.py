@@ -1,10 +1,12 @@
 """When the loop adjusts steps: the push-recovery state between the planner and the MPC (issue 19).
 
-A recovery starts when the DCM of the measured CoM, ``xi = c + c_dot / omega``, leaves the DCM of the MPC's
-predicted state (the plan the body is asked to follow) by more than ``planner.step_adjustment_threshold``; below
-it nothing changes, so an unpushed walk is the walk without step adjustment. The recovery then adjusts the swing
-in progress (or the next one, when it starts in a double support) and the ``step_adjustment_steps - 1`` swings
-after it: at every sample of those swings, up to ``step_adjustment_min_swing`` before their impact, the capture
+A recovery starts when, during a swing, the DCM of the measured CoM, ``xi = c + c_dot / omega``, leaves the DCM
+of the MPC's predicted state (the plan the body is asked to follow) by more than
+``planner.step_adjustment_threshold``; below it nothing changes, so an unpushed walk is the walk without step
+adjustment. In a double support the whole-body controller balances on both feet as without step adjustment (a
+push there is taken over at the next lift-off if the error is still above the threshold: measured, the MPC from
+the measured CoM in a double support does worse than the controller's own CoM tracking). The recovery adjusts the
+swing in progress and the ``step_adjustment_steps - 1`` swings after it: at every sample of those swings, up to ``step_adjustment_min_swing`` before their impact, the capture
 QP (:class:`~wpgen.planner.step_adjustment.StepAdjuster`) chooses the foothold and impact and the planner moves
 the step (:meth:`~wpgen.planner.stepper.RecedingPlanner.adjust`). While it lasts the MPC solves from the measured
 CoM (position and velocity): the plan's CoM is one the pushed body cannot return to, and the MPC has to move the
@@ -57,7 +59,7 @@ class PushRecovery:
         found = self.planner.swing(k)
         key = None if found is None else (found[0].step.foot, found[0].step.lift)
         if self._remaining == 0:
-            if float(np.linalg.norm(xi - self.adjuster.dcm(chi[0], chi[1]))) <= self.adjuster.threshold:
+            if found is None or float(np.linalg.norm(xi - self.adjuster.dcm(chi[0], chi[1]))) <= self.adjuster.threshold:
                 return False
             self._remaining, self._active = self.params.step_adjustment_steps, key
         elif key is not None and key != self._active:
