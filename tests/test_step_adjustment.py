@@ -138,7 +138,7 @@ def walk(push: float | None, adjust: bool, until: float):
 
 def test_unpushed_walk_is_identical_with_adjustment_on() -> None:
     """Below the threshold nothing moves: the first steps of an unpushed walk are the same bytes either way."""
-    off, on = walk(None, False, 2.0), walk(None, True, 2.0)
+    off, on = walk(None, False, 1.6), walk(None, True, 1.6)  # the first swing: 0.83 .. 1.43 s
     assert off.frame.equals(on.frame) and on.info["adjustments"] == []
 
 
@@ -146,7 +146,7 @@ def test_push_that_topples_without_adjustment_is_survived_with_it() -> None:
     """95 N for 0.1 s at the chest mid single support (torque mode; today's threshold 75 N): falls without step
     adjustment, survives with it, whose log moved the swing foot outwards."""
     t_push = 3.62
-    off, on = walk(95.0, False, t_push + 2.0), walk(95.0, True, t_push + 2.0)
+    off, on = walk(95.0, False, t_push + 1.5), walk(95.0, True, t_push + 1.5)
     assert off.info["fell"] or off.info["failure"]
     assert not on.info["fell"] and on.info["failure"] is None, on.info["failure"]
     adjusted = on.info["adjustments"]

@@ -15,7 +15,7 @@ plan's (the MPC's predicted state); beyond ``step_adjustment_threshold`` during 
 and impact are moved to capture it (:class:`~wpgen.planner.step_adjustment.StepAdjuster`, Khadiv et al. 2020)
 and the planner replaces its plan from the next sample (:meth:`~wpgen.planner.stepper.RecedingPlanner.adjust`),
 so the MPC previews the new support polygons and the body follows the retargeted swing foot; during the
-recovery the MPC solves from the measured CoM (:class:`~wpgen.planner.recovery.PushRecovery`).
+recovery the MPC solves from the measured CoM in torque control (:class:`~wpgen.planner.recovery.PushRecovery`).
 
 ``wpgen plan`` is this loop with no plant: the measured state is the predicted one, so the
 IK's output *is* the plan. ``wpgen simulate`` runs the same loop with MuJoCo measuring.
@@ -125,11 +125,14 @@ class PlanningLoop:
         plan_shift: The momentum correction of a closed loop: the shift is computed from the loop's own
             plan at every replan (:class:`~wpgen.dynamics.loop_shift.PlanZmpShift`, ``self.shift``), so it
             keeps in step with the walk when replanning moves the step timing. Excludes `zmp_shift`.
+        recovery_from_measured: While a push recovery adjusts steps (``planner.step_adjustment``), the MPC solves from
+            the measured CoM (torque control: the QP tracks the MPC's CoM, which must start from the pushed body).
+            Off for position control, whose CoM loop corrects the IK's target by the measured error to the plan.
     """
 
     def __init__(self, scenario: Any, robot: Robot, params: dict[str, Any], *, timings: Timings | None = None,
                  dt: float = DT, foot_motion: bool = False, zmp_shift: np.ndarray | None = None,
-                 plan_shift: bool = False) -> None:
+                 plan_shift: bool = False, recovery_from_measured: bool = False) -> None:
         if plan_shift and zmp_shift is not None:
             raise ValueError("PlanningLoop: zmp_shift (a planning pass's) and plan_shift (the loop's own) exclude each other")
         self.robot = robot
@@ -146,6 +149,7 @@ class PlanningLoop:
         self.mpc = ZmpMpc(params["mpc"], robot.soles, dt=dt, timings=timings, zmp_shift=zmp_shift)
         self.com_height = params["mpc"].com_height
         self.recovery: PushRecovery | None = None
+        self.recovery_from_measured = recovery_from_measured
         if params["planner"].step_adjustment:
             self.recovery = PushRecovery(StepAdjuster(params["planner"], self.com_height, dt), self.planner, self.n)
         first = self.planner.segment.schedule
@@ -187,7 +191,10 @@ class PlanningLoop:
                 step adjustment on, its DCM may move the swing in progress and the MPC then solves from it
                 (:class:`~wpgen.planner.recovery.PushRecovery`).
         """
-        if self.recovery is not None and measured_com is not None and self.recovery.tick(k, self.mpc.state, *measured_com):
+        recovering = self.recovery is not None and measured_com is not None and self.recovery.tick(k, self.mpc.state,
+                                                                                                  *measured_com)
+        if recovering and self.recovery_from_measured:
+            assert measured_com is not None
             mpc_state = self.mpc.state.copy()
             mpc_state[0], mpc_state[1] = measured_com[0][:2], measured_com[1][:2]
         self.mpc.tick(k * self.dt, self.planner.segment, mpc_state)

@@ -426,11 +426,10 @@ def report(
     (default reports/<folder name>/).
     """
     with _errors():
+        from wpgen.provenance import SOURCE_ROOT
         from wpgen.report.build import build_report, default_out
         from wpgen.report.paper import paper_targets
         from wpgen.report.runs import MODES
-        from wpgen.provenance import SOURCE_ROOT
-
         from wpgen.sweep import is_sweep_folder
 
         if targets and len(targets) == 1 and is_sweep_folder(targets[0]):

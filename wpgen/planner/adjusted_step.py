@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 from wpgen.planner.fixed_steps import moved_with
-from wpgen.planner.timeline import MergePoint, SolePose, Step, Timeline, Transfer
+from wpgen.planner.timeline import MergePoint, SolePose, Step, Timeline, Transfer, other
 from wpgen.planner.types import Foot
 
 
@@ -38,7 +38,7 @@ def swing_at(timeline: Timeline, k: int) -> Swing | None:
     impacts = dict(timeline.impacts)
     for step in timeline.steps:
         if step.lift < k < step.impact:
-            stance = "right" if step.foot == "left" else "left"
+            stance = other(step.foot)
             return Swing(step, feet[stance], impacts[stance])
         if step.impact <= k:
             feet[step.foot], impacts[step.foot] = step.target, step.impact

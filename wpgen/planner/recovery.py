@@ -8,9 +8,11 @@ push there is taken over at the next lift-off if the error is still above the th
 the measured CoM in a double support does worse than the controller's own CoM tracking). The recovery adjusts the
 swing in progress and the ``step_adjustment_steps - 1`` swings after it: at every sample of those swings, up to ``step_adjustment_min_swing`` before their impact, the capture
 QP (:class:`~wpgen.planner.step_adjustment.StepAdjuster`) chooses the foothold and impact and the planner moves
-the step (:meth:`~wpgen.planner.stepper.RecedingPlanner.adjust`). While it lasts the MPC solves from the measured
-CoM (position and velocity): the plan's CoM is one the pushed body cannot return to, and the MPC has to move the
-ZMP onto the adjusted support polygons from where the body is.
+the step (:meth:`~wpgen.planner.stepper.RecedingPlanner.adjust`). While it lasts, in torque control, the MPC
+solves from the measured CoM (position and velocity; ``PlanningLoop(recovery_from_measured=True)``): the plan's
+CoM is one the pushed body cannot return to, and the MPC has to move the ZMP onto the adjusted support polygons
+from where the body is. Position control keeps the MPC on its plan: its CoM loop corrects the IK's target by the
+measured error to that plan, which a reset would cancel (measured: thresholds fell by a third with it).
 """
 
 from __future__ import annotations

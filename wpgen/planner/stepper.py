@@ -23,13 +23,13 @@ from typing import Any
 import numpy as np
 
 from wpgen.errors import InfeasibleError
-from wpgen.planner.adjusted_step import Swing, adjusted_timeline, swing_at
 from wpgen.params import DT, PlannerParams
+from wpgen.planner.adjusted_step import Swing, adjusted_timeline, swing_at
 from wpgen.planner.fixed_steps import corrected_timeline, fixed_steps_timeline
 from wpgen.planner.interpolation import concatenate, interpolate, load_profile, local_zmp, slice_schedule
 from wpgen.planner.lag import lag_metrics, stitch_unicycles
-from wpgen.planner.retarget import retarget_swing
 from wpgen.planner.references import reference_kind
+from wpgen.planner.retarget import retarget_swing
 from wpgen.planner.rules import reference_problems, refuse, stop_sample
 from wpgen.planner.segment import MergeState, Replan, initial_state, measured_sole, replan
 from wpgen.planner.timeline import FEET, MergePoint, SolePose, Step, Timeline

@@ -10,10 +10,9 @@ recovery by step adjustment on or off for every trial.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, Callable
-
-import math
 
 import numpy as np
 

@@ -154,7 +154,8 @@ def simulate(
 
         zmp_shift = plan_scenario(scenario).com.zmp_shift
     shifted = zmp_shift is not None and bool(np.any(zmp_shift))
-    loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=mode == "torque", plan_shift=shifted)
+    loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=mode == "torque", plan_shift=shifted,
+                        recovery_from_measured=mode == "torque")
     if mode == "position":
         controller: Any = PositionController(robot, params["ik"], com_feedback)
     else:
