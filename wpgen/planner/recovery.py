@@ -3,9 +3,10 @@
 A recovery starts when, during a swing, the DCM of the measured CoM, ``xi = c + c_dot / omega``, leaves the DCM
 of the MPC's predicted state (the plan the body is asked to follow) by more than
 ``planner.step_adjustment_threshold``; below it nothing changes, so an unpushed walk is the walk without step
-adjustment. In a double support the whole-body controller balances on both feet as without step adjustment (a
-push there is taken over at the next lift-off if the error is still above the threshold: measured, the MPC from
-the measured CoM in a double support does worse than the controller's own CoM tracking). The recovery adjusts the
+adjustment. It starts only from a swing that was below the threshold before: a push in a double support is
+balanced on both feet by the whole-body controller as without step adjustment (measured on ``straight``: taking
+such a push over at the next lift-off, or solving the MPC from the measured CoM in the double support, lowered the
+double-support thresholds, to 66 N from 103 N in position control). The recovery adjusts the
 swing in progress and the ``step_adjustment_steps - 1`` swings after it: at every sample of those swings, up to ``step_adjustment_min_swing`` before their impact, the capture
 QP (:class:`~wpgen.planner.step_adjustment.StepAdjuster`) chooses the foothold and impact and the planner moves
 the step (:meth:`~wpgen.planner.stepper.RecedingPlanner.adjust`). While it lasts, in torque control, the MPC
@@ -48,6 +49,7 @@ class PushRecovery:
         self.params = planner.params
         self._remaining = 0  # swings still to adjust (0: no recovery under way)
         self._active: tuple[str, int] | None = None  # (foot, lift) of the swing being adjusted
+        self._armed: tuple[str, int] | None = None  # a swing seen with the DCM error below the threshold
 
     def tick(self, k: int, chi: np.ndarray, com: np.ndarray, com_vel: np.ndarray) -> bool:
         """Start, continue or end a recovery at sample k; True when the MPC should solve from the measured CoM.
@@ -61,7 +63,12 @@ class PushRecovery:
         found = self.planner.swing(k)
         key = None if found is None else (found[0].step.foot, found[0].step.lift)
         if self._remaining == 0:
-            if found is None or float(np.linalg.norm(xi - self.adjuster.dcm(chi[0], chi[1]))) <= self.adjuster.threshold:
+            if found is None:
+                return False
+            if float(np.linalg.norm(xi - self.adjuster.dcm(chi[0], chi[1]))) <= self.adjuster.threshold:
+                self._armed = key
+                return False
+            if key != self._armed:  # the swing started with the error above the threshold already
                 return False
             self._remaining, self._active = self.params.step_adjustment_steps, key
         elif key is not None and key != self._active:
