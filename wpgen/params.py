@@ -101,9 +101,9 @@ class PlannerParams:
                                  bounds=(0.0, 30.0, True))
     step_adjustment: bool = param(False, "-", "push recovery: move the swing foot's foothold and impact when the "
                                   "measured DCM leaves the plan's (Khadiv et al. 2020; wpgen/planner/step_adjustment.py)")
-    step_adjustment_threshold: float = param(0.01, "m", "DCM error |xi - xi_nominal| above which the step is adjusted "
-                                             "(wpgen, measured: never reached by straight and turn_right unpushed in "
-                                             "either mode; 0.02 m came too late in position control)",
+    step_adjustment_threshold: float = param(0.02, "m", "DCM error |xi - xi_nominal| above which the step is adjusted "
+                                             "(wpgen, measured on straight: 0.01 m, also never reached unpushed, cut "
+                                             "the position-mode double-support -y threshold to 70 N from 103 N)",
                                              bounds=(0.0, 1.0, False))
     step_adjustment_steps: int = param(1, "-", "swings adjusted after the DCM error passes the threshold: the one in "
                                        "progress (or the next) and the ones after it", bounds=(1, 2, True))
