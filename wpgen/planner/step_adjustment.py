@@ -6,7 +6,7 @@ The divergent component of motion (DCM) of the linear inverted pendulum on a sta
 
 reaches, at the impact of the swing foot ``T`` [s] from now,
 
-    xi_T = (xi - u_0) tau + u_0,   tau = exp(omega T)  [-]                                   (Khadiv eq. 9)
+    xi_T = (xi - u_0) tau + u_0,   tau = exp(omega T)  [-]
 
 and the walk goes on as planned when the DCM offset at that impact, ``b = xi_T - p_1``, from the next
 stance ZMP ``p_1 = u + d`` (foothold ``u`` plus the sole's local ZMP ``d``, paper III-A), is the plan's
@@ -20,8 +20,10 @@ stance ZMP ``p_1 = u + d`` (foothold ``u`` plus the sole's local ZMP ``d``, pape
 
 with ``b_nom = xi_ref(k_impact) - u_plan - d`` the plan's own DCM offset at its impact: ``xi_ref`` is the DCM of
 the plan's ZMP reference ``p_ref`` (:func:`plan_dcm`), which the MPC follows; it moves with the plan, so an
-adjusted plan (its later footholds moved with the adjusted one) keeps its offset. The landing yaw is the plan's, so eq. 17d holds as planned. The impact is rounded to the control grid
-and the QP solved again with that ``tau``. When no foothold gives ``b = b_nom`` (the limits bind) the answer
+adjusted plan (its later footholds moved with the adjusted one) keeps its offset. The landing yaw is the plan's,
+so eq. 17d holds as planned. The impact is rounded to the control grid and the QP solved again with that ``tau``.
+Equations 16-17 are the paper's (Dafarra et al. 2018); the QP is the step location and timing adaptation of Khadiv,
+Herzog, Moosavian and Righetti, "Walking control based on step timing adaptation", IEEE T-RO 2020, for one step. When no foothold gives ``b = b_nom`` (the limits bind) the answer
 is the best one of the QP, flagged ``saturated``.
 """
 
