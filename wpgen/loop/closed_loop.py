@@ -163,7 +163,8 @@ def simulate(
 
         zmp_shift = plan_scenario(scenario).com.zmp_shift
     shifted = zmp_shift is not None and bool(np.any(zmp_shift))
-    loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=controller.foot_motion, plan_shift=shifted)
+    loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=controller.foot_motion, plan_shift=shifted,
+                        recovery_from_measured=mode == "torque")
     estimator = FloatingBaseEstimator(robot, EstimatorParams(), controller.period) if sensing.estimates else None
     return _run(scenario, robot, params, loop, plant, controller, estimator, sensing, com_feedback, timings,
                 on_progress, should_stop, shifted)
@@ -226,7 +227,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         mpc_state = com_feedback.mpc_state(loop.mpc.state, state.com, state.com_vel)
         feet = state.feet_xy_yaw() if controller.foot_motion else None
         try:  # times "mpc" and (at merge points) "planner" itself
-            refs_next = loop.tick(k, mpc_state=mpc_state, measured_feet=feet)
+            refs_next = loop.tick(k, mpc_state=mpc_state, measured_feet=feet, measured_com=(state.com, state.com_vel))
         except InfeasibleError as exc:  # e.g. a push the MPC cannot balance from the state: the run ends here
             failure = str(exc)
             break
@@ -274,6 +275,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         "controller": controller.stats(),
         "timings": timings.summary(),
         "feet_corrections": loop.planner.corrections,
+        "adjustments": loop.planner.adjustments,
     }
     return SimResult(frame, info, plan)
 
