@@ -60,7 +60,7 @@
       <geom class="visual" quat="1 0 0 0" type="mesh" rgba="0.2 0.2 0.2 1" mesh="pelvis" />
       <geom class="visual" pos="-8.45678e-18 -1.28749e-19 9.71445e-16" quat="1 0 0 0" type="mesh" rgba="0.7 0.7 0.7 1" mesh="pelvis_contour_link" />
       <geom name="pelvis_contour_link_0" class="collision" pos="-8.45678e-18 -1.28749e-19 9.71445e-16" quat="1 0 0 0" type="mesh" rgba="0.7 0.7 0.7 1" mesh="pelvis_contour_link" />
-      <camera name="track" quat="0.732413 0.647113 0.140171 0.158647" pos="1 -2.2 0.3" mode="trackcom" />
+      <camera name="track" quat="0.733495 0.644585 0.142339 0.161972" pos="1.3 -2.8 0.4" mode="trackcom" />
       <body name="left_hip_pitch_link" pos="0 0.064452 -0.1027">
         <inertial pos="0.002741 0.047791 -0.02606" quat="0.954862 0.293964 0.0302556 0.0301222" mass="1.35" diaginertia="0.00181517 0.00153422 0.00116212" />
         <joint name="left_hip_pitch_joint" class="robot" range="-2.5307 2.8798" actuatorfrcrange="-88 88" armature="0.01" axis="0 1 0" actuatorfrclimited="true" />

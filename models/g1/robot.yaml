@@ -82,6 +82,13 @@ actuation:
   # No URDF effort is a placeholder (the largest is 139 N m): the threshold is iCub's, never reached.
   effort_placeholder: 1000.0
 
+# MuJoCo settings that differ from the defaults (wpgen/models/mjcf_settings.py, iCub's, each with its source).
+# Foot friction stays at the default 1.0 (the floor's, the same for every robot; Menagerie's G1 uses 0.6, a generic
+# floor): kept so that the three robots walk on one floor (not measured at 0.6).
+mjcf:
+  # The tracking camera at iCub's (1.0, -2.2, 0.3) m x s = 1.28: the same framing of a robot 1.28 times as tall.
+  camera_offset: [1.3, -2.8, 0.4]
+
 planner:
   t_min: 1.5                # iCub's 1.3 s x sqrt(s)
   t_max: 5.7                # iCub's 5 s x sqrt(s)

@@ -85,6 +85,11 @@ actuation:
   # No URDF effort is a placeholder (the largest is the knee's 300 N m): the threshold is iCub's, never reached.
   effort_placeholder: 1000.0
 
+# MuJoCo settings that differ from the defaults (wpgen/models/mjcf_settings.py, iCub's, each with its source).
+mjcf:
+  # The tracking camera at iCub's (1.0, -2.2, 0.3) m x s = 1.69: the same framing of a robot 1.69 times as tall.
+  camera_offset: [1.7, -3.7, 0.5]
+
 planner:
   t_min: 1.7                # iCub's 1.3 s x sqrt(s) (TSID's Talos walk steps every 1.2 s; we stay at iCub's pace)
   t_max: 6.5                # iCub's 5 s x sqrt(s)

@@ -82,7 +82,7 @@
       <joint name="root" type="free" />
       <geom class="visual" pos="5.41234e-16 1.25361e-19 6.66134e-16" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="base_link" />
       <geom name="base_link_0" class="collision" pos="5.82867e-16 2.11419e-18 8.60423e-16" quat="1 0 0 0" type="mesh" rgba="0.9 0.9 0.9 1" mesh="base_link_collision" />
-      <camera name="track" quat="0.732413 0.647113 0.140171 0.158647" pos="1 -2.2 0.3" mode="trackcom" />
+      <camera name="track" quat="0.73166 0.647312 0.141592 0.160042" pos="1.7 -3.7 0.5" mode="trackcom" />
       <body name="torso_1_link" pos="0 0 0.0722">
         <inertial pos="0.00013 -1e-05 -0.01306" quat="0.693612 0.693784 0.137176 -0.136927" mass="3.02433" diaginertia="0.00761374 0.00747726 0.004292" />
         <joint name="torso_1_joint" class="robot" range="-1.309 1.309" actuatorfrcrange="-78 78" armature="0.1" damping="1" frictionloss="1" actuatorfrclimited="true" />

@@ -14,20 +14,20 @@ from wpgen.models.mjcf_settings import MjcfSettings
 from wpgen.robot import Robot
 
 
-def build_mjcf(robot: Robot, out_dir: Path | None = None, settings: MjcfSettings = MjcfSettings()) -> list[Path]:
+def build_mjcf(robot: Robot, out_dir: Path | None = None, settings: MjcfSettings | None = None) -> list[Path]:
     """Generate ``<robot>.xml`` and ``scene.xml`` from the robot's URDF (``wpgen models build``).
 
     Args:
         robot: The robot (URDF, joints, frames, nominal posture, controller defaults).
         out_dir: Where to write; default ``robot.folder``.
-        settings: Physics choices not fixed by the URDF.
+        settings: Physics choices not fixed by the URDF; default the robot's (:meth:`MjcfSettings.for_robot`).
 
     Returns:
         The written paths: [robot file, scene file].
     """
     out = Path(out_dir) if out_dir is not None else robot.folder
     out.mkdir(parents=True, exist_ok=True)
-    spec = robot_spec(robot, settings)
+    spec = robot_spec(robot, settings if settings is not None else MjcfSettings.for_robot(robot))
     robot_file = out / f"{robot.name}.xml"
     scene_file = out / "scene.xml"
     robot_file.write_text(robot_xml(robot, spec))
