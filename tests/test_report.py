@@ -13,7 +13,7 @@ import pytest
 from typer.testing import CliRunner
 
 from wpgen.cli import app
-from wpgen.report.build import build_report, build_sections
+from wpgen.report.build import build_report, build_sections, paper_section
 from wpgen.report.figures_walk import footsteps_figure
 from wpgen.report.html import render_index
 from wpgen.report.paper import paper_claims
@@ -251,3 +251,14 @@ def test_the_page_loads_in_headless_chromium(report) -> None:
                   "ZMP and CoP in the support polygon", "Variable step timing", "CoM tracking (paper Fig. 7)",
                   "Left foot tracking (paper Fig. 8)", "Position vs torque vs open loop", "Computation time", "Runs"):
         assert title in result["sections"], title
+
+
+def test_paper_claims_leave_out_other_robots_with_a_note(report) -> None:
+    """The paper's figures are the iCub's: a Talos or G1 run is named in a note, not judged against them."""
+    root, scenario, _, _ = report
+    run = gather_run(scenario, root / "runs", MODES)
+    other = dataclasses.replace(run, label="talos_walk", scenario=run.scenario.model_copy(update={"robot": "talos"}))
+    alone = paper_section([other], paper_set=False)
+    assert not alone.tables and "talos_walk (talos)" in alone.notes[0]
+    both = paper_section([run, other], paper_set=False)
+    assert both.tables[0].rows == paper_claims([run], every_claim=False).rows and "talos_walk" in both.notes[0]

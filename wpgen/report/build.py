@@ -16,7 +16,7 @@ from wpgen.errors import InputError
 from wpgen.report.figures_tracking import com_figure, left_foot_figure, timing_figure
 from wpgen.report.figures_walk import footsteps_figure, steps_figure, zmp_figure
 from wpgen.report.html import Group, Section, render_index
-from wpgen.report.paper import paper_claims
+from wpgen.report.paper import PAPER_ROBOT, paper_claims
 from wpgen.report.runs import MODES, Progress, Run, gather_run
 from wpgen.report.snapshots import VIDEO_SECONDS, stills, video
 from wpgen.report.tables import Table, comparison_table, differences_table, steps_table, timing_table
@@ -78,14 +78,27 @@ def _torque_notes(runs: list[Run]) -> tuple[str, ...]:
     return tuple(f"{run.label}: {run.missing['torque']}" for run in runs if "torque" in run.missing)
 
 
+def paper_section(runs: list[Run], *, paper_set: bool) -> Section:
+    """The paper's claims checked on the runs of its robot (:data:`~wpgen.report.paper.PAPER_ROBOT`) only.
+
+    Another robot's runs (Talos, the G1) have their own steps, timings and limits: they are named in a note,
+    not judged against the iCub's figures.
+    """
+    paper_runs = [run for run in runs if run.scenario.robot == PAPER_ROBOT]
+    others = [f"{run.label} ({run.scenario.robot})" for run in runs if run.scenario.robot != PAPER_ROBOT]
+    notes = ((f"Not compared with the paper, whose figures are the {PAPER_ROBOT}'s (its steps, timings and limits): "
+              f"{', '.join(others)}; their tracking, timing and speed are in the sections below.",) if others else ())
+    return Section("paper", "The paper's figures beside ours",
+                   "Each row compares a figure stated in Dafarra et al. 2018 with what these runs measured.",
+                   tables=(paper_claims(paper_runs, every_claim=paper_set),) if paper_runs else (), notes=notes)
+
+
 def build_sections(runs: list[Run], folder: Path, *, paper_set: bool, video_seconds: float,
                    progress: Progress) -> list[Section]:
     """Every section of the report, drawing its figures into `folder`."""
     sims = lambda run, modes: [run.sims[m] for m in modes if m in run.sims]  # noqa: E731
     sections = [
-        Section("paper", "The paper's figures beside ours",
-                "Each row compares a figure stated in Dafarra et al. 2018 with what these runs measured.",
-                tables=(paper_claims(runs, every_claim=paper_set),)),
+        paper_section(runs, paper_set=paper_set),
         _pictures(runs, folder, video_seconds, progress),
         Section("footsteps", "Footsteps from above",
                 "Planned footholds, the unicycle they are placed around (eq. 14), the double-support polygons, the "
@@ -203,4 +216,4 @@ def build_report(targets: list[Target], out: Path, *, runs_dir: Path = Path("run
     return out
 
 
-__all__ = ["MODES", "Target", "build_report", "default_out", "build_sections", "runs_table"]
+__all__ = ["MODES", "Target", "build_report", "default_out", "build_sections", "paper_section", "runs_table"]

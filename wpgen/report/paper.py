@@ -27,6 +27,10 @@ PAPER_SET: tuple[tuple[str, tuple[str, ...]], ...] = (
 )
 """Scenario files of the paper set and the simulations each needs (Fig. 3; Fig. 5; variable timing; Fig. 7-8)."""
 
+PAPER_ROBOT = "icub"
+"""The robot of the paper: its claims are checked on this robot's runs only (Talos' or the G1's steps, timings
+and limits are their own; the report says which runs it left out)."""
+
 MOMENTUM_SCENARIO = "scenarios/brisk_straight.yaml"
 """The brisk walk (0.30 m/s) whose whole-body ZMP the paper set draws with and without the correction (issue 13)."""
 
@@ -179,5 +183,5 @@ def paper_targets(root: Path) -> list[tuple[Path, tuple[str, ...]]]:
     return [(Path(root) / path, modes) for path, modes in PAPER_SET]
 
 
-__all__ = ["BEATEN_FACTOR", "CLAIMS", "Claim", "PAPER_SET", "TOLERANCES", "TORQUE_TRACKING", "paper_claims",
+__all__ = ["BEATEN_FACTOR", "CLAIMS", "Claim", "PAPER_ROBOT", "PAPER_SET", "TOLERANCES", "TORQUE_TRACKING", "paper_claims",
            "paper_targets"]
