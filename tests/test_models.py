@@ -335,3 +335,18 @@ def test_assets_are_refreshed_and_can_be_copies(name: str, tmp_path) -> None:
 def test_assets_of_a_folder_without_mjcf_is_bad_input(tmp_path) -> None:
     with pytest.raises(InputError, match="no such MJCF file"):
         install_assets("icub", tmp_path)
+
+
+def test_robot_yaml_mjcf_section_overrides_the_defaults_and_names_unknown_settings() -> None:
+    """robot.yaml ``mjcf:`` sets a robot's own MuJoCo settings (Talos' camera); a typo is named with the valid keys."""
+    from wpgen.errors import RobotDescriptionError
+    from wpgen.models.mjcf_settings import MjcfSettings
+    from wpgen.robot import load_robot
+
+    assert MjcfSettings.for_robot(load_robot("icub")) == MjcfSettings()
+    talos = MjcfSettings.for_robot(load_robot("talos"))
+    assert talos.camera_offset == (1.7, -3.7, 0.5) and talos.foot_friction == MjcfSettings().foot_friction
+    with pytest.raises(RobotDescriptionError, match=r"unknown mjcf settings \['friction'\]; valid: .*foot_friction"):
+        MjcfSettings.from_section({"friction": 0.6})
+    with pytest.raises(RobotDescriptionError, match="mjcf.camera_offset"):
+        MjcfSettings.from_section({"camera_offset": [1.0, 2.0]})
