@@ -113,6 +113,11 @@ controller:
   # Position servo stiffness scaled with the gravity torque m g h the legs hold: (33.3 kg x 0.663 m) / (33.1 kg x 0.519 m)
   # = 1.3 x iCub's 10000 N m/rad.
   position_kp: 13000.0
+  # Measured (issue 20): the feet rock on their spheres in position mode (tilt up to 30 mrad, the CoP on a sole edge half
+  # the time): the servo's torque per rad is large against the tipping moment of the 5 cm wide sole (m g w / kp = 0.6
+  # mrad, iCub's and Talos' 1.2). At 6500 (1.2 mrad) fixed 0.15 m steps in 0.7 s walk that fall at 13000, but the 30 s
+  # walks land 7 mm off their footholds (3.4 mm here) with CoM RMS 1.9-2.0 mm (1.2-1.3): kept at 13000. Softer ankles
+  # alone (per-joint servo gains) would be the next step; the plant has one kp for every joint.
   position_kv: 260.0        # kv / kp = 20 ms as iCub's 200 / 10000
   # The torque QP bounds each joint by min(URDF effort, torque_max); iCub's 50 N m (WBC's tau_max) would cap this robot's
   # legs far below their URDF efforts (measured on Talos: knees saturated at 50 N m, fell at 0.7 s). At the largest URDF
