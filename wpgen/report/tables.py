@@ -57,13 +57,24 @@ def _push_outcome(run: Run, sim: Any) -> str:
     return "yes" if walked else f"no ({what})" if sim.fell or sim.info.get("failure") else f"unknown ({what})"
 
 
+def _speed(sim: Any) -> str:
+    """The walk's speed [m/s] as a sweep measures it (:func:`wpgen.sweep.metrics.walking_speed`), or a dash."""
+    from wpgen.sweep.metrics import walking_speed
+
+    frame = sim.frame
+    if "lfoot_contact_ref" not in frame or "rfoot_contact_ref" not in frame:
+        return "—"
+    speed = walking_speed(frame, "lfoot_contact_ref", "rfoot_contact_ref")
+    return "—" if speed is None else f"{speed:.3f}"
+
+
 def comparison_table(runs: Iterable[Run]) -> Table:
     """Position vs torque vs open loop: tracking, landing, CoP margin, speed and falls of every simulation."""
     runs = list(runs)
     pushes = any(run.scenario.pushes for run in runs)
     header: tuple[str, ...] = ("run", "simulation", "CoM feedback", "CoM RMS [mm]", "CoM max [mm]", "landing error max [mm]",
               "landing error mean [mm]", "CoP vs ZMP RMS / max [mm]", "CoP at the sole edge [%]",
-              "loaded foot tilt max [mrad]", "real-time factor", "outcome")
+              "loaded foot tilt max [mrad]", "speed [m/s]", "real-time factor", "outcome")
     header += ("push survived",) if pushes else ()
     rows = []
     for run in runs:
@@ -71,21 +82,23 @@ def comparison_table(runs: Iterable[Run]) -> Table:
             sim = run.sims.get(mode)
             if sim is None:
                 if mode in run.missing:
-                    rows.append((run.label, mode, "—", *("—",) * 7, "—", "not simulated") + (("—",) if pushes else ()))
+                    rows.append((run.label, mode, "—", *("—",) * 8, "—", "not simulated") + (("—",) if pushes else ()))
                 continue
             m = sim.metrics
             edge, tilt = m.get("cop_edge_fraction"), m.get("foot_tilt_max")
             row = (run.label, mode, str(sim.info.get("feedback", "—")) if mode != "torque" else "QP",
                    mm(m.get("com_rms"), 2), mm(m.get("com_max"), 2), mm(m.get("foot_landing_error_max")),
                    mm(m.get("foot_landing_error_mean")), f"{mm(m.get('cop_zmp_rms'))} / {mm(m.get('cop_zmp_max'))}",
-                   f"{100 * edge:.1f}" if edge is not None else "—", mm(tilt, 2),
+                   f"{100 * edge:.1f}" if edge is not None else "—", mm(tilt, 2), _speed(sim),
                    f"{float(sim.info.get('real_time_factor', math.nan)):.1f}", sim_outcome(sim)[1])
             rows.append(row + ((_push_outcome(run, sim),) if pushes else ()))
     return Table("Position vs torque vs open loop",
                  "Measured against desired in MuJoCo; open loop is position control without the CoM feedback. "
                  "CoP vs ZMP: measured centre of pressure against the planned ZMP of the same sample; CoP at the "
                  "sole edge: share of the loaded-foot samples with the foot's CoP within 5 mm of its sole's edge; "
-                 "tilt: measured sole roll or pitch while the foot carries weight.",
+                 "tilt: measured sole roll or pitch while the foot carries weight; speed: the base's horizontal "
+                 "displacement from the first lift-off to the last touchdown of the plan over that time (a sweep's "
+                 "speed).",
                  header, tuple(rows))
 
 
