@@ -239,15 +239,15 @@ def test_short_straight_walk_plans_within_every_check(name: str) -> None:
         assert np.linalg.norm(sole - row[["lfoot_x", "lfoot_y", "lfoot_z"]].to_numpy(float)) <= 1e-3
 
 
-STAGE_PACKAGES = ("planner", "mpc", "ik", "control", "dynamics", "loop", "estimation")
+STAGE_PACKAGES = ("planner", "mpc", "ik", "control", "dynamics", "sim", "loop", "estimation")
 """Stages that must take everything robot-specific from :class:`wpgen.robot.Robot` (issue 20)."""
 
 
 def test_no_icub_name_is_written_into_the_stages() -> None:
     """No string constant of the stages is one of iCub's URDF joint or link names (robot.yaml's, and the sensors').
 
-    ``chest`` is left out: it is also the name of a frame role (``robot.frames.chest``) and of the IK's residual.
-    wpgen/sim is not scanned: its push search still defaults to the body ``chest`` (sim/pushes.py).
+    ``chest`` is left out: it is also the name of a frame role (``robot.frames.chest``) and of the IK's residual
+    (the push search defaults to ``robot.frames.chest``).
     """
     import ast
 

@@ -103,11 +103,15 @@ def with_step_adjustment(scenario: Any, on: bool | None) -> Any:
 
 
 def survives(scenario: Any, mode: str, feedback: str | None, t_push: float, force: float, *, duration: float = 0.1,
-             watch: float = 2.5, body: str = "chest", angle: float = 90.0) -> bool:
+             watch: float = 2.5, body: str | None = None, angle: float = 90.0) -> bool:
     """Whether the walk survives a push of `force` [N] along `angle` [deg from world x] at `t_push` [s] (simulated
-    until t_push + watch)."""
+    until t_push + watch), on `body` (default: the robot's chest link, ``frames.chest`` of its robot.yaml)."""
     from wpgen.loop.closed_loop import simulate
+    from wpgen.robot import load_robot
     from wpgen.scenario.schema import Push
+
+    if body is None:
+        body = load_robot(scenario.robot).frames.chest
 
     vector = [force * math.cos(math.radians(angle)), force * math.sin(math.radians(angle)), 0.0]
     pushed = scenario.model_copy(update={"pushes": [Push(t=t_push, body=body, force=vector, duration=duration)]})
