@@ -67,6 +67,9 @@ class _Flaky(Backend):
 
 
 class _Slow(_Flaky):
+    """Always above the test's tick limit (0.28 s), whatever the machine's load; the real backends stay below it
+    even on a loaded 2-core machine (IPOPT: 22 ms per tick idle)."""
+
     def solve(self, tick) -> QpSolution:
         time.sleep(0.3)
         return self.inner.solve(tick)
@@ -80,7 +83,7 @@ def mpc_figures() -> dict:
         patch.setattr(mpc_bench, "make_backend", lambda name, problem: fakes[name](problem) if name in fakes
                       else real(name, problem))
         return mpc_bench.bench_mpc(bench.MIN_DURATION, backends=["casadi-hpipm", "ipopt", "flaky", "slow"],
-                                   max_ticks=25, tick_limit_s=0.15)
+                                   max_ticks=25, tick_limit_s=0.28)
 
 
 def test_bench_mpc_reports_every_backend_on_the_same_ticks(mpc_figures: dict) -> None:
