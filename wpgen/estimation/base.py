@@ -51,6 +51,15 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
+def _wsum(weights: list[float], vectors: list[np.ndarray]) -> np.ndarray:
+    """``sum(w * v for w, v in zip(weights, vectors))`` (the same float operations in the same order, 0 + first
+    included) without the generator's overhead."""
+    total = 0 + weights[0] * vectors[0]
+    for w, v in zip(weights[1:], vectors[1:]):
+        total = total + w * v
+    return total
+
+
 def _rz(yaw: float) -> np.ndarray:
     c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
@@ -157,37 +166,38 @@ class FloatingBaseEstimator:
         up_base = self.R[2]  # e_z^T R_world_base with the last orientation
         wrench = {}
         for foot in FEET:
-            w = self._X_sole_ft[foot] @ obs.foot_wrench(foot) + self._K_lift[foot] @ (up_base @ R_bs[foot])
+            w = self._X_sole_ft[foot].dot(obs.foot_wrench(foot)) + self._K_lift[foot].dot(up_base.dot(R_bs[foot]))
             wrench[foot] = (w[:3], w[3:])
         contacts = self.detector.update(obs.t, {foot: float(wrench[foot][0][2]) for foot in FEET})
         if first:
             contacts = {foot: self.detector.triggers[foot].state for foot in FEET}
         # (4) orientation predicted by the gyro
-        gyro_base = self._R_base_imu @ obs.imu_gyro
+        gyro_base = self._R_base_imu.dot(obs.imu_gyro)
         omega_gyro = gyro_base - self.gyro_bias
         for foot in [f for f in self.pinned if not contacts[f].active]:
             del self.pinned[foot]
         held = [f for f in FEET if f in self.pinned]
         if first:  # the first foot's kinematics: the filter's error below stays small (no Log near pi)
-            R_pred = self.pinned[held[0]][0] @ R_bs[held[0]].T
+            R_pred = self.pinned[held[0]][0].dot(R_bs[held[0]].T)
         else:
-            R_pred = self.R @ pin.exp3(omega_gyro * dt)
+            R_pred = self.R.dot(pin.exp3(omega_gyro * dt))
         weights = self._weights(held, wrench)
         if held:
-            error = sum(w * pin.log3(R_pred.T @ (self.pinned[f][0] @ R_bs[f].T)) for f, w in zip(held, weights))
-            R = R_pred @ pin.exp3((1.0 if first else self._k_kin) * error)
+            error = _wsum(weights, [pin.log3(R_pred.T.dot(self.pinned[f][0].dot(R_bs[f].T))) for f in held])
+            R = R_pred.dot(pin.exp3((1.0 if first else self._k_kin) * error))
         else:
             R = R_pred
         if self._k_imu and not first:
             w, x, y, z = obs.imu_quat_wxyz
             R_imuworld_imu = pin.Quaternion(w, x, y, z).toRotationMatrix()
-            up_imu = self._R_base_imu @ (R_imuworld_imu.T @ E_Z)
-            R = R @ pin.exp3(self._k_imu * _cross(up_imu, R.T @ E_Z))
+            up_imu = self._R_base_imu.dot(R_imuworld_imu.T.dot(E_Z))
+            R = R.dot(pin.exp3(self._k_imu * _cross(up_imu, R.T.dot(E_Z))))
         # (5) position
+        R_p_bs = {f: R.dot(p_bs[f]) for f in FEET}
         if held:
-            p = sum(w * (self.pinned[f][1] - R @ p_bs[f]) for f, w in zip(held, weights))
+            p = _wsum(weights, [self.pinned[f][1] - R_p_bs[f] for f in held])
         else:  # no foot stands: the accelerometer integrated (its lever arm to the base origin neglected)
-            v_flight = self.v_world + (R @ (self._R_base_imu @ obs.imu_acc) - GRAVITY * E_Z) * dt
+            v_flight = self.v_world + (R.dot(self._R_base_imu.dot(obs.imu_acc)) - GRAVITY * E_Z) * dt
             p = self.p + 0.5 * (self.v_world + v_flight) * dt
         # (3) feet that make contact are pinned where the estimate puts them
         for foot in FEET:
@@ -195,45 +205,45 @@ class FloatingBaseEstimator:
                 if held and prm.pin_from_kinematics:  # T_world_new = T_world_old T_old_new (BLF's switch)
                     i = held[int(np.argmax(weights))]
                     R_wi = self.pinned[i][0]
-                    R_ws = R_wi @ R_bs[i].T @ R_bs[foot]
-                    p_ws = sum(w * (self.pinned[f][1] + self.pinned[f][0] @ R_bs[f].T @ (p_bs[foot] - p_bs[f]))
-                               for f, w in zip(held, weights))
+                    R_ws = R_wi.dot(R_bs[i].T).dot(R_bs[foot])
+                    p_ws = _wsum(weights, [self.pinned[f][1] + self.pinned[f][0].dot(R_bs[f].T).dot(p_bs[foot] - p_bs[f])
+                                           for f in held])
                 else:
-                    R_ws, p_ws = R @ R_bs[foot], p + R @ p_bs[foot]
+                    R_ws, p_ws = R.dot(R_bs[foot]), p + R_p_bs[foot]
                 if prm.flat_floor:
                     R_ws, p_ws = _rz(_yaw(R_ws)), np.array([p_ws[0], p_ws[1], self.floor_z])
                 self.pinned[foot] = (R_ws, p_ws)
         # (6) twist
         if held:
-            omega_kin = -sum(w * w_rel[f] for f, w in zip(held, weights))
+            omega_kin = -_wsum(weights, [w_rel[f] for f in held])
             omega = prm.gyro_weight * omega_gyro + (1.0 - prm.gyro_weight) * omega_kin
             if self._k_bias and not first:
                 self.gyro_bias = self.gyro_bias + self._k_bias * (gyro_base - omega_kin - self.gyro_bias)
-            v_base = -sum(w * (_cross(omega, p_bs[f]) + v_rel[f]) for f, w in zip(held, weights))
+            v_base = -_wsum(weights, [_cross(omega, p_bs[f]) + v_rel[f] for f in held])
         else:
             omega = omega_gyro
-            v_base = R.T @ v_flight
-        self.R, self.p, self.v_world = R, p, R @ v_base
+            v_base = R.T.dot(v_flight)
+        self.R, self.p, self.v_world = R, p, R.dot(v_base)
         # (7) CoM, feet, contacts in the world
-        com = p + R @ com_base
-        com_vel = R @ (v_base + _cross(omega, com_base) + vcom_rel)
+        com = p + R.dot(com_base)
+        com_vel = R.dot(v_base + _cross(omega, com_base) + vcom_rel)
         feet, tilts, out_contacts = {}, {}, {}
         for foot in FEET:
-            R_ws, p_ws = R @ R_bs[foot], p + R @ p_bs[foot]
+            R_ws, p_ws = R.dot(R_bs[foot]), p + R_p_bs[foot]
             feet[foot] = np.array([p_ws[0], p_ws[1], p_ws[2], _yaw(R_ws)])
             tilts[foot] = np.array([math.atan2(R_ws[2, 1], R_ws[2, 2]), math.asin(max(-1.0, min(1.0, -R_ws[2, 0])))])
             f_sole, t_sole = wrench[foot]
             if f_sole[2] > COP_FORCE_MIN:
-                cop = (p_ws + R_ws @ np.array([-t_sole[1] / f_sole[2], t_sole[0] / f_sole[2], 0.0]))[:2]
+                cop = (p_ws + R_ws.dot(np.array([-t_sole[1] / f_sole[2], t_sole[0] / f_sole[2], 0.0])))[:2]
             else:
                 cop = np.full(2, np.nan)
             out_contacts[foot] = EstimatedContact(contacts[foot].active, contacts[foot].switch_time,
-                                                  R_ws @ f_sole, R_ws @ t_sole, cop)
+                                                  R_ws.dot(f_sole), R_ws.dot(t_sole), cop)
         quat = _quat_wxyz(R)
         q_pin = np.concatenate([p, quat[[1, 2, 3, 0]], obs.q])
         v_pin = np.concatenate([v_base, omega, obs.dq])
         self.state = EstimatedState(
-            t=obs.t, base_position=p.copy(), base_quat_wxyz=quat, base_velocity=np.concatenate([R @ v_base, omega]),
+            t=obs.t, base_position=p.copy(), base_quat_wxyz=quat, base_velocity=np.concatenate([self.v_world, omega]),
             q=obs.q, v=obs.dq, com=com, com_vel=com_vel, lfoot=feet["left"], rfoot=feet["right"],
             contacts=out_contacts, tau=obs.tau, lfoot_tilt=tilts["left"], rfoot_tilt=tilts["right"], q_pinocchio=q_pin, v_pinocchio=v_pin, gyro_bias=self.gyro_bias.copy())
         return self.state
