@@ -38,7 +38,8 @@ HOLD_TOLERANCE = 1e-9
 
 STREAMS = ("constants", "joints", "imu", "ft")
 """One random stream per sensor group (``SeedSequence.spawn``), each drawing a fixed count per sample: changing
-one sensor's noise or rate leaves the other groups' noise as it was; the per-run constants have their own."""
+one sensor's noise or rate leaves the other groups' noise as it was; the per-run constants have their own. The
+samples are drawn in blocks (:class:`_Normals`), the same numbers in the same order as one draw a sample."""
 
 
 _YZX, _ZXY = np.array([1, 2, 0]), np.array([2, 0, 1])
@@ -54,13 +55,38 @@ def _tilt_yaw(yaw: float, roll: float, pitch: float) -> np.ndarray:
     cy, sy, cr, sr, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
     Rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
     Rxy = np.array([[cp, 0.0, sp], [sr * sp, cr, -sr * cp], [-cr * sp, sr, cr * cp]])
-    return Rz @ Rxy
+    return Rz.dot(Rxy)
 
 
 def _quat_wxyz(R: np.ndarray) -> np.ndarray:
     quat = np.empty(4)
     mujoco.mju_mat2Quat(quat, np.ascontiguousarray(R).ravel())
     return quat
+
+
+NOISE_BLOCK = 100
+"""Samples drawn at once from a stream (:class:`_Normals`)."""
+
+
+class _Normals:
+    """A stream's standard normals ``size`` at a time, drawn NOISE_BLOCK samples at once: the same numbers in
+    the same order as one ``standard_normal(size)`` a sample (a generator fills its output in order), at a
+    fraction of the call overhead."""
+
+    def __init__(self, rng: np.random.Generator, size: int) -> None:
+        self.rng, self.size = rng, size
+        self._block = np.empty((0, size))
+        self._next = 0
+
+    def draw(self) -> np.ndarray:
+        """The next ``size`` normals (a read-only view: multiply, do not modify)."""
+        if self._next >= len(self._block):
+            self._block = self.rng.standard_normal((NOISE_BLOCK, self.size))
+            self._block.flags.writeable = False
+            self._next = 0
+        row = self._block[self._next]
+        self._next += 1
+        return row
 
 
 class _Attached:
@@ -130,6 +156,8 @@ class SensorModel:
                               [p.acc_bias_walk] * 3, [p.imu_yaw_drift]])
         stationary = not (self._yaw or self._tilt_offset.any() or self._gyro_bias.any() or self._acc_bias.any())
         self._imu_sigma = None if (stationary and not imu.any()) else imu
+        self._normals = {"joints": _Normals(self._rng["joints"], 3 * n), "ft": _Normals(self._rng["ft"], 12),
+                         "imu": _Normals(self._rng["imu"], 15)}
         self._imu_due = self._ft_due = -math.inf
         self._imu_last = math.nan
         self._last = None
@@ -190,7 +218,7 @@ class SensorModel:
                   + _cross_rows(points[1:] - p_ws, inertial))
         R_sw = R_ws.transpose(0, 2, 1)
         wrench = np.concatenate([(R_sw @ force[:, :, None])[:, :, 0], (R_sw @ torque[:, :, None])[:, :, 0]], axis=1)
-        return R_wi, R_wi.T @ omega[0], R_wi.T @ specific[0], wrench
+        return R_wi, R_wi.T.dot(omega[0]), R_wi.T.dot(specific[0]), wrench
 
     def truth(self, measured: Measurement | None = None) -> Observation:
         """What perfect sensors read now (no noise, no bias, no hold): the ``ideal`` preset's observation.
@@ -220,7 +248,7 @@ class SensorModel:
         q, dq, tau = d.qpos[ix.qpos].copy(), d.qvel[ix.qvel].copy(), d.qfrc_actuator[ix.qvel].copy()
         if self._joint_sigma is not None:
             n = q.size
-            noise = self._rng["joints"].standard_normal(3 * n) * self._joint_sigma
+            noise = self._normals["joints"].draw() * self._joint_sigma
             q += noise[:n]
             dq += noise[n : 2 * n]
             tau += noise[2 * n :]
@@ -239,7 +267,7 @@ class SensorModel:
     def _sample_ft(self, wrench: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         left, right = wrench[0] + self._ft_offset["left"], wrench[1] + self._ft_offset["right"]
         if self._ft_sigma is not None:
-            noise = self._rng["ft"].standard_normal(12) * self._ft_sigma
+            noise = self._normals["ft"].draw() * self._ft_sigma
             left += noise[:6]
             right += noise[6:]
         return left, right
@@ -255,13 +283,13 @@ class SensorModel:
             return _quat_wxyz(R_wi), gyro, acc
         elapsed = 0.0 if math.isnan(self._imu_last) else max(t - self._imu_last, 0.0)
         self._imu_last = t
-        noise = self._rng["imu"].standard_normal(15) * self._imu_sigma
+        noise = self._normals["imu"].draw() * self._imu_sigma
         root = math.sqrt(elapsed)
         self._gyro_bias = self._gyro_bias + root * noise[8:11]
         self._acc_bias = self._acc_bias + root * noise[11:14]
         self._yaw += root * float(noise[14])
         tilt = self._tilt_offset + noise[0:2]
-        R = _tilt_yaw(self._yaw, float(tilt[0]), float(tilt[1])) @ R_wi
+        R = _tilt_yaw(self._yaw, float(tilt[0]), float(tilt[1])).dot(R_wi)
         return _quat_wxyz(R), gyro + self._gyro_bias + noise[2:5], acc + self._acc_bias + noise[5:8]
 
 
