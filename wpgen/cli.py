@@ -642,23 +642,29 @@ class BenchTarget(str, Enum):
     mpc = "mpc"
     ik = "ik"
     plan = "plan"
+    sim = "sim"
     all = "all"
 
 
 @app.command()
 def bench(
-    target: BenchTarget = typer.Argument(BenchTarget.all, help="planner | mpc | ik | plan (end to end) | all"),
+    target: BenchTarget = typer.Argument(BenchTarget.all, help="planner | mpc | ik | plan (end to end) | sim "
+                                         "(closed loop vs physics, ideal vs icub) | all"),
     as_json: bool = typer.Option(False, "--json", help="Print the figures as one JSON document at the end."),
     duration: Optional[float] = typer.Option(
         None, "--duration", min=5.0, max=3600.0,
         help="Length of every benchmark walk [s], 5 to 3600 (default 120; 8 for mpc, where every QP backend "
-             "solves every tick, at two ZMP weights).",
+             "solves every tick, at two ZMP weights; 10 for sim).",
     ),
+    scenario: Optional[Path] = typer.Option(None, "--scenario", help="Scenario file of bench sim "
+                                            "(default scenarios/turn_right.yaml)."),
 ) -> None:
     """Benchmarks (speed and memory), each printed as a table when it ends, or as JSON; not tests."""
     with _errors():
         from wpgen import bench as benchmarks
 
+        if scenario is not None and target not in (BenchTarget.sim, BenchTarget.all):
+            raise InputError(f"--scenario: only bench sim runs a scenario, not bench {target.value}")
         tables = Console(highlight=False, width=max(out.width, 150))
 
         def show(name: str, figures: dict) -> None:
@@ -668,7 +674,8 @@ def bench(
                 err.print(f"warning: bench {name}: {figures['warning']}")
 
         log = None if as_json else err.print
-        results = benchmarks.run(target.value, duration=duration, log=log, on_result=show)
+        results = benchmarks.run(target.value, duration=duration, log=log, on_result=show,
+                                 scenario=str(scenario) if scenario is not None else None)
         if as_json:
             out.print_json(json.dumps(results))
 

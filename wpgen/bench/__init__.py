@@ -1,7 +1,8 @@
 """Benchmarks behind `wpgen bench`: speed and memory of each stage and end to end.
 
 These are measurements, not tests: they print tables (or JSON) and never fail
-on a slow machine. Targets (issues 3-5, this 2-core machine): planner < 0.5 s
+on a slow machine. ``sim`` (:mod:`wpgen.bench.sim`): the closed loop's tick over its physics, per mode and
+sensor preset, in one run (issue 17: <= 2.0 position, <= 4.0 torque, icub <= 15 % over ideal). Targets (issues 3-5, this 2-core machine): planner < 0.5 s
 for a 120 s joystick walk; MPC p50 <= 0.3 ms per 10 ms step and >= 50x faster
 than IPOPT; IK p50 <= 1 ms per sample; a 120 s walk end to end <= 6 s with
 peak RSS < 1.5 GB.
@@ -23,8 +24,9 @@ from rich.table import Table
 MIN_DURATION = 5.0
 """Shortest benchmark walk [s]: the shortest joystick walk that steps before its final stand."""
 
-DEFAULT_DURATION = {"planner": 120.0, "mpc": 8.0, "ik": 120.0, "plan": 120.0}
-"""Walk length [s] of each benchmark when none is given (the MPC's slow reference solvers solve every tick)."""
+DEFAULT_DURATION = {"planner": 120.0, "mpc": 8.0, "ik": 120.0, "plan": 120.0, "sim": 10.0}
+"""Walk length [s] of each benchmark when none is given (the MPC's slow reference solvers solve every tick; sim:
+the first 10 s of its scenario, run six times)."""
 
 TARGETS = tuple(DEFAULT_DURATION)
 
@@ -81,11 +83,18 @@ def _bench_plan(duration: float, log: Callable[[str], None]) -> dict[str, Any]:
         return pool.apply(bench_plan, (duration,))
 
 
-BENCHMARKS: dict[str, Callable[[float, Callable[[str], None]], dict[str, Any]]] = {
+def _bench_sim(duration: float, log: Callable[[str], None], scenario: str | None = None) -> dict[str, Any]:
+    from wpgen.bench.sim import bench_sim
+
+    return bench_sim(duration, scenario, log=log)
+
+
+BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {
     "planner": _bench_planner,
     "mpc": _bench_mpc,
     "ik": _bench_ik,
     "plan": _bench_plan,
+    "sim": _bench_sim,
 }
 """Benchmark name -> function of (walk duration [s], log line callback) returning its figures."""
 
@@ -96,6 +105,7 @@ def run(
     duration: float | None = None,
     log: Callable[[str], None] | None = None,
     on_result: Callable[[str, dict[str, Any]], None] | None = None,
+    scenario: str | None = None,
 ) -> dict[str, Any]:
     """Run one benchmark (or ``all``, in turn) and return the figures of each.
 
@@ -105,6 +115,7 @@ def run(
             :data:`DEFAULT_DURATION`.
         log: Called with progress lines.
         on_result: Called with (name, figures) as each benchmark ends, before the next starts.
+        scenario: The scenario file of ``sim`` (default ``scenarios/turn_right.yaml``); the others ignore it.
 
     Returns:
         {name: figures}; a benchmark whose walk took no step has a ``warning``.
@@ -116,7 +127,8 @@ def run(
     for name in TARGETS if target == "all" else (target,):
         seconds = DEFAULT_DURATION[name] if duration is None else duration
         say(f"benchmark {name} ({seconds:g} s walk) ...")
-        figures = BENCHMARKS[name](seconds, say)
+        figures = BENCHMARKS[name](seconds, say, scenario=scenario) if name == "sim" and scenario is not None \
+            else BENCHMARKS[name](seconds, say)
         if figures.get("steps", figures.get("problem", {}).get("steps")) == 0:
             figures["warning"] = NOTHING_MEASURED
         results[name] = figures
@@ -142,7 +154,7 @@ def _cell(value: Any) -> str:
 
 def print_tables(results: dict[str, Any], console: Console) -> None:
     """Per benchmark: its ``tables`` (title -> rows, the first row the header), then its other figures
-    flattened to dotted names (except ``backends`` entries, which the tables show)."""
+    flattened to dotted names (except ``backends`` and ``runs`` entries, which the tables show)."""
     for name, figures in results.items():
         for title, rows in figures.get("tables", {}).items():
             table = Table(title=f"wpgen bench {name}: {title}")
@@ -156,7 +168,7 @@ def print_tables(results: dict[str, Any], console: Console) -> None:
         table.add_column("value", justify="right")
         rest = {key: value for key, value in figures.items() if key != "tables"}
         for key, value in _rows("", rest):
-            if ".backends." not in key:
+            if ".backends." not in key and not key.startswith("runs."):
                 table.add_row(key, value)
         console.print(table)
 
