@@ -169,3 +169,60 @@ def test_cli_says_when_a_benchmark_measured_nothing(monkeypatch) -> None:
     result = runner.invoke(app, ["bench", "planner", "--duration", "5"])
     assert result.exit_code == 0
     assert bench.NOTHING_MEASURED in result.stderr
+
+
+SHORT_WALK = """name: short_turn
+robot: icub
+duration: 2.0
+reference:
+  kind: joystick
+  keyframes:
+    - {t: 0.0, x: 0.0, y: 0.0}
+    - {t: 0.5, x: 1.0, y: -0.3}
+"""
+
+
+@pytest.fixture(scope="module")
+def sim_figures(tmp_path_factory) -> dict:
+    from wpgen.bench.sim import bench_sim
+
+    path = tmp_path_factory.mktemp("bench") / "short_turn.yaml"
+    path.write_text(SHORT_WALK)
+    return bench_sim(0.2, path)  # 20 ticks, each mode: playback, ideal, icub
+
+
+def test_bench_sim_runs_playback_and_both_presets_of_each_mode_on_the_same_ticks(sim_figures: dict) -> None:
+    from wpgen.bench import sim as sim_bench
+
+    assert sim_figures["scenario"].endswith("short_turn.yaml") and sim_figures["ticks"] == 20
+    assert list(sim_figures["runs"]) == [f"{mode} {kind}" for mode in ("position", "torque")
+                                         for kind in ("playback", "ideal", "icub")]
+    for name, run in sim_figures["runs"].items():
+        assert run["ticks"] == 20, name
+        assert run["simulated_s"] == pytest.approx(0.2, abs=0.011), name
+        assert run["wall_s"] > 0 and run["cpu_s"] >= 0 and run["real_time_factor"] > 0, name
+        assert run["tick_over_physics"] >= 1.0 - 1e-9 or "playback" in name, name
+        assert {"tick", "physics"} <= set(run["p50_ms"]), name
+        if not name.endswith("playback"):
+            assert not run["fell"] and run["cpu_over_playback"] is not None, name
+    assert "estimation" in sim_figures["runs"]["position icub"]["p50_ms"]
+    assert "estimation" not in sim_figures["runs"]["position ideal"]["p50_ms"]  # ideal runs on the ground truth
+    assert "qp" in sim_figures["runs"]["torque ideal"]["p50_ms"] and "ik" in sim_figures["runs"]["position ideal"]["p50_ms"]
+    assert set(sim_figures["icub_overhead_pct"]) == {"position", "torque"}
+    (title, rows), = sim_figures["tables"].items()
+    assert "load average" in title and tuple(rows[0]) == sim_bench.TABLE_HEADER and len(rows) == 7
+    assert all(len(row) == len(rows[0]) for row in rows)
+
+
+def test_cli_bench_sim_passes_the_scenario_and_refuses_it_elsewhere(monkeypatch) -> None:
+    seen: list = []
+
+    def fake(duration: float, say, scenario=None) -> dict:
+        seen.append((duration, scenario))
+        return {"runs": {}, "tables": {"t": [["run"], ["x"]]}}
+
+    monkeypatch.setitem(bench.BENCHMARKS, "sim", fake)
+    result = runner.invoke(app, ["bench", "sim", "--scenario", "scenarios/straight.yaml", "--json"])
+    assert result.exit_code == 0, result.output
+    assert seen == [(bench.DEFAULT_DURATION["sim"], "scenarios/straight.yaml")]
+    assert runner.invoke(app, ["bench", "planner", "--scenario", "scenarios/straight.yaml"]).exit_code == 2

@@ -116,6 +116,12 @@ def closed_loop(scenario: Any, mode: str, preset: str, ticks: int, zmp_shift: An
     return figures
 
 
+def _label(run: str) -> str:
+    """The table's short run name: "position playback" -> "pos play"."""
+    mode, kind = run.split(" ", 1)
+    return f"{'pos' if mode == 'position' else 'trq'} {'play' if kind == 'playback' else kind}"
+
+
 def _overhead(icub: dict[str, Any], ideal: dict[str, Any], key: str) -> float | None:
     if not icub.get(key) or not ideal.get(key):
         return None
@@ -164,7 +170,7 @@ def bench_sim(duration: float = 10.0, scenario_file: str | Path | None = None, *
     for name, figures in runs.items():
         mode, kind = name.split(" ", 1)
         over = overhead[mode] if kind == "icub" else {}
-        rows.append([name, figures["wall_s"], figures["real_time_factor"], figures["tick_over_physics"],
+        rows.append([_label(name), figures["wall_s"], figures["real_time_factor"], figures["tick_over_physics"],
                      figures.get("cpu_over_playback"), *[figures["p50_ms"].get(m) for m in TABLE_MODULES],
                      over.get("tick_p50"), over.get("cpu")])
     load = os.getloadavg()
