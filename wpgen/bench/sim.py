@@ -47,13 +47,16 @@ def _figures(simulated: float, wall: float, cpu: float, timings: dict[str, dict[
     totals; ``cpu_s`` the process CPU time of the ticks (not counting the time the process waited for a core)."""
     p50 = {name: timings[name]["p50"] for name in MODULES if name in timings}
     per_tick = {name: timings[name]["total"] / ticks for name in MODULES if name in timings and ticks}
+    physics = timings.get("physics", {})
+    # physics is booked per command period: several a tick with controller.torque_qp_period below 10 ms
+    physics_tick = p50["physics"] * physics["count"] / ticks if physics.get("count") and ticks else None
     return {
         "ticks": ticks,
         "simulated_s": simulated,
         "wall_s": wall,
         "cpu_s": cpu,
         "real_time_factor": simulated / wall if wall > 0 else None,
-        "tick_over_physics": p50["tick"] / p50["physics"] if p50.get("physics") else None,
+        "tick_over_physics": p50["tick"] / physics_tick if physics_tick else None,
         "tick_over_physics_mean": per_tick["tick"] / per_tick["physics"] if per_tick.get("physics") else None,
         "p50_ms": p50,
         "per_tick_ms": per_tick,
