@@ -25,8 +25,6 @@ import time
 from pathlib import Path
 from typing import Any, Callable
 
-import numpy as np
-
 from wpgen.params import DT
 from wpgen.timing import MODULES, Timings
 
