@@ -264,7 +264,11 @@ class Estimation(str, Enum):
 SENSING = {
     "sensors": typer.Option(None, "--sensors", help="Sensor preset: ideal (exact, immediate) | icub (noise, biases, "
                             "100 Hz IMU and F/T); default plant.sensors (ideal)."),
-    "seed": typer.Option(None, "--seed", min=0, max=2**32 - 1, help="Seed of the sensor noise (default plant.seed, 0)."),
+    "seed": typer.Option(None, "--seed", min=0, max=2**32 - 1, help="Seed of the sensor noise and of the plant's "
+                         "draws (default plant.seed, 0)."),
+    "plant": typer.Option(None, "--plant", help="Plant preset: ideal (the controllers' own model) | icub (friction, "
+                          "rotor inertia, torque limits and lag, link mismatch, floor, sole, leg collisions); "
+                          "default plant.preset (ideal)."),
     "delay": typer.Option(None, "--delay", min=0.0, max=1000.0, help="Measurement-to-actuation delay [ms], a whole "
                           "number of 10 ms ticks (default controller.delay, 0)."),
     "estimation": typer.Option(None, "--estimation", help="What the controllers run on: ground_truth | estimated | "
@@ -274,11 +278,11 @@ SENSING = {
 
 
 def _sensing(scenario: Any, sensors: Optional[SensorPreset], seed: Optional[int], delay: Optional[float],
-             estimation: Optional[Estimation]) -> Any:
+             estimation: Optional[Estimation], plant: Optional[SensorPreset] = None) -> Any:
     from wpgen.scenario.sensing import with_sensing
 
     return with_sensing(scenario, sensors=sensors.value if sensors else None, seed=seed, delay=delay,
-                        estimation=estimation.value if estimation else None)
+                        estimation=estimation.value if estimation else None, plant=plant.value if plant else None)
 
 
 def _parse_times(text: str | None) -> list[float]:
@@ -314,11 +318,12 @@ def simulate(
     seed: Optional[int] = SENSING["seed"],
     delay: Optional[float] = SENSING["delay"],
     estimation: Optional[Estimation] = SENSING["estimation"],
+    plant: Optional[SensorPreset] = SENSING["plant"],
 ) -> None:
     """Walk the scenario in MuJoCo, planner, MPC and controller in the loop; write sim_<mode>.*.
 
-    --sensors, --seed, --delay and --estimation override the scenario's plant.sensors, plant.seed,
-    controller.delay and controller.state_estimation (recorded in sim_<mode>.json; the plan is not redone).
+    --sensors, --seed, --delay, --estimation and --plant override the scenario's plant.sensors, plant.seed,
+    controller.delay, controller.state_estimation and plant.preset (recorded in sim_<mode>.json; the plan is not redone).
 
     A scenario file is planned into its run folder first unless the folder holds its current plan (see
     `wpgen plan` for what may be replaced). An interrupted simulation (Ctrl-C) is written as
@@ -340,7 +345,7 @@ def simulate(
                     for sig in (signal.SIGINT, signal.SIGTERM)}
         progress = SimProgress(quiet, scenario.duration)
         try:
-            info = simulate_into(_sensing(scenario, sensors, seed, delay, estimation), folder, mode.value,
+            info = simulate_into(_sensing(scenario, sensors, seed, delay, estimation, plant), folder, mode.value,
                                  feedback=feedback.value if feedback else None,
                                  on_progress=progress, should_stop=lambda: bool(received),
                                  video=video, snapshots=times)
@@ -428,6 +433,7 @@ def push(
     seed: Optional[int] = SENSING["seed"],
     delay: Optional[float] = SENSING["delay"],
     estimation: Optional[Estimation] = SENSING["estimation"],
+    plant: Optional[SensorPreset] = SENSING["plant"],
 ) -> None:
     """Largest lateral chest push (0.1 s) the walk survives, by bisection over the force."""
     with _errors():
@@ -436,7 +442,7 @@ def push(
 
         if direction not in (1, -1):
             raise typer.BadParameter("--direction must be 1 or -1")
-        walk = _sensing(load_scenario(scenario), sensors, seed, delay, estimation)
+        walk = _sensing(load_scenario(scenario), sensors, seed, delay, estimation, plant)
         result = largest_push(walk, mode.value, phase.value, direction,
                               feedback=feedback.value if feedback else None, high=high, tolerance=tolerance)
         fell = f", falls at {result.fell:.1f} N" if result.fell is not None else " (the most tried)"

@@ -240,7 +240,12 @@ class PlantParams:
     sensors: str = param("ideal", "-", "sensor preset (wpgen/sim/sensor_params.py): ideal (exact, immediate: "
                          "every figure before issue 17) or icub (realism: IMU, F/T, encoder noise, biases, "
                          "100 Hz IMU and F/T)", choices=("ideal", "icub"))
-    seed: int = param(0, "-", "seed of every sensor noise stream (same seed, same run)", bounds=(0, 2**32 - 1, True))
+    seed: int = param(0, "-", "seed of every sensor noise stream and of the plant's draws (link masses, CoMs, "
+                      "inertias, torque gains; same seed, same run)", bounds=(0, 2**32 - 1, True))
+    preset: str = param("ideal", "-", "plant preset (wpgen/sim/plant_params.py; per-field overrides in "
+                        "plant.params): ideal (the MJCF as built, the controllers' own model) or icub (realism: "
+                        "joint friction, rotor inertia, torque limits and tracking, link mismatch, floor friction, "
+                        "sole, leg self-collision)", choices=("ideal", "icub"))
 
 
 P = TypeVar("P")

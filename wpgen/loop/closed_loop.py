@@ -43,7 +43,7 @@ from wpgen.loop.metrics import sim_metrics
 from wpgen.params import DT, to_dict
 from wpgen.robot import Robot, load_robot
 from wpgen.scenario import Scenario, stage_params
-from wpgen.scenario.validation import sensor_settings
+from wpgen.scenario.validation import plant_settings, sensor_settings
 from wpgen.sim.plant import MujocoPlant
 from wpgen.timing import Timings
 
@@ -85,6 +85,9 @@ class Sensing:
         plant, cparams = params["plant"], params["controller"]
         self.preset, self.seed = plant.sensors, plant.seed
         self.sensors = sensor_settings(scenario, robot.defaults)
+        self.plant_preset = plant.preset
+        self.plant = plant_settings(scenario, robot.defaults)
+        """The plant's description (``plant.preset`` and ``plant.params``; the same seed draws it)."""
         self.estimation = state_estimation(cparams.state_estimation, self.preset)
         self.estimates = self.estimation == "estimated" or self.preset != "ideal"
         """The estimator runs (the log's ``est_*`` columns): whenever the sensors are not ideal or the controllers
@@ -155,7 +158,7 @@ def simulate(
         controller = TorqueController(robot, cparams, params["ik"])
     sensing = Sensing(scenario, robot, params, controller.period)
     plant = MujocoPlant(robot, cast(Literal["position", "torque"], mode), cparams, controller.period, sensing.sensors,
-                        sensing.seed, timings)
+                        sensing.seed, timings, plant=sensing.plant, preset=sensing.plant_preset)
     for push in scenario.pushes:
         plant.add_push(push.t, push.body, push.force, push.duration)
     if zmp_shift is None and params["mpc"].momentum_correction:
@@ -265,11 +268,13 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         "control_period": DT,
         "settle_time": params["controller"].settle_time,
         **sensing.info(),
+        "plant": plant.built.applied,
         "gains": {"position_kp": params["controller"].position_kp, "position_kv": params["controller"].position_kv},
         "feedback_gains": {"kc": com_feedback.kc, "kd": com_feedback.kd, "ki": com_feedback.ki,
                            "max_correction": com_feedback.max_correction, "blend": com_feedback.blend},
         "pushes": [{"t": p.t, "body": p.body, "force": list(p.force), "duration": p.duration} for p in scenario.pushes],
-        "metrics": {**sim_metrics(frame, plan, robot), **controller.metrics()},
+        "metrics": {**sim_metrics(frame, plan, robot), **controller.metrics(),
+                    "self_collisions": plant.self_collisions.count},
         "estimator": estimator_metrics(frame) if estimator is not None else None,
         "controller": controller.stats(),
         "timings": timings.summary(),

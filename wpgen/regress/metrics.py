@@ -128,6 +128,8 @@ SIM_METRICS = (
     Metric("torque_clipped_ticks", "count", "lower",
            description="torque: QP solves whose own solution exceeded a torque limit (before clipping)"),
     Metric("torque_excess_max", "N m", "lower", 1e-6, description="torque: largest excess over a torque limit"),
+    Metric("self_collisions", "count", "equal",
+           description="collisions between the legs (plant.params.self_collision; 0 when the legs pass through)"),
     Metric("real_time_factor", "x", "higher", 0.0, 0.9, timing=True,
            description="simulated seconds per wall second (fails below a tenth)"),
 )
@@ -226,7 +228,8 @@ def sim_metrics(info: dict[str, Any]) -> dict[str, Any]:
         **{name: metrics.get(name) for name in (
             "com_rms", "com_max", "com_rms_xy", "foot_landing_error_max", "foot_landing_error_mean",
             "foot_landing_yaw_error_max", "landings", "foot_tilt_max", "cop_edge_fraction", "cop_zmp_rms",
-            "cop_zmp_max", "samples_without_support", "torque_clipped_ticks", "torque_excess_max")},
+            "cop_zmp_max", "samples_without_support", "torque_clipped_ticks", "torque_excess_max",
+            "self_collisions")},
         "commands_not_ok": not_ok,
         "real_time_factor": info.get("real_time_factor"),
     }

@@ -125,9 +125,15 @@ SENSOR_PARAMS = "sensor_params"
 """Key of ``plant:`` holding per-field overrides of the sensor preset (``wpgen/sim/sensor_params.py``: names and
 bounds are checked with the stage rules, which list the valid names)."""
 
+PLANT_PARAMS = "params"
+"""Key of ``plant:`` holding per-field overrides of the plant preset (``wpgen/sim/plant_params.py``: names, types and
+bounds are checked with the stage rules, which list the valid names)."""
+
 PlantOverrides = create_model(  # type: ignore[call-overload]
     "PlantOverrides", __base__=_override_model(PlantParams, "PlantBase"),
-    **{SENSOR_PARAMS: (dict[Annotated[str, Field(max_length=64)], float], Field(default_factory=dict, max_length=100))})
+    **{SENSOR_PARAMS: (dict[Annotated[str, Field(max_length=64)], float], Field(default_factory=dict, max_length=100)),
+       PLANT_PARAMS: (dict[Annotated[str, Field(max_length=64)], Union[bool, float, str]],
+                      Field(default_factory=dict, max_length=100))})
 
 
 class Scenario(_Model):
@@ -169,11 +175,15 @@ class Scenario(_Model):
         """The parameters this scenario sets for `stage` ("planner", "mpc", "ik", "controller", "plant"; the plant's
         sensor overrides are :meth:`sensor_overrides`)."""
         model = getattr(self, stage)
-        return {k: v for k, v in model.model_dump().items() if v is not None and k != SENSOR_PARAMS}
+        return {k: v for k, v in model.model_dump().items() if v is not None and k not in (SENSOR_PARAMS, PLANT_PARAMS)}
 
     def sensor_overrides(self) -> dict[str, float]:
         """``plant.sensor_params``: the sensor fields this scenario sets over its preset."""
         return dict(getattr(self.plant, SENSOR_PARAMS))
+
+    def plant_overrides(self) -> dict[str, Any]:
+        """``plant.params``: the plant fields this scenario sets over its preset."""
+        return dict(getattr(self.plant, PLANT_PARAMS))
 
 
 class _FieldError(ValueError):
@@ -195,6 +205,7 @@ def scenario_json_schema() -> dict[str, Any]:
 
 __all__ = [
     "MAX_DURATION",
+    "PLANT_PARAMS",
     "SENSOR_PARAMS",
     "JoystickKeyframe",
     "JoystickReference",

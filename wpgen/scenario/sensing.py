@@ -1,4 +1,5 @@
-"""The command line's sensing options over a scenario's (``--sensors``, ``--seed``, ``--delay``, ``--estimation``)."""
+"""The command line's sensing and plant options over a scenario's (``--sensors``, ``--seed``, ``--delay``,
+``--estimation``, ``--plant``)."""
 
 from __future__ import annotations
 
@@ -8,19 +9,20 @@ from wpgen.scenario.schema import Scenario
 
 
 def with_sensing(scenario: Scenario, *, sensors: str | None = None, seed: int | None = None,
-                 delay: float | None = None, estimation: str | None = None) -> Scenario:
-    """A copy of `scenario` with ``plant.sensors`` (preset name), ``plant.seed``, ``controller.delay`` [ms] and
+                 delay: float | None = None, estimation: str | None = None, plant: str | None = None) -> Scenario:
+    """A copy of `scenario` with ``plant.sensors`` (preset name), ``plant.seed``, ``plant.preset`` (``plant``), ``controller.delay`` [ms] and
     ``controller.state_estimation`` set where given (None: the scenario's, or the robot's default).
 
     The values are the command line's, already checked against their choices and bounds; a delay that is not a
     whole number of command periods is refused when the simulation starts (``controller.delay``).
     """
-    plant: dict[str, Any] = {k: v for k, v in (("sensors", sensors), ("seed", seed)) if v is not None}
+    section: dict[str, Any] = {k: v for k, v in (("sensors", sensors), ("seed", seed), ("preset", plant))
+                               if v is not None}
     controller: dict[str, Any] = {k: v for k, v in (("delay", delay), ("state_estimation", estimation)) if v is not None}
-    if not plant and not controller:
+    if not section and not controller:
         return scenario
     sections: Any = (scenario.plant, scenario.controller)  # pydantic models made at import (schema.py)
-    return scenario.model_copy(update={"plant": sections[0].model_copy(update=plant),
+    return scenario.model_copy(update={"plant": sections[0].model_copy(update=section),
                                        "controller": sections[1].model_copy(update=controller)})
 
 

@@ -28,7 +28,8 @@ from wpgen.params import DT, ControllerParams
 from wpgen.robot import Robot
 from wpgen.sim.measure import Measurement, Sensors
 from wpgen.sim.mujoco_index import mujoco_index
-from wpgen.sim.mujoco_model import load_scene, use_actuators
+from wpgen.sim.plant_model import build_plant_model
+from wpgen.sim.plant_params import PlantParams, plant_params
 from wpgen.sim.sensor_params import SensorParams, sensor_params
 from wpgen.sim.sensors import SensorModel
 from wpgen.timing import Timings
@@ -98,7 +99,9 @@ class MujocoPlant:
         params: Controller parameters (servo gains, physics timestep).
         period: How long each command acts [s] (a whole number of physics steps).
         sensors: The sensor model's noise, biases and rates (default: the ``ideal`` preset, exact readings).
-        seed: Seed of the sensor noise (``plant.seed``).
+        seed: Seed of the sensor noise and of the plant's draws (``plant.seed``).
+        plant: The plant's description (``plant.preset`` with ``plant.params``; default: ``ideal``, the MJCF as built).
+        preset: The preset ``plant`` came from, for the record (``sim_<mode>.json`` ``plant``).
         timings: Receives "physics" (the MuJoCo steps of :meth:`step`) and "measure" (the sensors' reading) [s].
 
     Raises:
@@ -107,12 +110,16 @@ class MujocoPlant:
 
     def __init__(self, robot: Robot, mode: Literal["position", "torque"], params: ControllerParams,
                  period: float = DT, sensors: SensorParams | None = None, seed: int = 0,
-                 timings: Timings | None = None) -> None:
+                 timings: Timings | None = None, plant: PlantParams | None = None, preset: str = "ideal") -> None:
         self.robot = robot
         self.timings = timings or Timings()
         self.mode = mode
-        self.model = load_scene(robot)
-        self.model.opt.timestep = params.physics_timestep
+        self.built = build_plant_model(robot, mode, plant or plant_params(preset), seed, preset=preset,
+                                       controller=params)
+        """The plant as built: its drives, the leg collision counter, everything applied (``plant`` in the JSON)."""
+        self.model = self.built.model
+        self.actuators = self.built.actuators
+        self.self_collisions = self.built.self_collisions
         steps = period / params.physics_timestep
         if abs(steps - round(steps)) > 1e-9 or round(steps) < 1:
             what = "controller.torque_qp_period" if mode == "torque" else "the control period"
@@ -121,13 +128,7 @@ class MujocoPlant:
         self.steps = int(round(steps))
         """Physics steps per command."""
         self.period = period
-        use_actuators(self.model, mode)
         self.index = mujoco_index(robot, self.model)
-        if mode == "position":
-            for actuator in self.index.position_actuators:
-                self.model.actuator_gainprm[actuator, 0] = params.position_kp
-                self.model.actuator_biasprm[actuator, 1] = -params.position_kp
-                self.model.actuator_biasprm[actuator, 2] = -params.position_kv
         self.data = mujoco.MjData(self.model)
         self.sensors = Sensors(self.model, self.data, self.index)
         """The exact state (the truth channel)."""
@@ -188,6 +189,8 @@ class MujocoPlant:
                     d.ctrl[ix.motor_actuators] = self._gravity_hold()
                 mujoco.mj_step(m, d)
         d.time = 0.0
+        self.actuators.reset(d.ctrl[ix.position_actuators if self.mode == "position" else ix.motor_actuators])
+        self.self_collisions.reset()
         self.base_height0 = float(d.qpos[ix.base_qpos + 2])
         self.falls.reset(self.base_height0)
         self._truth = None
@@ -228,27 +231,30 @@ class MujocoPlant:
     def step_position(self, q_from: np.ndarray, q_to: np.ndarray) -> None:
         """One period of position control: set-points from q_from to q_to (23,) [rad], linear in time."""
         m, d = self.model, self.data
-        actuators = self.index.position_actuators
+        actuators, qvel, drives = self.index.position_actuators, self.index.qvel, self.actuators
         delta = np.asarray(q_to) - q_from
         self._truth = None
         for fraction in self._fractions:
-            d.ctrl[actuators] = q_from + fraction * delta
+            d.ctrl[actuators] = drives.step(q_from + fraction * delta, d.qvel[qvel])
             if self.pushes:
                 self._apply_pushes()
             mujoco.mj_step(m, d)
             self.falls.step()
+            self.self_collisions.step(d)
 
     def step_torque(self, tau: np.ndarray, steps: int | None = None) -> None:
         """Torque control: joint torques tau (23,) [N m] held (zero-order hold) for `steps` physics steps
         (default: one period)."""
         m, d = self.model, self.data
-        d.ctrl[self.index.motor_actuators] = tau
+        motors, qvel, drives = self.index.motor_actuators, self.index.qvel, self.actuators
         self._truth = None
         for _ in range(self.steps if steps is None else steps):
+            d.ctrl[motors] = drives.step(tau, d.qvel[qvel])
             if self.pushes:
                 self._apply_pushes()
             mujoco.mj_step(m, d)
             self.falls.step()
+            self.self_collisions.step(d)
 
     def truth(self) -> Measurement:
         """MuJoCo's exact state now (base, CoM, soles, contact forces): the log's and the metrics' channel."""
