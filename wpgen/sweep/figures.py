@@ -148,6 +148,18 @@ def _sections(folder: Path, out: Path) -> tuple[str, list[Section]]:
                                                                       "note"), rows)
         sections.append(Section("threshold", f"Threshold of {search['parameter']}", sweep["spec"].get("description", ""),
                                 (Group(name, (figure,)),), (table,)))
+    elif sweep["spec"].get("cases"):
+        from wpgen.sweep.robustness import heatmaps, markdown, matrix, walk_limits
+
+        cases = sweep["spec"]["cases"]
+        cells = matrix(frame)
+        header, limits = walk_limits(cells, cases)
+        (out / "robustness.md").write_text(markdown(header, limits) + "\n", encoding="utf-8")
+        table = Table("Largest level that walks every seed", "per knob (levels from the mildest) and scenario/mode; "
+                      "in brackets the first level where a seed fell or failed (falls/seeds); robustness.md",
+                      tuple(header), tuple(limits))
+        sections.append(Section("robustness", "Robustness matrix", sweep["spec"].get("description", ""),
+                                (Group(name, tuple(heatmaps(cells, cases, out, name))),), (table,)))
     elif axes_names:
         figures = []
         for metric in metrics:

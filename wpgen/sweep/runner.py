@@ -98,7 +98,7 @@ class _Plan:
         self.sections[s.parameter] = "search"
         self.grid = []
         for values in variants.grid():
-            for mode in spec.modes:
+            for mode in (m for m in spec.modes if variants.runs_in(values, m)):
                 group = BisectGroup(values, mode, s.parameter, s.low, s.high, s.tolerance)
                 for end in (s.low, s.high):  # the ends are checked before anything runs; the values between are alike
                     self._job(group, end)

@@ -12,6 +12,18 @@
     search: {kind: bisect, parameter: pushes[0].force[1], low: 0, high: 300, tolerance: 5}   # optional
     stop_after_push: 2.5            # optional: simulate only until this long after the last push [s]
 
+A robustness matrix (``scenarios/sweeps/robustness_*.yaml``) adds three keys:
+
+    scenarios: {straight: ../straight.yaml, turn_right: ../turn_right.yaml}   # instead of base: an axis "scenario"
+    cases:                          # an axis "case": one knob at a time, each case its own overrides
+      - {knob: ideal, level: ideal}
+      - {knob: delay, level: 10, set: {controller.delay: 10}, seeded: false}
+    seeds: 10                       # plant.seed = 0 .. 9 for every case whose randomness enters (seeded, default)
+
+A case's label (the ``case`` column) is ``<knob>=<level>``; the levels of one knob are listed from the mildest.
+A case that is ``seeded: false`` (nothing random: ideal sensors and no drawn plant quantity) runs seed 0 only; a
+case with ``modes: [torque]`` (a knob of one mode's drives, e.g. the torque bandwidth) runs in those modes only.
+
 Validated like a scenario: a file that breaks a rule is refused with :class:`~wpgen.errors.ScenarioError` naming
 the file, the field and its line (exit 2); :mod:`wpgen.sweep.variants` then checks that every variant is a valid
 scenario before anything runs.
@@ -110,12 +122,40 @@ class Bound(_Model):
     max: float | None = Field(None, allow_inf_nan=False)
 
 
+class Case(_Model):
+    """One cell of a robustness matrix's knob axis: a knob at one level, as overrides of the scenario."""
+
+    knob: str = Field(pattern=r"^[a-z0-9_]+$", max_length=64)
+    level: Union[float, int, str]
+    set: dict[str, Any] = Field(default_factory=dict)
+    seeded: bool = True
+    modes: list[Literal["plan", "position", "torque"]] | None = None
+
+    @field_validator("set")
+    @classmethod
+    def _paths(cls, value: dict[str, Any]) -> dict[str, Any]:
+        for path in value:
+            parse_path(path)
+        return value
+
+    @property
+    def label(self) -> str:
+        return f"{self.knob}={self.level}"
+
+
+SCENARIO_AXIS, CASE_AXIS, SEED_AXIS = "scenario", "case", "plant.seed"
+"""The axes ``scenarios``, ``cases`` and ``seeds`` add (values' keys and results' columns)."""
+
+
 class SweepSpec(_Model):
     """A validated sweep file (see the module docstring)."""
 
     name: str = Field(pattern=r"^[a-z0-9_-]+$", max_length=64)
     description: str | None = None
-    base: Union[str, dict[str, Any]]
+    base: Union[str, dict[str, Any], None] = None
+    scenarios: dict[str, str] | None = Field(None, min_length=1, max_length=100)
+    cases: list[Case] = Field(default_factory=list, max_length=1000)
+    seeds: int | None = Field(None, ge=1, le=1000)
     modes: list[Literal["plan", "position", "torque"]] = Field(min_length=1)
     set: dict[str, Any] = Field(default_factory=dict)
     vary: dict[str, Union[list[Any], Range]] = Field(default_factory=dict)
@@ -148,6 +188,14 @@ class SweepSpec(_Model):
 
     @model_validator(mode="after")
     def _consistent(self) -> "SweepSpec":
+        if (self.base is None) == (self.scenarios is None):
+            raise FieldProblem("base", "give exactly one of base (a scenario) and scenarios (name: file)")
+        labels = [c.label for c in self.cases]
+        if len(set(labels)) != len(labels):
+            raise FieldProblem("cases", f"a case is listed twice: {next(x for x in labels if labels.count(x) > 1)}")
+        if self.seeds is not None and (SEED_AXIS in self.vary or SEED_AXIS in self.set
+                                       or any(SEED_AXIS in c.set for c in self.cases)):
+            raise FieldProblem("seeds", "seeds varies plant.seed, which vary, set or a case also gives")
         known = set().union(*(METRICS[m] for m in self.modes))
         for section, names in (("metrics", self.metrics or []), ("require", list(self.require))):
             for name in names:
@@ -163,11 +211,20 @@ class SweepSpec(_Model):
         return self
 
     def axes(self) -> dict[str, list[Any]]:
-        """Each varied path and its values, in file order."""
-        return {path: v.values() if isinstance(v, Range) else list(v) for path, v in self.vary.items()}
+        """Each varied path and its values, in file order: ``scenario`` and ``case`` first, ``plant.seed`` last."""
+        axes: dict[str, list[Any]] = {}
+        if self.scenarios is not None:
+            axes[SCENARIO_AXIS] = list(self.scenarios)
+        if self.cases:
+            axes[CASE_AXIS] = [c.label for c in self.cases]
+        axes.update({path: v.values() if isinstance(v, Range) else list(v) for path, v in self.vary.items()})
+        if self.seeds is not None:
+            axes[SEED_AXIS] = list(range(self.seeds))
+        return axes
 
     def grid_size(self) -> int:
-        return math.prod(len(v) for v in self.axes().values()) if self.vary else 1
+        """Variants per mode (an upper bound with unseeded cases)."""
+        return math.prod(len(v) for v in self.axes().values())
 
 
 _TYPE_ERRORS = {"list_type", "dict_type", "string_type", "model_type", "model_attributes_type", "float_type",
@@ -218,4 +275,4 @@ def load_sweep(path: str | Path) -> tuple[SweepSpec, Lines]:
     return parse_sweep(text, str(p))
 
 
-__all__ = ["MAX_VARIANTS", "Bisect", "Bound", "Range", "SweepSpec", "load_sweep", "parse_sweep"]
+__all__ = ["CASE_AXIS", "MAX_VARIANTS", "SCENARIO_AXIS", "SEED_AXIS", "Bisect", "Bound", "Case", "Range", "SweepSpec", "load_sweep", "parse_sweep"]

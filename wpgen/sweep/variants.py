@@ -21,7 +21,7 @@ from wpgen.errors import ScenarioError
 from wpgen.scenario import load_scenario, parse_scenario
 from wpgen.scenario.yaml_lines import Lines, nearest_line
 from wpgen.sweep.paths import PathError, apply_override, parse_path
-from wpgen.sweep.spec import SweepSpec
+from wpgen.sweep.spec import CASE_AXIS, SCENARIO_AXIS, SEED_AXIS, SweepSpec
 
 
 @dataclass(frozen=True)
@@ -55,20 +55,25 @@ class Variants:
         self.spec = spec
         self.source = str(source)
         self.lines = lines
-        self.base = self._base()
-        self.fixed = self._apply(self.base, spec.set, "set")
+        self.cases = {c.label: c for c in spec.cases}
+        if spec.scenarios is not None:
+            self.bases = {name: self._base(file, ("scenarios", name)) for name, file in spec.scenarios.items()}
+        else:
+            self.bases = {"": self._base(spec.base, ("base",))}
+        self.fixed_of = {name: self._apply(base, spec.set, "set") for name, base in self.bases.items()}
+        self.base = next(iter(self.bases.values()))
+        self.fixed = next(iter(self.fixed_of.values()))
 
     def _line(self, *path: Any) -> int | None:
         return nearest_line(self.lines, path)
 
-    def _base(self) -> dict[str, Any]:
-        base = self.spec.base
+    def _base(self, base: Any, where: tuple[str, ...]) -> dict[str, Any]:
         if isinstance(base, str):
             path = Path(base)
             if not path.is_absolute():
                 path = Path(self.source).parent / path
             if not path.is_file():
-                raise ScenarioError(self.source, "base", f"no scenario file {path}", self._line("base"))
+                raise ScenarioError(self.source, ".".join(where), f"no scenario file {path}", self._line(*where))
             return load_scenario(path).model_dump(mode="json", exclude_none=True)
         try:
             return parse_scenario(yaml.safe_dump(base, sort_keys=False), f"{self.source} (base)").model_dump(
@@ -91,8 +96,20 @@ class Variants:
 
         `sections` tells, for each path of `values`, the sweep field it comes from (``vary`` or ``search``).
         """
-        data = self.fixed
+        data = self.fixed_of[values.get(SCENARIO_AXIS, "")]
+        case = self.cases.get(values.get(CASE_AXIS, ""))
+        if case is not None:
+            index = self.spec.cases.index(case)
+            for path, value in case.set.items():
+                try:
+                    data = apply_override(data, path, value)
+                except PathError as exc:
+                    raise ScenarioError(self.source, f"cases.{index}.set.{path}", str(exc),
+                                        self._line("cases", index, "set", path)) from None
+        sections = {SEED_AXIS: "seeds", SCENARIO_AXIS: "scenarios", CASE_AXIS: "cases", **sections}
         for path, value in values.items():
+            if path in (SCENARIO_AXIS, CASE_AXIS):
+                continue
             try:
                 data = apply_override(data, path, value)
             except PathError as exc:
@@ -116,13 +133,22 @@ class Variants:
                    self.spec.stop_after_push, group)
 
     def grid(self) -> list[dict[str, Any]]:
-        """Every combination of the varied values (file order, the last path varying fastest)."""
+        """Every combination of the varied values (file order, the last path varying fastest); an unseeded case
+        runs seed 0 only."""
         axes = self.spec.axes()
-        return [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
+        combos = [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
+        return [c for c in combos if not (CASE_AXIS in c and SEED_AXIS in c and c[SEED_AXIS] != 0
+                                          and not self.cases[c[CASE_AXIS]].seeded)]
 
     def grid_jobs(self) -> list[Job]:
         sections = {path: "vary" for path in self.spec.vary}
-        return [self.job(values, mode, sections) for values in self.grid() for mode in self.spec.modes]
+        return [self.job(values, mode, sections) for values in self.grid() for mode in self.spec.modes
+                if self.runs_in(values, mode)]
+
+    def runs_in(self, values: dict[str, Any], mode: str) -> bool:
+        """The grid point runs in `mode` (a case may name its modes)."""
+        case = self.cases.get(values.get(CASE_AXIS, ""))
+        return case is None or case.modes is None or mode in case.modes
 
 
 def _culprit(field: str, message: str, values: dict[str, Any], sections: dict[str, str],
