@@ -286,6 +286,30 @@ def _fake_simulate(interrupted: bool):
     return simulate
 
 
+def test_the_short_walk_walks_on_the_icub_plant_and_sensors(planned: Path, tmp_path: Path) -> None:
+    """Issue 18: the full icub plant (friction, rotor inertia, link mismatch, floor, sole, leg collisions, servo lag)
+    with the icub sensors walks the short walk in position mode, and the JSON records the plant as applied."""
+    run = _run_copy(planned, tmp_path / "short_walk")
+    result = runner.invoke(app, ["simulate", str(run), "--plant", "icub", "--sensors", "icub", "--seed", "1", "--quiet"])
+    assert result.exit_code == 0, result.output
+    info = json.loads((run / "sim_position.json").read_text())
+    assert info["completed"] and not info["fell"]
+    plant = info["plant"]
+    assert (plant["preset"], plant["seed"], plant["floor_friction"], info["sensors"]["preset"]) == ("icub", 1, 0.6, "icub")
+    assert plant["joints"]["l_knee"]["frictionloss"] == 1.0 and plant["actuators"]["servo_lag"] == 0.002
+    assert plant["links"]["l_upper_leg"]["mass_scale"] != 1.0
+    assert info["metrics"]["self_collisions"] == 0
+    assert info["metrics"]["com_rms"] < 0.01
+
+
+def test_an_unknown_plant_field_is_refused_listing_the_valid_ones(tmp_path: Path) -> None:
+    walk = tmp_path / "walk.yaml"
+    walk.write_text(SHORT_WALK.read_text() + "plant: {preset: icub, params: {friction_knee: 1.0}}\n")
+    result = runner.invoke(app, ["simulate", str(walk), "--out", str(tmp_path / "run"), "--quiet"])
+    assert result.exit_code == 2
+    assert "friction_knee" in result.output and "friction_legs" in result.output
+
+
 def test_an_interrupted_simulation_never_replaces_the_complete_one(planned: Path, tmp_path: Path,
                                                                     monkeypatch: pytest.MonkeyPatch) -> None:
     from wpgen.loop.session import scenario_of_run, simulate_into

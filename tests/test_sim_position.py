@@ -76,6 +76,8 @@ def test_ideal_sensing_on_the_ground_truth_is_the_loop_before_the_boundary(walk)
     reproduce the loop as it was (the estimator is not run: its est_ columns are NaN)."""
     info = walk.info
     assert (info["sensors"]["preset"], info["state_estimation"], info["delay"], info["seed"]) == ("ideal", "ground_truth", 0.0, 0)
+    # issue 18: the ideal plant is the MJCF as built (plant_model.py), passed through its drives unchanged
+    assert (info["plant"]["preset"], info["metrics"]["self_collisions"]) == ("ideal", 0)
     for key, value in MAIN_BEFORE_ISSUE_17.items():
         assert info["metrics"][key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
 

@@ -243,3 +243,66 @@ search: {kind: bisect, parameter: reference.length, low: 0.05, high: 0.3, tolera
     again = runner.invoke(app, ["sweep", str(spec), "--out", str(out)])
     assert again.exit_code == 0 and f"{group['trials']} already done" in again.output, again.output
     assert json.loads((out / "bisect.json").read_text())["groups"] == [group]
+
+
+SHIPPED = sorted((Path(__file__).parent.parent / "scenarios" / "sweeps").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.stem)
+def test_every_shipped_sweep_file_validates(path: Path) -> None:
+    """Every sweep file of scenarios/sweeps/ is a valid sweep whose variants are valid scenarios (seed 0 of each
+    case: the seeds change no rule)."""
+    from wpgen.sweep.spec import SEED_AXIS
+
+    spec, lines = load_sweep(path)
+    variants = Variants(spec, path, lines)
+    sections = {p: "vary" for p in spec.vary}
+    points = [v for v in variants.grid() if v.get(SEED_AXIS, 0) == 0]
+    for values in points:
+        for mode in spec.modes:
+            if variants.runs_in(values, mode):
+                variants.job(values, mode, sections)
+    assert points
+
+
+def test_the_robustness_matrix_holds_the_generated_cases() -> None:
+    """robustness_matrix.yaml's cases are wpgen.sweep.robustness.robustness_cases() (the icub presets' values);
+    the reduced file's are a subset; 10 seeds, both modes, the paper's scenarios and a turning walk."""
+    from wpgen.sweep.robustness import robustness_cases
+
+    root = Path(__file__).parent.parent / "scenarios" / "sweeps"
+    full, _ = load_sweep(root / "robustness_matrix.yaml")
+    generated = [c.model_dump(exclude_defaults=True) for c in full.cases]
+    expected = [{k: v for k, v in c.items() if not (k == "seeded" and v) and not (k == "set" and not v)}
+                for c in robustness_cases()]
+    assert generated == expected
+    assert full.seeds == 10 and full.modes == ["position", "torque"]
+    assert set(full.scenarios or {}) == {"straight", "turn_right", "straight_torque", "turn_left_waypoints"}
+    reduced, _ = load_sweep(root / "robustness_reduced.yaml")
+    assert {c.label for c in reduced.cases} <= {c.label for c in full.cases}
+
+
+def test_cases_and_seeds_make_the_grid() -> None:
+    spec, lines = load_sweep_text("""\
+name: cases
+scenarios: {a: ../straight.yaml}
+modes: [position, torque]
+seeds: 3
+cases:
+  - {knob: ideal, level: ideal, seeded: false}
+  - {knob: noise, level: icub, set: {plant.sensors: icub}}
+  - {knob: servo, level: 1000, set: {plant.params.servo_kp: 1000.0}, seeded: false, modes: [position]}
+""")
+    jobs = Variants(spec, Path(__file__).parent.parent / "scenarios" / "sweeps" / "cases.yaml", lines).grid_jobs()
+    got = [(j.values["case"], j.values["plant.seed"], j.mode) for j in jobs]
+    assert got == [("ideal=ideal", 0, "position"), ("ideal=ideal", 0, "torque"),
+                   *[("noise=icub", s, m) for s in range(3) for m in ("position", "torque")],
+                   ("servo=1000", 0, "position")]
+    noisy = next(j for j in jobs if j.values == {"scenario": "a", "case": "noise=icub", "plant.seed": 2})
+    assert (noisy.scenario["plant"]["sensors"], noisy.scenario["plant"]["seed"]) == ("icub", 2)
+
+
+def load_sweep_text(text: str):
+    from wpgen.sweep.spec import parse_sweep
+
+    return parse_sweep(text, "cases.yaml")
