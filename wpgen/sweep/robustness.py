@@ -143,9 +143,9 @@ def robustness_cases() -> list[dict[str, Any]]:
     bandwidth 30 Hz (icub) and 15 Hz (twice the lag); the floor friction 0.6 (icub) and 0.2 (twice as far below
     the built 1.0); the position servo kp 10000 to 1000 N m/rad with the icub 2 ms lag, and 4 ms at 10000.
     """
+    from wpgen.params import to_dict
     from wpgen.sim.plant_params import ICUB
     from wpgen.sim.sensor_params import IDEAL, SensorParams
-    from wpgen.params import to_dict
 
     sensors = {k: v for k, v in to_dict(SensorParams()).items() if k in IDEAL and not k.endswith("_period")}
     friction = {k: v for k, v in ICUB.items() if k.startswith("friction_")}
