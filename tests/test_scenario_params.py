@@ -18,6 +18,7 @@ from wpgen.params import (
     parameter_table,
 )
 from wpgen.robot import read_robot_yaml
+from wpgen.sim.plant_params import PlantParams as PlantModelParams
 from wpgen.sim.sensor_params import SENSOR_PRESETS, SensorParams
 
 README = (Path(__file__).parent.parent / "README.md").read_text(encoding="utf-8")
@@ -25,7 +26,7 @@ README = (Path(__file__).parent.parent / "README.md").read_text(encoding="utf-8"
 
 @pytest.mark.parametrize("cls, stage", [(PlannerParams, "planner"), (MpcParams, "mpc"), (IkParams, "ik"),
                                         (ControllerParams, "controller"), (PlantParams, "plant"),
-                                        (SensorParams, "plant.sensor_params")])
+                                        (SensorParams, "plant.sensor_params"), (PlantModelParams, "plant.params")])
 def test_the_readme_table_is_the_declared_parameters(cls: type, stage: str) -> None:
     assert parameter_table(cls, stage) in README, f"regenerate the {stage} table: wpgen.params.parameter_table"
 
