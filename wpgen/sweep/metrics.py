@@ -3,6 +3,8 @@
 Plan metrics include the waypoint tracking of meta.json ``planner_lag``: ``path_error_max|rms`` [m] (the
 unicycle's point F to the path's F*) and ``saturated_share``. ``speed`` [m/s] is the base's horizontal displacement over the walking part (first lift-off to last touchdown of
 the planned contacts) divided by its duration, for every mode; a walk that fell is measured up to its fall.
+``est_*`` are the estimator's errors of sim_<mode>.json ``estimator`` (None on ground truth): base drift per metre
+[m/m], yaw drift per metre [deg/m], CoM estimate RMS [m], distance walked [m].
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ PLAN_METRICS = ("speed", "steps", "step_duration_min", "swing_length_max", "zmp_
 SIM_METRICS = ("speed", "com_rms", "com_max", "com_rms_xy", "foot_landing_error_max", "foot_landing_error_mean",
                "foot_landing_yaw_error_max", "foot_tilt_max", "cop_edge_fraction", "cop_zmp_rms", "cop_zmp_max",
                "torque_clipped_ticks", "torque_excess_max", "real_time_factor", "t_fall",
-               "simulated_time")
+               "simulated_time", "est_base_drift_per_m", "est_yaw_drift_per_m", "est_com_rms", "est_distance")
 METRICS = {"plan": PLAN_METRICS, "position": SIM_METRICS, "torque": SIM_METRICS}
 """Metric names each mode can report (a metric a run does not produce is None, e.g. t_fall of a walk that stood)."""
 
@@ -72,6 +74,9 @@ def sim_metrics(frame: pd.DataFrame, info: dict[str, Any]) -> dict[str, Any]:
     values["real_time_factor"] = info.get("real_time_factor")
     values["t_fall"] = info.get("t_fall")
     values["simulated_time"] = info.get("simulated_time")
+    estimator = info.get("estimator") or {}  # None on ground truth: the estimator's error [m/m, deg/m, m, m]
+    for name in ("base_drift_per_m", "yaw_drift_per_m", "com_rms", "distance"):
+        values[f"est_{name}"] = estimator.get(name)
     return values
 
 

@@ -4,7 +4,7 @@
     base: ../brisk_straight.yaml    # a scenario file (relative to this file) or an inline scenario mapping
     modes: [position]               # any of plan, position, torque; every variant runs in each
     set: {planner.t_min: 0.5}       # overrides applied to every variant
-    vary:                           # the grid: every combination of these values
+    vary:                           # the grid: every combination of these values (base: [a.yaml, b.yaml]: each file)
       reference.duration: [0.6, 0.7]
       reference.length: {start: 0.18, stop: 0.24, step: 0.03}   # or {start, stop, num}
     metrics: [speed, com_rms]       # optional; default: every metric of the modes

@@ -24,6 +24,10 @@ from wpgen.sweep.paths import PathError, apply_override, parse_path
 from wpgen.sweep.spec import SweepSpec
 
 
+BASE = "base"
+"""A varied path that is not a scenario field: ``vary: {base: [../a.yaml, ../b.yaml]}`` runs the grid on each file."""
+
+
 @dataclass(frozen=True)
 class Job:
     """One run of a sweep: `scenario` (JSON form, validated) in `mode`; `values` are the swept paths' values."""
@@ -57,18 +61,20 @@ class Variants:
         self.lines = lines
         self.base = self._base()
         self.fixed = self._apply(self.base, spec.set, "set")
+        self._bases: dict[str, dict[str, Any]] = {}
 
     def _line(self, *path: Any) -> int | None:
         return nearest_line(self.lines, path)
 
-    def _base(self) -> dict[str, Any]:
-        base = self.spec.base
+    def _base(self, base: Any = None, field: str = "base") -> dict[str, Any]:
+        base = self.spec.base if base is None else base
         if isinstance(base, str):
             path = Path(base)
             if not path.is_absolute():
                 path = Path(self.source).parent / path
             if not path.is_file():
-                raise ScenarioError(self.source, "base", f"no scenario file {path}", self._line("base"))
+                raise ScenarioError(self.source, field, f"no scenario file {path}",
+                                    self._line(*field.split(".")))
             return load_scenario(path).model_dump(mode="json", exclude_none=True)
         try:
             return parse_scenario(yaml.safe_dump(base, sort_keys=False), f"{self.source} (base)").model_dump(
@@ -92,7 +98,14 @@ class Variants:
         `sections` tells, for each path of `values`, the sweep field it comes from (``vary`` or ``search``).
         """
         data = self.fixed
+        if BASE in values:  # vary: {base: [a.yaml, b.yaml]}: each variant starts from its own scenario file
+            name = str(values[BASE])
+            if name not in self._bases:
+                self._bases[name] = self._apply(self._base(name, f"vary.{BASE}"), self.spec.set, "set")
+            data = self._bases[name]
         for path, value in values.items():
+            if path == BASE:
+                continue
             try:
                 data = apply_override(data, path, value)
             except PathError as exc:

@@ -1,0 +1,13 @@
+name: sensing_icub_torque
+description: >
+  Issue 17's seed study, torque control: iCub-like sensors, the floating-base estimator and a 10 ms delay on the
+  torque mode's two paper scenarios (straight_torque, IV-C; turn_right, IV-B), 5 noise seeds each.
+base: ../straight_torque.yaml
+modes: [torque]
+set:
+  plant.sensors: icub
+  controller.state_estimation: estimated
+  controller.delay: 10
+vary:
+  base: [../straight_torque.yaml, ../turn_right.yaml]
+  plant.seed: [0, 1, 2, 3, 4]
