@@ -18,6 +18,7 @@ from wpgen.report.figures_walk import footsteps_figure
 from wpgen.report.html import render_index
 from wpgen.report.paper import paper_claims
 from wpgen.report.runs import gather_run
+from wpgen.report.sensing import gather_sensing, sensing_section, sensing_table
 from wpgen.report.tables import comparison_table
 
 WALK = """
@@ -42,7 +43,7 @@ def report(tmp_path_factory):
     scenario.write_text(WALK)
     lines: list[str] = []
     out = build_report([(scenario, MODES)], root / "out", runs_dir=root / "runs", video_seconds=1.0,
-                       progress=lines.append)
+                       progress=lines.append, sensing=("position",))  # the iCub twin of position only: cheaper
     return root, scenario, out, lines
 
 
@@ -193,6 +194,31 @@ def test_push_survived_only_when_the_run_walked_to_its_end(report) -> None:
     assert comparison_table([stopped]).rows[0][column] == "unknown (interrupted at 1.20 s)"
 
 
+def test_the_sensing_section_puts_the_icub_twin_beside_the_ideal_walk(report, tmp_path) -> None:
+    root, scenario, out, _ = report
+    twin = json.loads((root / "runs" / "report_walk-icub" / "sim_position.json").read_text())
+    assert twin["sensors"]["preset"] == "icub" and twin["delay"] == 10 and twin["state_estimation"] == "estimated"
+    assert twin["estimator"]["com_rms"] is not None
+    html = (out / "index.html").read_text()
+    assert "Ideal vs iCub-like sensing" in html
+    run = gather_run(scenario, root / "runs", MODES)
+    sensing = gather_sensing([run], root / "runs", ("position",))  # current: reused, not simulated again
+    assert sensing.sims["report_walk"]["position"].info["wall_time"] == twin["wall_time"]
+    table = sensing_table([run], sensing)
+    rows = {(r[1], r[2]): r for r in table.rows}
+    assert set(rows) == {("position", "ideal"), ("position", "icub")}
+    assert rows[("position", "ideal")][7] == "—" and rows[("position", "icub")][9] != "—"
+    studies = tmp_path / "studies"
+    studies.mkdir()
+    (studies / "push_thresholds.json").write_text(json.dumps({"command": "wpgen push", "results": [
+        {"world": w, "mode": "position", "phase": "double", "direction": 1, "survived": f, "fell": f + 10}
+        for w, f in (("ideal", 90.0), ("icub", 60.0))]}))
+    section = sensing_section([run], sensing, studies)
+    push = next(t for t in section.tables if t.title.startswith("Push"))
+    assert [r[:3] for r in push.rows] == [("position", "ideal", "90"), ("position", "icub", "60")]
+    assert any("step_time.json not found" in n for n in section.notes)
+
+
 def test_cli_report_of_a_run_folder(report, tmp_path) -> None:
     root, _, _, _ = report
     result = CliRunner().invoke(app, ["report", str(root / "runs" / "report_walk"), "--out", str(tmp_path / "r"),
@@ -249,5 +275,6 @@ def test_the_page_loads_in_headless_chromium(report) -> None:
     assert result["captions"] == 0
     for title in ("The paper's figures beside ours", "Snapshots (paper Fig. 3 and Fig. 5)", "Footsteps from above",
                   "ZMP and CoP in the support polygon", "Variable step timing", "CoM tracking (paper Fig. 7)",
-                  "Left foot tracking (paper Fig. 8)", "Position vs torque vs open loop", "Computation time", "Runs"):
+                  "Left foot tracking (paper Fig. 8)", "Position vs torque vs open loop", "Computation time", "Runs",
+                  "Ideal vs iCub-like sensing"):
         assert title in result["sections"], title

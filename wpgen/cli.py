@@ -455,6 +455,9 @@ def report(
     modes: str = typer.Option(",".join(("position", "open-loop", "torque")), "--modes",
                               help="Simulations of each target, among position, open-loop, torque."),
     video_seconds: float = typer.Option(6.0, "--video-seconds", help="Length of each video [s]; 0: no videos."),
+    sensing: str = typer.Option("position,torque", "--sensing",
+                                help="Simulations that also run with iCub-like sensors, the estimator and a 10 ms delay "
+                                     "(<runs>/<run>-icub/), for the section \"ideal vs iCub-like sensing\"; none: skip it."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress, no summary."),
 ) -> None:
     """Build the HTML report and the figures that reproduce the paper's (plans and simulates what is missing).
@@ -480,6 +483,9 @@ def report(
         unknown = [m for m in chosen if m not in MODES]
         if unknown:
             raise typer.BadParameter(f"--modes: {', '.join(unknown)} not among {', '.join(MODES)}")
+        twins = tuple(m.strip() for m in sensing.split(",") if m.strip() and m.strip() != "none")
+        if any(m not in ("position", "torque") for m in twins):
+            raise typer.BadParameter(f"--sensing: {sensing} is not a list of position, torque (or none)")
         paper_set = not targets
         jobs = paper_targets(SOURCE_ROOT) if paper_set else [(t, chosen) for t in targets]
         out_path = out_dir if out_dir is not None else default_out(jobs, paper_set)
@@ -487,7 +493,7 @@ def report(
         started = time.perf_counter()
         try:
             folder = build_report(jobs, out_path, runs_dir=runs_dir, paper_set=paper_set,
-                                  video_seconds=video_seconds, progress=progress)
+                                  video_seconds=video_seconds, progress=progress, sensing=twins)
         finally:
             progress.close()
         if not quiet:

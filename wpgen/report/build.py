@@ -18,6 +18,7 @@ from wpgen.report.figures_walk import footsteps_figure, steps_figure, zmp_figure
 from wpgen.report.html import Group, Section, render_index
 from wpgen.report.paper import paper_claims
 from wpgen.report.runs import MODES, Progress, Run, gather_run
+from wpgen.report.sensing import SENSING_MODES, SensingRuns, gather_sensing, sensing_section
 from wpgen.report.snapshots import VIDEO_SECONDS, stills, video
 from wpgen.report.tables import Table, comparison_table, differences_table, steps_table, timing_table
 
@@ -79,8 +80,9 @@ def _torque_notes(runs: list[Run]) -> tuple[str, ...]:
 
 
 def build_sections(runs: list[Run], folder: Path, *, paper_set: bool, video_seconds: float,
-                   progress: Progress) -> list[Section]:
-    """Every section of the report, drawing its figures into `folder`."""
+                   progress: Progress, sensing: "SensingRuns | None" = None) -> list[Section]:
+    """Every section of the report, drawing its figures into `folder` (`sensing`: the runs' iCub-sensing twins,
+    for the section "ideal vs iCub-like sensing"; None: no such section)."""
     sims = lambda run, modes: [run.sims[m] for m in modes if m in run.sims]  # noqa: E731
     sections = [
         Section("paper", "The paper's figures beside ours",
@@ -113,6 +115,8 @@ def build_sections(runs: list[Run], folder: Path, *, paper_set: bool, video_seco
                 "The same walks simulated in each control mode.", tables=(comparison_table(runs),),
                 notes=_torque_notes(runs)),
     ]
+    if sensing is not None and any(m in run.sims for run in runs for m in SENSING_MODES):
+        sections.append(sensing_section(runs, sensing))
     if paper_set:
         sections.append(_momentum_section(folder, progress))
     timed_sims = [(f"{run.label} {mode}", sim) for run in runs for mode, sim in run.sims.items()]
@@ -171,8 +175,12 @@ def default_out(targets: list[Target], paper_set: bool) -> Path:
 
 
 def build_report(targets: list[Target], out: Path, *, runs_dir: Path = Path("runs"), paper_set: bool = False,
-                 video_seconds: float = VIDEO_SECONDS, progress: Progress = lambda _line: None) -> Path:
+                 video_seconds: float = VIDEO_SECONDS, progress: Progress = lambda _line: None,
+                 sensing: tuple[str, ...] = SENSING_MODES) -> Path:
     """Gather `targets` (planning and simulating what is missing) and write the report folder `out`.
+
+    Each run's position and torque simulations among `sensing` get an iCub-sensing twin in
+    ``<runs>/<label>-icub/`` (:mod:`wpgen.report.sensing`); ``sensing=()``: no section "ideal vs iCub-like sensing".
 
     Raises:
         InputError: A bad target, or `out` is not a report folder.
@@ -182,6 +190,7 @@ def build_report(targets: list[Target], out: Path, *, runs_dir: Path = Path("run
     out = Path(out)
     _check_out(out)
     runs = [gather_run(path, runs_dir, modes, progress) for path, modes in targets]
+    twins = gather_sensing(runs, runs_dir, sensing, progress) if sensing else None
     labels = [run.label for run in runs]
     if len(set(labels)) != len(labels):
         raise InputError(f"two targets have the same run name ({', '.join(labels)}); give run folders with distinct names")
@@ -190,7 +199,8 @@ def build_report(targets: list[Target], out: Path, *, runs_dir: Path = Path("run
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir()
     try:
-        sections = build_sections(runs, tmp, paper_set=paper_set, video_seconds=video_seconds, progress=progress)
+        sections = build_sections(runs, tmp, paper_set=paper_set, video_seconds=video_seconds, progress=progress,
+                                  sensing=twins)
         title = "wpgen: reproducing Dafarra et al. 2018" if paper_set else f"wpgen report: {', '.join(labels)}"
         summary = {"line": f"{version_text()}; runs: {', '.join(labels)}; simulations: "
                            f"{sum(len(r.sims) for r in runs)} of {sum(len(m) for _, m in targets)} requested."}

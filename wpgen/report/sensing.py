@@ -1,0 +1,209 @@
+"""The report's section "ideal vs iCub-like sensing" (issue 17): each run's walk beside the same walk simulated
+with iCub-like sensors, the floating-base estimator and a 10 ms delay.
+
+For every run of the report with a position or torque simulation, the same scenario with
+:data:`~wpgen.report.sensing_study.WORLDS` ``icub`` (``plant.sensors icub``, ``plant.seed 0``, ``controller.delay
+10``, ``controller.state_estimation estimated``) is planned and simulated in the sibling ``<runs>/<label>-icub/``
+(reused while current: the same scenario, this wpgen version, and a simulation made with those sensing settings).
+The section's tables: tracking, landing, outcome and the estimator's error side by side; the push thresholds and
+the fastest step duration of both worlds when the studies of :mod:`wpgen.report.sensing_study` wrote their JSON
+(``reports/sensing/``), else a note naming the command.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+from typing import Any
+
+from wpgen.errors import RunFolderError, WpgenError
+from wpgen.report.html import Section
+from wpgen.report.runs import Progress, Run, Simulation, _ensure_plan, _load_sim, _sim_state, wanted_feedback
+from wpgen.report.sensing_study import PUSH_FILE, STEP_FILE, WORLDS
+from wpgen.report.tables import Table, mm, sim_outcome
+
+ICUB_SUFFIX = "-icub"
+"""Run folder of a run's iCub-sensing simulations: ``<runs>/<label><suffix>/``."""
+
+SENSING_MODES = ("position", "torque")
+"""The simulations a run gets an iCub-sensing twin of (open loop has none: it is the ideal world's ablation)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class SensingRuns:
+    """The iCub-sensing twins of a report's runs: simulations by run label and mode, and why any is missing."""
+
+    sims: dict[str, dict[str, Simulation]]
+    missing: dict[str, dict[str, str]]
+
+
+def icub_scenario(scenario: Any) -> Any:
+    from wpgen.scenario.sensing import with_sensing
+
+    return with_sensing(scenario, **WORLDS["icub"])
+
+
+def _matches(sim: Simulation) -> bool:
+    """The simulation was made in the icub world of WORLDS (preset, seed, delay, estimation)."""
+    world, info = WORLDS["icub"], sim.info
+    preset = (info.get("sensors") or {}).get("preset") if isinstance(info.get("sensors"), dict) else info.get("sensors")
+    return (preset == world["sensors"] and info.get("seed") == world["seed"]
+            and float(info.get("delay") or 0.0) == world["delay"] and info.get("state_estimation") == world["estimation"])
+
+
+def gather_icub(run: Run, runs_dir: Path, modes: tuple[str, ...] = SENSING_MODES,
+                progress: Progress = lambda _line: None) -> tuple[dict[str, Simulation], dict[str, str]]:
+    """Simulate (unless current) `run`'s walk under iCub sensing in ``<runs>/<label>-icub/``, for each of `modes`
+    the run has a simulation of; (simulations by mode, why a mode is missing)."""
+    from wpgen.loop.session import simulate_into
+
+    scenario = icub_scenario(run.scenario)
+    folder = Path(runs_dir) / f"{run.label}{ICUB_SUFFIX}"
+    sims: dict[str, Simulation] = {}
+    missing: dict[str, str] = {}
+    wanted = [m for m in modes if m in run.sims]
+    if not wanted:
+        return sims, missing
+    try:
+        _ensure_plan(scenario, folder, progress, f"{run.label} (iCub-sensing copy)", run.meta.get("scenario_file"))
+    except WpgenError as exc:
+        return sims, {m: f"iCub-sensing plan not available: {exc}" for m in wanted}
+    for mode in wanted:
+        state, why = _sim_state(folder, mode, wanted_feedback(scenario, mode, None))
+        if state == "current":
+            try:
+                sim = _load_sim(folder, mode, mode)
+                if _matches(sim):
+                    sims[mode] = sim
+                    continue
+            except (RunFolderError, OSError, ValueError):
+                pass
+        progress(f"simulate {run.label} ({mode}, iCub sensing)")
+        try:
+            simulate_into(scenario, folder, mode)
+            sims[mode] = _load_sim(folder, mode, mode)
+        except WpgenError as exc:
+            if exc.exit_code == 2:
+                raise
+            missing[mode] = f"{mode} iCub-sensing simulation not available: {exc}"
+        except (OSError, ValueError) as exc:
+            missing[mode] = f"{mode} iCub-sensing simulation not readable: {exc}"
+    return sims, missing
+
+
+def gather_sensing(runs: list[Run], runs_dir: Path, modes: tuple[str, ...] = SENSING_MODES,
+                   progress: Progress = lambda _line: None) -> SensingRuns:
+    sims, missing = {}, {}
+    for run in runs:
+        sims[run.label], missing[run.label] = gather_icub(run, runs_dir, modes, progress)
+    return SensingRuns(sims, missing)
+
+
+def _per_m(value: Any, scale: float, digits: int) -> str:
+    return "—" if value is None else f"{scale * float(value):.{digits}f}"
+
+
+def sensing_table(runs: list[Run], sensing: SensingRuns) -> Table:
+    """Each run and mode: ideal then icub, tracking (vs MuJoCo's truth), landing, outcome, the estimator's error."""
+    rows = []
+    for run in runs:
+        for mode in SENSING_MODES:
+            pairs = (("ideal", run.sims.get(mode)), ("icub", sensing.sims.get(run.label, {}).get(mode)))
+            if pairs[0][1] is None:
+                continue
+            for world, sim in pairs:
+                if sim is None:
+                    why = sensing.missing.get(run.label, {}).get(mode, "not simulated")
+                    rows.append((run.label, mode, world, "—", "—", "—", why, "—", "—", "—"))
+                    continue
+                m, est = sim.metrics, sim.info.get("estimator") or {}
+                rows.append((run.label, mode, world, mm(m.get("com_rms"), 2), mm(m.get("foot_landing_error_max")),
+                             "no" if sim_outcome(sim)[0] else "yes", sim_outcome(sim)[1],
+                             _per_m(est.get("base_drift_per_m"), 1e3, 1), _per_m(est.get("yaw_drift_per_m"), 1.0, 2),
+                             mm(est.get("com_rms"), 2)))
+    return Table("Ideal vs iCub-like sensing", "The same walk in the ideal world (exact state, no delay) and with "
+                 "iCub-like sensors (IMU, F/T and encoder noise and biases, 100 Hz IMU and F/T, noise seed 0), the "
+                 "floating-base estimator and a 10 ms delay. CoM RMS and landing error against MuJoCo's ground truth; "
+                 "estimator columns: base drift [mm per m walked], yaw drift [deg per m], CoM estimate RMS [mm] "
+                 "(— on ground truth).",
+                 ("run", "simulation", "sensing", "CoM RMS [mm]", "landing error max [mm]", "fell", "outcome",
+                  "base drift [mm/m]", "yaw drift [deg/m]", "CoM estimate RMS [mm]"), tuple(rows))
+
+
+def _read(path: Path) -> dict[str, Any] | None:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) and isinstance(data.get("results"), list) else None
+
+
+def push_table(data: dict[str, Any]) -> Table:
+    """The largest push survived [N] per mode and case, ideal beside icub."""
+    cases = [("double", 1), ("double", -1), ("single", 1), ("single", -1)]
+    found = {(r["world"], r["mode"], r["phase"], int(r["direction"])): r for r in data["results"]}
+    rows = []
+    for mode in dict.fromkeys(r["mode"] for r in data["results"]):
+        for world in WORLDS:
+            cells = []
+            for phase, direction in cases:
+                r = found.get((world, mode, phase, direction))
+                cells.append("—" if r is None else f"{r['survived']:.0f}" + ("" if r.get("fell") is not None else "+"))
+            rows.append((mode, world, *cells))
+    return Table("Push thresholds, ideal vs iCub-like sensing",
+                 f"Largest lateral chest push survived (0.1 s) [N]: {data.get('command', '')}; a + means no tried "
+                 f"force toppled it. Measured {data.get('started', '?')} (load average "
+                 f"{', '.join(f'{x:.1f}' for x in data.get('load_average', []))}).",
+                 ("mode", "sensing", "double support, +y", "double, −y", "single support, +y", "single, −y"),
+                 tuple(rows))
+
+
+def step_table(data: dict[str, Any]) -> Table:
+    """The fastest step duration that walked, per mode and world, and the last that fell."""
+    rows = []
+    results = data["results"]
+    for mode in dict.fromkeys(r["mode"] for r in results):
+        for world in WORLDS:
+            mine = [r for r in results if r["mode"] == mode and r["world"] == world]
+            walked = [r for r in mine if not r["fell"] and not r.get("failure")]
+            fell = [r for r in mine if r["fell"] or r.get("failure")]
+            best = min(walked, key=lambda r: r["duration"]) if walked else None
+            rows.append((mode, world, f"{best['duration']:.1f}" if best else "none",
+                         mm(best["com_rms"], 2) if best else "—", mm(best["landing_max"]) if best else "—",
+                         f"{fell[0]['duration']:.1f}" if fell else "none tried",
+                         ", ".join(f"{r['duration']:.1f}" for r in mine)))
+    return Table("Fastest step duration, ideal vs iCub-like sensing",
+                 f"Fixed 0.10 m straight steps, 30 % double support, descending from 1.3 s until the first fall: "
+                 f"{data.get('command', '')}. Measured {data.get('started', '?')}.",
+                 ("mode", "sensing", "fastest step that walked [s]", "its CoM RMS [mm]", "its landing max [mm]",
+                  "first that fell [s]", "durations tried [s]"), tuple(rows))
+
+
+def studies_dir() -> Path:
+    from wpgen.provenance import SOURCE_ROOT
+
+    return SOURCE_ROOT / "reports" / "sensing"
+
+
+def sensing_section(runs: list[Run], sensing: SensingRuns, studies: Path | None = None) -> Section:
+    """The section: the side-by-side table of the runs, then the studies' tables when their JSON exists."""
+    folder = studies_dir() if studies is None else Path(studies)
+    tables = [sensing_table(runs, sensing)]
+    notes = []
+    for name, draw, command in ((PUSH_FILE, push_table, "push"), (STEP_FILE, step_table, "steps")):
+        data = _read(folder / name)
+        if data is None:
+            notes.append(f"{folder / name} not found: `python -m wpgen.report.sensing_study {command}` measures it "
+                         "(not run by the report: it takes tens of minutes).")
+        else:
+            tables.append(draw(data))
+    notes += [f"{label}: {why}" for label, whys in sensing.missing.items() for why in whys.values()]
+    return Section("sensing", "Ideal vs iCub-like sensing",
+                   "What the ideal world flatters: the same walks run on sensor readings through the estimator with "
+                   "a 10 ms delay (issue 17; README \"Ideal vs iCub-like sensing\"). Ground truth is kept for the "
+                   "metrics alone.", tables=tuple(tables), notes=tuple(notes))
+
+
+__all__ = ["ICUB_SUFFIX", "SENSING_MODES", "SensingRuns", "gather_icub", "gather_sensing", "icub_scenario",
+           "push_table", "sensing_section", "sensing_table", "step_table"]

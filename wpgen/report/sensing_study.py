@@ -1,0 +1,130 @@
+"""Ideal vs iCub-like sensing (issue 17): the fastest step duration and the push thresholds in both worlds.
+
+``python -m wpgen.report.sensing_study push|steps [--out reports/sensing]`` runs one study and writes its JSON
+(``push_thresholds.json``, ``step_time.json``), rewritten after every result so that a study cut short keeps what
+ran. The worlds: ``ideal`` (exact, immediate state: today's default) and ``icub`` (plant.sensors icub, the
+floating-base estimator, a 10 ms measurement-to-actuation delay, noise seed 0). The report's section "ideal vs
+iCub-like sensing" (:mod:`wpgen.report.sensing`) reads these files when they exist.
+
+- push: ``wpgen push scenarios/straight.yaml`` (0.1 s lateral chest push, bisection to 10 N up to 200 N) in double
+  and single support, +y and -y, position (the robot's default feedback) and torque mode.
+- steps: fixed 0.10 m straight steps, 30 % double support, ``planner.t_min`` lowered, at 1.3 ... 0.4 s; each
+  world and mode descends until the first fall (the fastest step is the last that walked).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+WORLDS: dict[str, dict[str, Any]] = {
+    "ideal": {"sensors": "ideal", "seed": 0, "delay": 0.0, "estimation": "ground_truth"},
+    "icub": {"sensors": "icub", "seed": 0, "delay": 10.0, "estimation": "estimated"},
+}
+"""The two worlds compared: the keyword arguments of :func:`wpgen.scenario.sensing.with_sensing`."""
+
+PUSH_FILE = "push_thresholds.json"
+STEP_FILE = "step_time.json"
+STEP_DURATIONS = (1.3, 1.0, 0.8, 0.7, 0.6, 0.5, 0.4)
+PUSH_CASES = (("double", 1), ("double", -1), ("single", 1), ("single", -1))
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _write(path: Path, data: dict[str, Any]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+
+
+def _load_env() -> dict[str, Any]:
+    import os
+
+    return {"load_average": list(os.getloadavg()), "started": time.strftime("%Y-%m-%d %H:%M:%S %Z")}
+
+
+def push_study(out: Path, modes: tuple[str, ...] = ("position", "torque"), tolerance: float = 10.0) -> dict[str, Any]:
+    from wpgen.loop.pushes import largest_push
+    from wpgen.scenario import load_scenario
+    from wpgen.scenario.sensing import with_sensing
+
+    walk = load_scenario(ROOT / "scenarios" / "straight.yaml")
+    data: dict[str, Any] = {"command": "wpgen push scenarios/straight.yaml --mode M --phase P --direction D "
+                                       f"--tolerance {tolerance} [--sensors icub --estimation estimated --delay 10 --seed 0]",
+                            "worlds": WORLDS, **_load_env(), "results": []}
+    for mode in modes:
+        for phase, direction in PUSH_CASES:
+            for world, sensing in WORLDS.items():
+                started = time.perf_counter()
+                result = largest_push(with_sensing(walk, **sensing), mode, phase, direction, high=200.0,
+                                      tolerance=tolerance)
+                data["results"].append({"world": world, "mode": mode, "feedback": result.feedback, "phase": phase,
+                                        "direction": direction, "t_push": result.t_push, "survived": result.survived,
+                                        "fell": result.fell, "trials": result.trials,
+                                        "seconds": time.perf_counter() - started})
+                _write(out / PUSH_FILE, data)
+                print(world, mode, phase, direction, result.survived, result.fell, flush=True)
+    data["finished"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
+    _write(out / PUSH_FILE, data)
+    return data
+
+
+def step_scenario(duration: float) -> Any:
+    """Fixed 0.10 m straight steps of `duration` [s], 30 % double support, the step limits lowered to it."""
+    import yaml
+
+    from wpgen.scenario import parse_scenario
+
+    count = 10
+    data = {"name": f"step_time_{round(duration * 100):03d}", "robot": "icub", "duration": round(count * duration + 4.0, 2),
+            "reference": {"kind": "steps", "count": count, "length": 0.10, "duration": duration,
+                          "double_support": round(0.3 * duration, 2), "turn": 0.0},
+            "planner": {"t_min": min(duration, 1.3), "d_max": 0.2}}
+    return parse_scenario(yaml.safe_dump(data, sort_keys=False), f"step_time {duration}")
+
+
+def step_study(out: Path, modes: tuple[str, ...] = ("position", "torque")) -> dict[str, Any]:
+    from wpgen.loop.closed_loop import simulate
+    from wpgen.scenario.sensing import with_sensing
+
+    data: dict[str, Any] = {"command": "python -m wpgen.report.sensing_study steps (fixed 0.10 m steps, 30 % double "
+                                       "support, 1.3 ... 0.4 s, down to the first fall)",
+                            "worlds": WORLDS, **_load_env(), "results": []}
+    for mode in modes:
+        for world, sensing in WORLDS.items():
+            for duration in STEP_DURATIONS:
+                started = time.perf_counter()
+                result = simulate(with_sensing(step_scenario(duration), **sensing), mode)
+                info = result.info
+                metrics = info.get("metrics") or {}
+                row = {"world": world, "mode": mode, "duration": duration, "fell": bool(info.get("fell")),
+                       "failure": info.get("failure"), "t_fall": info.get("t_fall"),
+                       "com_rms": metrics.get("com_rms"), "landing_max": metrics.get("foot_landing_error_max"),
+                       "seconds": time.perf_counter() - started}
+                data["results"].append(row)
+                _write(out / STEP_FILE, data)
+                print(row, flush=True)
+                if row["fell"] or row["failure"]:
+                    break
+    data["finished"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
+    _write(out / STEP_FILE, data)
+    return data
+
+
+def main(argv: list[str]) -> int:
+    study = argv[0] if argv else ""
+    out = Path(argv[argv.index("--out") + 1]) if "--out" in argv else ROOT / "reports" / "sensing"
+    modes = tuple(argv[argv.index("--modes") + 1].split(",")) if "--modes" in argv else ("position", "torque")
+    if study == "push":
+        push_study(out, modes)
+    elif study == "steps":
+        step_study(out, modes)
+    else:
+        print("usage: python -m wpgen.report.sensing_study push|steps [--out DIR] [--modes position,torque]")
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
