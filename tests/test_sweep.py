@@ -137,6 +137,22 @@ def test_bad_sweep_file_exit_2(tmp_path: Path, text: str, where: str, what: str)
     assert not out.exists()
 
 
+def test_vary_base_runs_the_grid_on_each_scenario_file(tmp_path: Path) -> None:
+    _write(tmp_path, "short.yaml", SHORT)
+    _write(tmp_path, "other.yaml", SHORT.replace("name: short", "name: other").replace("turn: 0.0", "turn: 0.05"))
+    spec_path = _write(tmp_path, "b.yaml", "name: b\nbase: short.yaml\nmodes: [plan]\nset: {plant.seed: 7}\n"
+                                             "vary:\n  base: [short.yaml, other.yaml]\n  reference.length: [0.08, 0.1]\n")
+    spec, lines = load_sweep(spec_path)
+    jobs = Variants(spec, spec_path, lines).grid_jobs()
+    assert [(j.scenario["name"], j.scenario["reference"]["turn"], j.values["reference.length"]) for j in jobs] == [
+        ("short", 0.0, 0.08), ("short", 0.0, 0.1), ("other", 0.05, 0.08), ("other", 0.05, 0.1)]
+    assert all(j.scenario["plant"]["seed"] == 7 and "base" not in j.scenario for j in jobs)
+    assert len({j.id for j in jobs}) == 4
+    bad = _write(tmp_path, "c.yaml", "name: c\nbase: short.yaml\nmodes: [plan]\nvary:\n  base: [gone.yaml]\n")
+    result = runner.invoke(app, ["sweep", str(bad), "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2 and "no scenario file" in result.output and "vary.base" in result.output, result.output
+
+
 def test_override_paths() -> None:
     assert parse_path("pushes[0].force[1]") == ("pushes", 0, "force", 1)
     data = {"name": "a", "pushes": [{"t": 1.0, "force": [0, 0, 0]}]}

@@ -2,7 +2,7 @@
 with iCub-like sensors, the floating-base estimator and a 10 ms delay.
 
 For every run of the report with a position or torque simulation, the same scenario with
-:data:`~wpgen.report.sensing_study.WORLDS` ``icub`` (``plant.sensors icub``, ``plant.seed 0``, ``controller.delay
+:data:`WORLDS` ``icub`` (``plant.sensors icub``, ``plant.seed 0``, ``controller.delay
 10``, ``controller.state_estimation estimated``) is planned and simulated in the sibling ``<runs>/<label>-icub/``
 (reused while current: the same scenario, this wpgen version, and a simulation made with those sensing settings).
 The section's tables: tracking, landing, outcome and the estimator's error side by side; the push thresholds and
@@ -20,8 +20,17 @@ from typing import Any
 from wpgen.errors import RunFolderError, WpgenError
 from wpgen.report.html import Section
 from wpgen.report.runs import Progress, Run, Simulation, _ensure_plan, _load_sim, _sim_state, wanted_feedback
-from wpgen.report.sensing_study import PUSH_FILE, STEP_FILE, WORLDS
 from wpgen.report.tables import Table, mm, sim_outcome
+
+WORLDS: dict[str, dict[str, Any]] = {
+    "ideal": {"sensors": "ideal", "seed": 0, "delay": 0.0, "estimation": "ground_truth"},
+    "icub": {"sensors": "icub", "seed": 0, "delay": 10.0, "estimation": "estimated"},
+}
+"""The two worlds compared: the keyword arguments of :func:`wpgen.scenario.sensing.with_sensing`."""
+
+PUSH_FILE = "push_thresholds.json"
+STEP_FILE = "step_time.json"
+SEED_FILE = "seed_study.json"
 
 ICUB_SUFFIX = "-icub"
 """Run folder of a run's iCub-sensing simulations: ``<runs>/<label><suffix>/``."""
@@ -131,12 +140,28 @@ def sensing_table(runs: list[Run], sensing: SensingRuns) -> Table:
                   "base drift [mm/m]", "yaw drift [deg/m]", "CoM estimate RMS [mm]"), tuple(rows))
 
 
-def _read(path: Path) -> dict[str, Any] | None:
+def _read(path: Path, key: str = "results") -> dict[str, Any] | None:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
-    return data if isinstance(data, dict) and isinstance(data.get("results"), list) else None
+    return data if isinstance(data, dict) and isinstance(data.get(key), list) else None
+
+
+def seed_table(data: dict[str, Any]) -> Table:
+    """The seed study (``seed_study.json``): falls and errors over the noise seeds, per scenario and mode."""
+    f = lambda v, scale=1e3, d=1: "—" if v is None else f"{scale * float(v):.{d}f}"  # noqa: E731
+    rows = tuple((r["scenario"], r["mode"], f"{r['falls']} / {r['runs']}" + (f" ({r['failed']} failed)" if r["failed"] else ""),
+                  f"{f(r['com_rms_mean'], d=2)} / {f(r['com_rms_max'], d=2)}", f(r["landing_max"]),
+                  f"{f(r['drift_per_m_mean'])} / {f(r['drift_per_m_max'])}", f(r["yaw_per_m_max"], 1.0, 2),
+                  f"{f(r['est_com_rms_mean'], d=2)} / {f(r['est_com_rms_max'], d=2)}") for r in data["rows"])
+    return Table("Seed study: iCub-like sensing, estimator, 10 ms delay",
+                 "Over the noise seeds (plant.seed) of scenarios/sweeps/sensing_icub_*.yaml (wpgen sweep; "
+                 "python -m wpgen.report.sensing_study seeds): falls, CoM RMS against the desired CoM measured on "
+                 "MuJoCo's truth, landing error, the estimator's base drift per metre walked, yaw drift per metre and "
+                 f"CoM estimate RMS. Summed {data.get('started', '?')}.",
+                 ("scenario", "mode", "falls / runs", "CoM RMS mean / worst [mm]", "landing worst [mm]",
+                  "drift mean / worst [mm/m]", "yaw drift worst [deg/m]", "CoM estimate RMS mean / worst [mm]"), rows)
 
 
 def push_table(data: dict[str, Any]) -> Table:
@@ -191,8 +216,9 @@ def sensing_section(runs: list[Run], sensing: SensingRuns, studies: Path | None 
     folder = studies_dir() if studies is None else Path(studies)
     tables = [sensing_table(runs, sensing)]
     notes = []
-    for name, draw, command in ((PUSH_FILE, push_table, "push"), (STEP_FILE, step_table, "steps")):
-        data = _read(folder / name)
+    for name, draw, command in ((SEED_FILE, seed_table, "seeds"), (PUSH_FILE, push_table, "push"),
+                                (STEP_FILE, step_table, "steps")):
+        data = _read(folder / name, "rows" if name == SEED_FILE else "results")
         if data is None:
             notes.append(f"{folder / name} not found: `python -m wpgen.report.sensing_study {command}` measures it "
                          "(not run by the report: it takes tens of minutes).")
@@ -206,4 +232,5 @@ def sensing_section(runs: list[Run], sensing: SensingRuns, studies: Path | None 
 
 
 __all__ = ["ICUB_SUFFIX", "SENSING_MODES", "SensingRuns", "gather_icub", "gather_sensing", "icub_scenario",
-           "push_table", "sensing_section", "sensing_table", "step_table"]
+           "push_table", "seed_table", "sensing_section", "sensing_table", "step_table", "PUSH_FILE", "SEED_FILE",
+           "STEP_FILE", "WORLDS"]

@@ -1,7 +1,8 @@
 """Ideal vs iCub-like sensing (issue 17): the fastest step duration and the push thresholds in both worlds.
 
 ``python -m wpgen.report.sensing_study push|steps [--out reports/sensing]`` runs one study and writes its JSON
-(``push_thresholds.json``, ``step_time.json``), rewritten after every result so that a study cut short keeps what
+(``push_thresholds.json``, ``step_time.json``; ``seeds SWEEP_DIR...`` sums up the seed study's sweeps of
+``scenarios/sweeps/sensing_icub_*.yaml`` into ``seed_study.json`` and prints its Markdown table), rewritten after every result so that a study cut short keeps what
 ran. The worlds: ``ideal`` (exact, immediate state: today's default) and ``icub`` (plant.sensors icub, the
 floating-base estimator, a 10 ms measurement-to-actuation delay, noise seed 0). The report's section "ideal vs
 iCub-like sensing" (:mod:`wpgen.report.sensing`) reads these files when they exist.
@@ -20,14 +21,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-WORLDS: dict[str, dict[str, Any]] = {
-    "ideal": {"sensors": "ideal", "seed": 0, "delay": 0.0, "estimation": "ground_truth"},
-    "icub": {"sensors": "icub", "seed": 0, "delay": 10.0, "estimation": "estimated"},
-}
-"""The two worlds compared: the keyword arguments of :func:`wpgen.scenario.sensing.with_sensing`."""
+from wpgen.report.sensing import PUSH_FILE, SEED_FILE, STEP_FILE, WORLDS  # noqa: E402  (the report reads them)
 
-PUSH_FILE = "push_thresholds.json"
-STEP_FILE = "step_time.json"
 STEP_DURATIONS = (1.3, 1.0, 0.8, 0.7, 0.6, 0.5, 0.4)
 PUSH_CASES = (("double", 1), ("double", -1), ("single", 1), ("single", -1))
 ROOT = Path(__file__).resolve().parents[2]
@@ -112,6 +107,50 @@ def step_study(out: Path, modes: tuple[str, ...] = ("position", "torque")) -> di
     return data
 
 
+def seed_table(folders: list[Path]) -> dict[str, Any]:
+    """The seed study's rows from sweep folders (``variants/*.json`` of sensing_icub_*.yaml): per scenario and mode,
+    runs, falls, CoM RMS vs ground truth mean / worst, landing worst, the estimator's drifts and CoM RMS."""
+    import statistics
+
+    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for folder in folders:
+        for path in sorted(Path(folder).glob("variants/*.json")):
+            r = json.loads(path.read_text(encoding="utf-8"))
+            name = (r.get("scenario_spec") or {}).get("name", str(r["values"].get("base")))
+            groups.setdefault((name, r["mode"]), []).append(r)
+    rows = []
+    for (name, mode), results in groups.items():
+        ok = [r for r in results if r["status"] != "failed"]
+        m = lambda key, ok=ok: [r["metrics"][key] for r in ok if r["metrics"].get(key) is not None]  # noqa: E731
+        stat = lambda v, f: f(v) if v else None  # noqa: E731
+        rows.append({"scenario": name, "mode": mode, "runs": len(results),
+                     "seeds": sorted(r["values"].get("plant.seed") for r in results),
+                     "falls": sum(r["status"] == "fell" for r in results),
+                     "failed": sum(r["status"] == "failed" for r in results),
+                     "com_rms_mean": stat(m("com_rms"), statistics.mean), "com_rms_max": stat(m("com_rms"), max),
+                     "landing_max": stat(m("foot_landing_error_max"), max),
+                     "drift_per_m_mean": stat(m("est_base_drift_per_m"), statistics.mean),
+                     "drift_per_m_max": stat(m("est_base_drift_per_m"), max),
+                     "yaw_per_m_max": stat(m("est_yaw_drift_per_m"), max),
+                     "est_com_rms_mean": stat(m("est_com_rms"), statistics.mean),
+                     "est_com_rms_max": stat(m("est_com_rms"), max),
+                     "rtf_mean": stat(m("real_time_factor"), statistics.mean)})
+    return {"folders": [str(f) for f in folders], **_load_env(), "rows": rows}
+
+
+def markdown(rows: list[dict[str, Any]]) -> str:
+    f = lambda v, scale=1e3, d=1: "—" if v is None else f"{scale * v:.{d}f}"  # noqa: E731
+    lines = ["| scenario | mode | falls / runs | CoM RMS mean / worst [mm] | landing worst [mm] | drift mean / worst "
+             "[mm/m] | yaw drift worst [deg/m] | CoM estimate RMS mean / worst [mm] |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['scenario']} | {r['mode']} | {r['falls']} / {r['runs']}"
+                     + (f" ({r['failed']} failed)" if r["failed"] else "")
+                     + f" | {f(r['com_rms_mean'])} / {f(r['com_rms_max'])} | {f(r['landing_max'])} | "
+                     f"{f(r['drift_per_m_mean'])} / {f(r['drift_per_m_max'])} | {f(r['yaw_per_m_max'], 1, 2)} | "
+                     f"{f(r['est_com_rms_mean'], 1e3, 2)} / {f(r['est_com_rms_max'], 1e3, 2)} |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str]) -> int:
     study = argv[0] if argv else ""
     out = Path(argv[argv.index("--out") + 1]) if "--out" in argv else ROOT / "reports" / "sensing"
@@ -120,8 +159,14 @@ def main(argv: list[str]) -> int:
         push_study(out, modes)
     elif study == "steps":
         step_study(out, modes)
+    elif study == "seeds":  # python -m wpgen.report.sensing_study seeds SWEEP_DIR... [--out DIR]
+        folders = [Path(a) for a in argv[1:] if not a.startswith("--") and Path(a).is_dir()]
+        data = seed_table(folders)
+        _write(out / SEED_FILE, data)
+        print(markdown(data["rows"]))
     else:
-        print("usage: python -m wpgen.report.sensing_study push|steps [--out DIR] [--modes position,torque]")
+        print("usage: python -m wpgen.report.sensing_study push|steps|seeds [SWEEP_DIR...] [--out DIR] "
+              "[--modes position,torque]")
         return 2
     return 0
 

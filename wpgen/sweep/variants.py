@@ -23,7 +23,6 @@ from wpgen.scenario.yaml_lines import Lines, nearest_line
 from wpgen.sweep.paths import PathError, apply_override, parse_path
 from wpgen.sweep.spec import SweepSpec
 
-
 BASE = "base"
 """A varied path that is not a scenario field: ``vary: {base: [../a.yaml, ../b.yaml]}`` runs the grid on each file."""
 
