@@ -206,8 +206,9 @@ def test_the_sensing_section_puts_the_icub_twin_beside_the_ideal_walk(report, tm
     assert sensing.sims["report_walk"]["position"].info["wall_time"] == twin["wall_time"]
     table = sensing_table([run], sensing)
     rows = {(r[1], r[2]): r for r in table.rows}
-    assert set(rows) == {("position", "ideal"), ("position", "icub")}
+    assert set(rows) == {(m, w) for m in ("position", "torque") for w in ("ideal", "icub")}
     assert rows[("position", "ideal")][7] == "—" and rows[("position", "icub")][9] != "—"
+    assert rows[("torque", "icub")][6] == "not simulated"  # the fixture asked for the position twin only
     studies = tmp_path / "studies"
     studies.mkdir()
     (studies / "push_thresholds.json").write_text(json.dumps({"command": "wpgen push", "results": [
