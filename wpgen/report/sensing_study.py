@@ -113,11 +113,13 @@ def seed_table(folders: list[Path]) -> dict[str, Any]:
     import statistics
 
     groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    bases: dict[str, str] = {}
     for folder in folders:
         for path in sorted(Path(folder).glob("variants/*.json")):
             r = json.loads(path.read_text(encoding="utf-8"))
             name = (r.get("scenario_spec") or {}).get("name", str(r["values"].get("base")))
             groups.setdefault((name, r["mode"]), []).append(r)
+            bases.setdefault(name, str(r["values"].get("base", "")))
     rows = []
     for (name, mode), results in groups.items():
         ok = [r for r in results if r["status"] != "failed"]
@@ -135,6 +137,7 @@ def seed_table(folders: list[Path]) -> dict[str, Any]:
                      "est_com_rms_mean": stat(m("est_com_rms"), statistics.mean),
                      "est_com_rms_max": stat(m("est_com_rms"), max),
                      "rtf_mean": stat(m("real_time_factor"), statistics.mean)})
+    rows.sort(key=lambda r: (r["mode"], "unseen" in bases.get(r["scenario"], ""), r["scenario"]))  # public first
     return {"folders": [str(f) for f in folders], **_load_env(), "rows": rows}
 
 
