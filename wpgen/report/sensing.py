@@ -194,9 +194,12 @@ def step_table(data: dict[str, Any]) -> Table:
             walked = [r for r in mine if not r["fell"] and not r.get("failure")]
             fell = [r for r in mine if r["fell"] or r.get("failure")]
             best = min(walked, key=lambda r: r["duration"]) if walked else None
+            if not mine:
+                rows.append((mode, world, "not measured", "—", "—", "—", "—"))
+                continue
             rows.append((mode, world, f"{best['duration']:.1f}" if best else "none",
                          mm(best["com_rms"], 2) if best else "—", mm(best["landing_max"]) if best else "—",
-                         f"{fell[0]['duration']:.1f}" if fell else "none tried",
+                         f"{fell[0]['duration']:.1f}" if fell else "none",
                          ", ".join(f"{r['duration']:.1f}" for r in mine)))
     return Table("Fastest step duration, ideal vs iCub-like sensing",
                  f"Fixed 0.10 m straight steps, 30 % double support, descending from 1.3 s until the first fall: "
