@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 
 from wpgen.scenario import parse_scenario
-from wpgen.sim.runner import simulate
+from wpgen.loop.closed_loop import simulate
 
 WALK = """
 name: {robot}_short_walk

@@ -6,6 +6,8 @@ the planned contacts) divided by its duration, for every mode; a walk that fell 
 ``commands_not_ok`` counts the controller's ticks not solved as asked (position: the IK's status not ``ok``;
 torque: QP solves relaxed or held: the robustness matrix's "QP failures"); ``self_collisions`` the collisions
 between the legs.
+``est_*`` are the estimator's errors of sim_<mode>.json ``estimator`` (None on ground truth): base drift per metre
+[m/m], yaw drift per metre [deg/m], CoM estimate RMS [m], distance walked [m].
 """
 
 from __future__ import annotations
@@ -22,7 +24,8 @@ PLAN_METRICS = ("speed", "steps", "step_duration_min", "swing_length_max", "zmp_
 SIM_METRICS = ("speed", "com_rms", "com_max", "com_rms_xy", "foot_landing_error_max", "foot_landing_error_mean",
                "foot_landing_yaw_error_max", "foot_tilt_max", "cop_edge_fraction", "cop_zmp_rms", "cop_zmp_max",
                "torque_clipped_ticks", "torque_excess_max", "real_time_factor", "t_fall",
-               "simulated_time", "self_collisions", "commands_not_ok")
+               "simulated_time", "self_collisions", "commands_not_ok", "est_base_drift_per_m", "est_yaw_drift_per_m",
+               "est_com_rms", "est_distance")
 METRICS = {"plan": PLAN_METRICS, "position": SIM_METRICS, "torque": SIM_METRICS}
 """Metric names each mode can report (a metric a run does not produce is None, e.g. t_fall of a walk that stood)."""
 
@@ -79,6 +82,9 @@ def sim_metrics(frame: pd.DataFrame, info: dict[str, Any]) -> dict[str, Any]:
 
     # ticks the controller did not solve as asked (position: IK not "ok"; torque: QP relaxed or held)
     values["commands_not_ok"] = regress_metrics(info)["commands_not_ok"]
+    estimator = info.get("estimator") or {}  # None on ground truth: the estimator's error [m/m, deg/m, m, m]
+    for name in ("base_drift_per_m", "yaw_drift_per_m", "com_rms", "distance"):
+        values[f"est_{name}"] = estimator.get(name)
     return values
 
 
