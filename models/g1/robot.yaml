@@ -123,3 +123,13 @@ controller:
   # legs far below their URDF efforts (measured on Talos: knees saturated at 50 N m, fell at 0.7 s). At the largest URDF
   # effort (hip roll's and knee's 139 N m) it leaves every URDF effort in force; no effort is a placeholder, so the MJCF is unchanged.
   torque_max: 139.0
+
+# Joint groups of the plant's description (wpgen/sim/plant_params.py: per-group friction, armature, limits).
+# leg_links and sole_meshes are not described yet (plant.self_collision and foot_geometry "sole" need them).
+joint_groups:
+  hip_pitch: [left_hip_pitch_joint, right_hip_pitch_joint]
+  legs: [left_hip_roll_joint, left_hip_yaw_joint, left_knee_joint, left_ankle_pitch_joint, left_ankle_roll_joint,
+         right_hip_roll_joint, right_hip_yaw_joint, right_knee_joint, right_ankle_pitch_joint, right_ankle_roll_joint]
+  torso: [waist_yaw_joint, waist_roll_joint, waist_pitch_joint]
+  arms: [left_shoulder_pitch_joint, left_shoulder_roll_joint, left_shoulder_yaw_joint, left_elbow_joint,
+         right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint, right_elbow_joint]

@@ -115,3 +115,14 @@ controller:
   # legs far below their URDF efforts (measured on Talos: knees saturated at 50 N m, fell at 0.7 s). At the largest URDF
   # effort (the knee's 300 N m) it leaves every URDF effort in force; no effort is a placeholder, so the MJCF is unchanged.
   torque_max: 300.0
+
+# Joint groups of the plant's description (wpgen/sim/plant_params.py: per-group friction, armature, limits);
+# leg_1..6 = hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll (talos_reduced.urdf). leg_links and
+# sole_meshes are not described yet (plant.self_collision and foot_geometry "sole" need them).
+joint_groups:
+  hip_pitch: [leg_left_3_joint, leg_right_3_joint]
+  legs: [leg_left_1_joint, leg_left_2_joint, leg_left_4_joint, leg_left_5_joint, leg_left_6_joint,
+         leg_right_1_joint, leg_right_2_joint, leg_right_4_joint, leg_right_5_joint, leg_right_6_joint]
+  torso: [torso_1_joint, torso_2_joint]
+  arms: [arm_left_1_joint, arm_left_2_joint, arm_left_3_joint, arm_left_4_joint, arm_right_1_joint, arm_right_2_joint,
+         arm_right_3_joint, arm_right_4_joint]

@@ -19,8 +19,8 @@ SIDES = ("left", "right")
 class PlantGroups:
     """Attributes:
     joint_group: Group name (one of :data:`wpgen.sim.plant_params.GROUPS`) of each joint of ``robot.joints``.
-    leg_links: Body names of each leg ("left", "right") that collide with the other leg.
-    sole_meshes: Mesh name of the visual sole of each foot ("left", "right").
+    leg_links: Body names of each leg ("left", "right") that collide with the other leg ({}: not described).
+    sole_meshes: Mesh name of the visual sole of each foot ("left", "right") ({}: not described).
     """
 
     joint_group: dict[str, str]
@@ -51,15 +51,15 @@ def plant_groups(robot: Robot) -> PlantGroups:
     if missing:
         raise ModelError(f"{where}: joints in no joint_groups entry: {missing}")
     sides = {}
-    for key in ("leg_links", "sole_meshes"):
+    for key in ("leg_links", "sole_meshes"):  # optional: needed only by self_collision / foot_geometry "sole"
         section = spec.get(key) or {}
-        if set(section) != set(SIDES):
+        if section and set(section) != set(SIDES):
             raise ModelError(f"{where}: {key} must have the keys left and right, got {sorted(section)}")
         sides[key] = section
     return PlantGroups(
         joint_group={j: joint_group[j] for j in robot.joints},
-        leg_links={side: tuple(sides["leg_links"][side]) for side in SIDES},
-        sole_meshes={side: str(sides["sole_meshes"][side]) for side in SIDES},
+        leg_links={side: tuple(sides["leg_links"][side]) for side in SIDES} if sides["leg_links"] else {},
+        sole_meshes={side: str(sides["sole_meshes"][side]) for side in SIDES} if sides["sole_meshes"] else {},
     )
 
 

@@ -21,6 +21,7 @@ import mujoco
 import numpy as np
 
 from wpgen.actuation import BASE_NV
+from wpgen.errors import ModelError
 from wpgen.params import ControllerParams, build_params, to_dict
 from wpgen.robot import Robot
 from wpgen.sim.actuator_model import ActuatorModel
@@ -255,6 +256,8 @@ def set_feet(spec: mujoco.MjSpec, robot: Robot, nominal: mujoco.MjModel, groups:
     for side in SIDES:
         geom = spec.geom(boxes[side])
         if params.foot_geometry == "sole":
+            if side not in groups.sole_meshes:
+                raise ModelError(f"plant.params.foot_geometry: 'sole' needs robot.yaml sole_meshes for {robot.name}")
             low, high = sole_extent(nominal, boxes[side], groups.sole_meshes[side])
             centre = np.array([(low[0] + high[0]) / 2.0, (low[1] + high[1]) / 2.0, 0.0])
             geom.pos = np.asarray(geom.pos) + rotation_of(geom.quat) @ centre
@@ -286,8 +289,13 @@ def rotation_of(quat: np.ndarray) -> np.ndarray:
 def set_self_collision(spec: mujoco.MjSpec, nominal: mujoco.MjModel, groups: PlantGroups,
                        params: PlantParams) -> dict[str, tuple[str, ...]]:
     """With ``self_collision``, the leg geoms' bits (:data:`LEG_BITS`); returns the colliding geoms of each leg."""
-    legs = {}
+    legs: dict[str, tuple[str, ...]] = {}
     for side in SIDES:
+        if side not in groups.leg_links:  # not described: no leg geoms to watch (and none to make collide)
+            if params.self_collision:
+                raise ModelError("plant.params.self_collision needs robot.yaml leg_links for this robot")
+            legs[side] = ()
+            continue
         bodies = {mujoco.mj_name2id(nominal, mujoco.mjtObj.mjOBJ_BODY, b) for b in groups.leg_links[side]}
         legs[side] = tuple(nominal.geom(g).name for g in range(nominal.ngeom) if nominal.geom_bodyid[g] in bodies
                            and (nominal.geom_contype[g] or nominal.geom_conaffinity[g]))
