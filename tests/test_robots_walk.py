@@ -6,8 +6,8 @@ from __future__ import annotations
 
 import pytest
 
-from wpgen.scenario import parse_scenario
 from wpgen.loop.closed_loop import simulate
+from wpgen.scenario import parse_scenario
 
 WALK = """
 name: {robot}_short_walk
