@@ -256,4 +256,5 @@ def test_cli_push_bisects_the_force(tmp_path: Path) -> None:
     scenario.write_text(WALK)
     result = CliRunner().invoke(app, ["push", str(scenario), "--phase", "single", "--high", "400", "--tolerance", "100"])
     assert result.exit_code == 0, result.output
-    assert "position (ik), single support" in result.output and "survives 0.0 N, falls at 100.0 N; 3 simulations" in result.output
+    assert "position (ik), step adjustment off, single support" in result.output
+    assert "survives 0.0 N (0.00 N s), falls at 100.0 N; 3 simulations" in result.output
