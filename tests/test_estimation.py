@@ -171,13 +171,14 @@ def test_delay_ticks():
 
 
 def test_estimator_without_contact_integrates_the_imu_and_pins_again():
-    """Feet unloaded for 0.2 s (F/T reads nothing): no contact, the base moves on the accelerometer; then back."""
-    from wpgen.estimation import FloatingBaseEstimator
+    """Feet unloaded for 0.2 s (F/T reads nothing), ``keep_last_stance`` off: no contact, the base moves on the
+    accelerometer; then back."""
+    from wpgen.estimation import EstimatorParams, FloatingBaseEstimator
     from wpgen.robot import load_robot
 
     rec = record_walk()
     observations = rec.observations["icub"]
-    estimator = FloatingBaseEstimator(load_robot())
+    estimator = FloatingBaseEstimator(load_robot(), EstimatorParams(keep_last_stance=False))
     state = estimator.reset(observations[0], rec.lfoot0, rec.rfoot0)
     for k, obs in enumerate(observations[1:300], start=1):
         if 100 <= k < 120:
@@ -226,3 +227,35 @@ def test_contact_wrench_from_the_ft_is_the_floors():
                 checked += 1
     assert np.median(cop_errors) < 2e-3 and max(cop_errors) < 5e-3
     assert checked > 100
+
+
+def test_estimator_keeps_the_last_stance_when_every_contact_breaks():
+    """``keep_last_stance`` (default): the feet unloaded for 0.2 s break both contacts but stay pinned, so the
+    estimate goes on from the legs' kinematics (within 2 mm of the truth) instead of the accelerometer."""
+    from wpgen.estimation import FloatingBaseEstimator
+    from wpgen.robot import load_robot
+
+    rec = record_walk()
+    observations = rec.observations["icub"]
+    estimator = FloatingBaseEstimator(load_robot())
+    estimator.reset(observations[0], rec.lfoot0, rec.rfoot0)
+    for k, obs in enumerate(observations[1:300], start=1):
+        if 100 <= k < 120:
+            obs = dataclasses.replace(obs, lfoot_wrench=np.zeros(6), rfoot_wrench=np.zeros(6))
+        state = estimator.update(obs)
+        if 105 <= k < 120:
+            assert not state.contacts["left"].active and not state.contacts["right"].active
+            assert estimator.pinned, "a stance foot stays pinned"
+            assert np.linalg.norm(state.com - rec.truth[k].com) < 0.002
+
+
+def test_a_separate_tilt_time_constant_equal_to_the_yaw_one_changes_nothing():
+    """``kinematic_tilt_time`` split from ``kinematic_orientation_time``: equal, the estimate is the single one's
+    (to rounding); longer, the base tilt follows the gyro and the estimate still tracks (CoM within 2 mm RMS)."""
+    from wpgen.estimation import EstimatorParams
+
+    rec = record_walk()
+    single, split = run_estimator(rec, "icub"), run_estimator(rec, "icub", EstimatorParams(kinematic_tilt_time=0.02))
+    np.testing.assert_allclose([s.com for s in split["states"]], [s.com for s in single["states"]], atol=1e-9)
+    slow = run_estimator(rec, "icub", EstimatorParams(kinematic_tilt_time=0.5))
+    assert slow["com_rms"] <= 0.002 and slow["position_drift_per_m"] <= 0.01

@@ -88,6 +88,29 @@ def test_a_delay_shifts_the_applied_command_by_as_many_ticks(monkeypatch, short_
     np.testing.assert_allclose(applied[0], applied[1])  # the settling torque, held
 
 
+@pytest.mark.parametrize("compensate", [True, False])
+def test_position_mode_plans_as_far_ahead_as_the_delay(monkeypatch, short_walk, compensate) -> None:
+    """``controller.delay_compensation``: with a delay of 2 ticks the set-points computed at t_k are the IK of
+    sample k + 3 (the sample they act on), of k + 1 without it; the log's references stay sample k's, the same
+    plan as without a delay (open loop: no feedback, so nothing measured enters the plan)."""
+    calls: list = []
+    _spy(monkeypatch, PositionController, "command", calls)
+    scenario = with_sensing(short_walk, delay=20.0)
+    scenario = scenario.model_copy(update={"controller": scenario.controller.model_copy(
+        update={"delay_compensation": compensate, "feedback": "none"})})
+    delayed = simulate(scenario, "position", should_stop=stop_at(0.3))
+    assert delayed.info["delay_lead"] == (2 if compensate else 0)
+    lead = 2 if compensate else 0
+    for k, (args, _) in enumerate(calls):
+        target, now = args[0], args[1]
+        assert now.k == k and target.k == k + 1 + lead
+    plain = with_sensing(short_walk, delay=0.0)
+    plain = plain.model_copy(update={"controller": plain.controller.model_copy(update={"feedback": "none"})})
+    reference = simulate(plain, "position", should_stop=stop_at(0.3)).frame
+    for column in ("com_ref_x", "com_ref_y", "lfoot_ref_x", "rfoot_ref_y"):
+        np.testing.assert_array_equal(delayed.frame[column].to_numpy(), reference[column].to_numpy())
+
+
 def test_a_delay_must_be_whole_ticks(short_walk) -> None:
     with pytest.raises(InputError, match="controller.delay: 5 ms is not a whole number of 10 ms"):
         simulate(with_sensing(short_walk, delay=5.0), "position")
@@ -127,3 +150,25 @@ def test_the_plant_section_refuses_an_unknown_sensor_field_naming_the_valid_ones
     path.write_text(SHORT_WALK.read_text() + "plant: {sensors: noisy}\n")
     result = CliRunner().invoke(app, ["validate", str(path)])
     assert result.exit_code == 2 and "plant.sensors" in result.output
+
+
+def test_the_estimator_section_is_checked_and_reaches_the_estimator(tmp_path: Path, short_walk) -> None:
+    """``controller.estimator``: an unknown field or a value out of bounds exits 2 naming the field (and the valid
+    names); a valid one is what the run's estimator uses (``sim_<mode>.json`` ``estimator_params``)."""
+    from typer.testing import CliRunner
+
+    from wpgen.cli import app
+    from wpgen.scenario import parse_scenario
+
+    text = SHORT_WALK.read_text()
+    assert "\ncontroller:" not in text
+    path = tmp_path / "walk.yaml"
+    for section, expected in (("{contact_make: 100}", "contact_make_force"),
+                              ("{kinematic_tilt_time: -1}", "controller.estimator.kinematic_tilt_time"),
+                              ("{flat_floor: 2.0}", "flat_floor")):
+        path.write_text(text + f"controller: {{estimator: {section}}}\n")
+        result = CliRunner().invoke(app, ["validate", str(path)])
+        assert result.exit_code == 2 and expected in result.output, result.output
+    scenario = parse_scenario(text + "controller: {estimator: {contact_make_force: 120, keep_last_stance: false}}\n")
+    info = simulate(with_sensing(scenario, sensors="icub"), "position", should_stop=stop_at(0.1)).info
+    assert info["estimator_params"]["contact_make_force"] == 120.0 and info["estimator_params"]["keep_last_stance"] is False

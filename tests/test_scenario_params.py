@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from wpgen.errors import InputError
+from wpgen.estimation.params import EstimatorParams
 from wpgen.mpc.rules import check_mpc_params
 from wpgen.params import (
     ControllerParams,
@@ -26,7 +27,8 @@ README = (Path(__file__).parent.parent / "README.md").read_text(encoding="utf-8"
 
 @pytest.mark.parametrize("cls, stage", [(PlannerParams, "planner"), (MpcParams, "mpc"), (IkParams, "ik"),
                                         (ControllerParams, "controller"), (PlantParams, "plant"),
-                                        (SensorParams, "plant.sensor_params"), (PlantModelParams, "plant.params")])
+                                        (SensorParams, "plant.sensor_params"), (PlantModelParams, "plant.params"),
+                                        (EstimatorParams, "controller.estimator")])
 def test_the_readme_table_is_the_declared_parameters(cls: type, stage: str) -> None:
     assert parameter_table(cls, stage) in README, f"regenerate the {stage} table: wpgen.params.parameter_table"
 

@@ -182,14 +182,23 @@ class ControllerParams:
                                "1-2 drive the IK target out of reach at 6-8 s)", bounds=(0.0, 100.0, True))
     feedback_kd: float = param(0.1, "s", "IK-level CoM correction, derivative on v_mpc - v_meas", bounds=(0.0, 10.0, True))
     feedback_ki: float = param(2.0, "1/s", "IK-level CoM correction, integral", bounds=(0.0, 100.0, True))
-    estimated_feedback_kc: float = param(2.0, "-", "feedback_kc when the controllers run on the estimate "
-                                         "(controller.state_estimation: estimated); measured on short_walk, icub "
-                                         "sensors, 10 ms delay: kc 3 with kd 0.02 leaves 30 mm CoM error, 1-2 walk",
-                                         bounds=(0.0, 100.0, True))
+    estimated_feedback_kc: float = param(0.0, "-", "feedback_kc when the controllers run on the estimate "
+                                         "(controller.state_estimation: estimated). Measured (brisk_straight, 10 ms "
+                                         "delay, seed 0): every proportional or integral CoM correction tried topples "
+                                         "it within 6 s, on the estimate (kc 0.5-2) and on the truth (kc 0.3-3), while "
+                                         "the stance feet's measured poses and kd alone walk it (5 of 5 seeds under "
+                                         "icub sensing, where kc 2 / ki 2 fell on all 5)", bounds=(0.0, 100.0, True))
     estimated_feedback_kd: float = param(0.02, "s", "feedback_kd on the estimate: the stance-leg odometry's CoM "
                                          "velocity carries the soft contacts' motion, and kd >= 0.05 topples short_walk "
                                          "within 3 s even with ideal sensors (a low-pass of 20-50 ms does not help)",
                                          bounds=(0.0, 10.0, True))
+    estimated_feedback_ki: float = param(0.0, "1/s", "feedback_ki on the estimate (see estimated_feedback_kc)",
+                                         bounds=(0.0, 100.0, True))
+    feedback_filter_time: float = param(0.0, "s", "time constant of a first-order low-pass on the IK-level "
+                                        "correction's position error (P and I terms; 0: none). Measured (short "
+                                        "straight walk, ideal): 10 ms removes the 35-50 Hz double-support force "
+                                        "oscillation the correction excites (23.6 -> 5.2 N RMS) at the same CoM "
+                                        "RMS; 30 ms topples it", bounds=(0.0, 1.0, True))
     feedback_max_correction: float = param(0.02, "m", "clamp of the IK-level correction (unclamped, a push makes the "
                                            "target jump further than the joint speed limits follow)", bounds=(0.0, 0.2, True))
     feedback_blend: float = param(0.05, "-", "mpc-blend: share of the measured CoM state in the MPC state (0.2 and "
@@ -246,6 +255,11 @@ class ControllerParams:
                          "of tick k acts from tick k + delay / period (a whole number of command periods: 10 ms, "
                          "or controller.torque_qp_period in torque mode; realism: 20 ms topples both modes today)",
                          bounds=(0.0, 1000.0, True))
+    delay_compensation: bool = param(True, "-", "with a delay of d ticks, the position controller's set-points "
+                                     "for the sample they act on: the planner and the MPC run d ticks ahead of the "
+                                     "plant (the command of observation k targets sample k + 1 + d), the CoM feedback "
+                                     "still compares sample k with observation k; false: sample k + 1, acting d ticks "
+                                     "late. The torque QP computes torques from the state of sample k (unaffected)")
     state_estimation: str = param("auto", "-", "what the controllers run on: the plant's ground truth, or the "
                                   "floating-base estimate from the observation (wpgen/estimation/); auto: "
                                   "estimated unless plant.sensors is ideal (noisy sensors read by nobody would "

@@ -57,6 +57,11 @@ class Controller(Protocol):
     """It needs the planned soles' velocities and accelerations (``BodyReferences.lfoot_motion``), and the planner
     replans its steps from the state's feet (paper III-A end, Fig. 8)."""
 
+    leads_delay: bool
+    """With a measurement-to-actuation delay of d ticks, its commands target the sample they act on (k + 1 + d)
+    rather than k + 1 (``controller.delay_compensation``): true for set-points that are mostly the plan's
+    feed-forward; false for torques computed from the state of sample k."""
+
     def start(self, refs: BodyReferences) -> Any:
         """The command that holds the robot at the references of sample 0 (its initial configuration)."""
 

@@ -51,7 +51,9 @@ class ComFeedback:
     max_correction: float = 0.02
     blend: float = 0.05
     dt: float = 0.01
+    filter_time: float = 0.0
     integral: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    _filtered: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in FEEDBACK_KINDS:
@@ -75,6 +77,13 @@ class ComFeedback:
         error[:2] = np.asarray(com_now[:2]) - com_meas[:2]
         rate = np.zeros(3)
         rate[:2] = np.asarray(com_vel_now[:2]) - com_vel_meas[:2]
+        if self.filter_time > 0.0:  # the position error's low-pass (the rate's term left as it is)
+            if self._filtered is None:
+                self._filtered = error
+            else:
+                alpha = self.dt / (self.filter_time + self.dt)
+                self._filtered = self._filtered + alpha * (error - self._filtered)
+            error = self._filtered.copy()
         self.integral = self.integral + error * self.dt
         if self.ki > 0.0:  # anti-windup: the integral alone never exceeds the clamp
             bound = self.max_correction / self.ki

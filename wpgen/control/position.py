@@ -44,6 +44,7 @@ class PositionController:
     mode = "position"
     substeps = 1
     foot_motion = False
+    leads_delay = True
 
     def __init__(self, robot: Robot, ik_params: IkParams, feedback: ComFeedback, dt: float = DT) -> None:
         self.period = dt

@@ -41,6 +41,7 @@ class TorqueController:
 
     mode = "torque"
     foot_motion = True
+    leads_delay = False
 
     def __init__(self, robot: Robot, params: ControllerParams, ik_params: IkParams, dt: float = DT) -> None:
         substeps = dt / params.torque_qp_period

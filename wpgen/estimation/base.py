@@ -10,10 +10,14 @@ Each tick, from an :class:`~wpgen.observation.Observation` only (equations numbe
    T_world_base T_base_sole``; with ``flat_floor``: roll and pitch 0, z the initial feet's); it stays there
    while in contact (legged odometry, BLF's ``LeggedOdometry``); a foot that breaks contact is released.
 4. Orientation: the gyro's integral ``R- = R Exp(omega_gyro dt)`` pulled towards each pinned foot's
-   ``R_kin = R_world_sole R_base_sole^T``: ``R = R- Exp(k sum_i w_i Log(R-^T R_kin,i))``, ``k = dt / tau``,
-   weights ``w_i`` the feet's shares of the normal force; optionally towards the IMU filter's tilt.
-5. Position: ``p = sum_i w_i (p_world_sole,i - R p_base_sole,i)``; with no foot in contact (a jump, a fall)
-   the accelerometer's ``R R_base_imu f + g`` integrated from the last velocity.
+   ``R_kin = R_world_sole R_base_sole^T``: ``e = R- sum_i w_i Log(R-^T R_kin,i)`` (world axes), weights ``w_i``
+   the feet's shares of the normal force, ``R = Exp(k_yaw e_z + k_tilt e_xy) R-`` with ``k = dt / tau``: yaw held
+   to the pinned feet, tilt (roll, pitch) on its own, longer time constant, so that a stance foot rocking on its
+   edge (not flat, as the pin assumes) is followed by the gyro; optionally towards the IMU filter's tilt.
+5. Position: ``p = sum_i w_i (p_world_sole,i - R p_base_sole,i)``. When every foot's contact breaks, the last
+   pinned feet stay pinned (``keep_last_stance``: the F/T of a foot taking over the load can read below the
+   break threshold for a few ticks while the other already lifts); without that option, no foot in contact (a
+   jump) integrates the accelerometer's ``R R_base_imu f + g`` from the last velocity.
 6. Twist from pinned feet not moving: angular ``omega_kin = -omega_rel`` (the sole's angular velocity
    relative to the base, base axes) blended with the bias-corrected gyro; linear (base axes)
    ``v = -omega x p_base_sole - v_rel``.
@@ -115,7 +119,10 @@ class FloatingBaseEstimator:
         self.detector = ContactDetector(self.params)
         self._q0 = pin.neutral(model)
         self._v0 = np.zeros(model.nv)
-        self._k_kin = min(1.0, dt / self.params.kinematic_orientation_time) if self.params.kinematic_orientation_time else 1.0
+        prm = self.params
+        self._k_kin = min(1.0, dt / prm.kinematic_orientation_time) if prm.kinematic_orientation_time else 1.0
+        tilt_time = prm.kinematic_tilt_time if prm.kinematic_tilt_time is not None else prm.kinematic_orientation_time
+        self._k_tilt = min(1.0, dt / tilt_time) if tilt_time else 1.0
         self._k_imu = min(1.0, dt / self.params.imu_tilt_time) if self.params.imu_tilt_time else 0.0
         self._k_bias = min(1.0, dt / self.params.gyro_bias_time) if self.params.gyro_bias_time else 0.0
         self.R = np.eye(3)
@@ -174,7 +181,10 @@ class FloatingBaseEstimator:
         # (4) orientation predicted by the gyro
         gyro_base = self._R_base_imu.dot(obs.imu_gyro)
         omega_gyro = gyro_base - self.gyro_bias
-        for foot in [f for f in self.pinned if not contacts[f].active]:
+        released = [f for f in self.pinned if not contacts[f].active]
+        if prm.keep_last_stance and len(released) == len(self.pinned):
+            released = []  # (3) no foot left: the last pinned feet stay (a walking robot does not fly)
+        for foot in released:
             del self.pinned[foot]
         held = [f for f in FEET if f in self.pinned]
         if first:  # the first foot's kinematics: the filter's error below stays small (no Log near pi)
@@ -184,7 +194,13 @@ class FloatingBaseEstimator:
         weights = self._weights(held, wrench)
         if held:
             error = _wsum(weights, [pin.log3(R_pred.T.dot(self.pinned[f][0].dot(R_bs[f].T))) for f in held])
-            R = R_pred.dot(pin.exp3((1.0 if first else self._k_kin) * error))
+            if first:
+                R = R_pred.dot(pin.exp3(error))
+            else:  # yaw and tilt (world z and the rest) pulled with their own time constants
+                error_world = R_pred.dot(error)
+                yaw_part = error_world[2] * E_Z
+                tilt_part = error_world - yaw_part
+                R = pin.exp3(self._k_kin * yaw_part + self._k_tilt * tilt_part).dot(R_pred)
         else:
             R = R_pred
         if self._k_imu and not first:

@@ -34,6 +34,9 @@ class EstimatorParams:
     kinematic_orientation_time: float = param(0.02, "s", "time constant of the base orientation's pull towards legged "
                                               "odometry's (stance feet flat and fixed) against the gyro's integral; "
                                               "<= the 10 ms period: odometry's alone", bounds=(0.0, 100.0, True))
+    kinematic_tilt_time: float | None = param(None, "s", "the same pull for the base roll and pitch alone (None: "
+                                             "kinematic_orientation_time): longer, the gyro follows a stance foot that "
+                                             "rocks on its edge", bounds=(0.0, 100.0, True))
     imu_tilt_time: float = param(0.0, "s", "time constant of the base roll/pitch's pull towards the IMU filter's; "
                                  "0: unused (measured: its 0.5 deg static error is worse than flat stance feet, "
                                  "a 1 deg tilt moves the CoM 9 mm)", bounds=(0.0, 1e4, True))
@@ -46,6 +49,10 @@ class EstimatorParams:
     pin_from_kinematics: bool = param(True, "-", "a foot making contact is pinned through the legs from the most "
                                       "loaded pinned foot (T_world_new = T_world_old T_old_new, BLF's switch); false: "
                                       "from the fused base estimate (the gyro's noise then enters the new foot's yaw)")
+    keep_last_stance: bool = param(True, "-", "when every foot's contact breaks, the last pinned feet stay pinned "
+                                   "(walking never leaves the floor; measured: a fast walk's loaded foot reads below "
+                                   "the break force for 10-80 ms of a double support); false: no contact is a flight, "
+                                   "the accelerometer integrated")
     flat_floor: bool = param(True, "-", "a foot making contact is put flat (roll = pitch = 0) at the floor height of "
                              "the initial feet (the scenes' floor is flat); false: its pose from odometry as it is")
 

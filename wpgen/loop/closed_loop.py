@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import deque
 from dataclasses import dataclass
 from typing import Any, Callable, Literal, cast
 
@@ -35,7 +36,7 @@ from wpgen.control.base import Controller
 from wpgen.control.feedback import ComFeedback
 from wpgen.control.position import PositionController
 from wpgen.errors import InfeasibleError, InputError
-from wpgen.estimation import EstimatorParams, FloatingBaseEstimator
+from wpgen.estimation import FloatingBaseEstimator
 from wpgen.loop.delay import DelayLine, delay_ticks
 from wpgen.loop.estimator_metrics import estimator_metrics
 from wpgen.loop.log import STATUS_CODES, SimLog
@@ -43,7 +44,7 @@ from wpgen.loop.metrics import sim_metrics
 from wpgen.params import DT, to_dict
 from wpgen.robot import Robot, load_robot
 from wpgen.scenario import Scenario, stage_params
-from wpgen.scenario.validation import plant_settings, sensor_settings
+from wpgen.scenario.validation import estimator_settings, plant_settings, sensor_settings
 from wpgen.sim.plant import MujocoPlant
 from wpgen.timing import Timings
 
@@ -89,6 +90,8 @@ class Sensing:
         self.plant = plant_settings(scenario, robot.defaults)
         """The plant's description (``plant.preset`` and ``plant.params``; the same seed draws it)."""
         self.estimation = state_estimation(cparams.state_estimation, self.preset)
+        self.estimator = estimator_settings(scenario, robot.defaults)
+        """The floating-base estimator's settings (``controller.estimator``)."""
         self.estimates = self.estimation == "estimated" or self.preset != "ideal"
         """The estimator runs (the log's ``est_*`` columns): whenever the sensors are not ideal or the controllers
         run on it; with ideal sensors on the ground truth (the default) it is left out (0.3 ms a tick, measured)."""
@@ -97,9 +100,12 @@ class Sensing:
 
     def info(self) -> dict[str, Any]:
         """The ``sim_<mode>.json`` keys: ``sensors`` (preset and every value), ``seed``, ``delay`` [ms],
-        ``delay_periods``, ``state_estimation``."""
-        return {"sensors": {"preset": self.preset, **to_dict(self.sensors)}, "seed": self.seed, "delay": self.delay,
+        ``delay_periods``, ``state_estimation``, ``estimator_params`` (every value, when the estimator runs)."""
+        info = {"sensors": {"preset": self.preset, **to_dict(self.sensors)}, "seed": self.seed, "delay": self.delay,
                 "delay_periods": self.ticks, "state_estimation": self.estimation}
+        if self.estimates:
+            info["estimator_params"] = to_dict(self.estimator)
+        return info
 
 
 def simulate(
@@ -144,10 +150,10 @@ def simulate(
         raise InputError("--feedback ik corrects the IK's CoM target, which torque mode does not use; "
                          "torque mode takes none (default) or mpc-blend")
     on_estimate = state_estimation(cparams.state_estimation, params["plant"].sensors) == "estimated"
-    kc, kd = ((cparams.estimated_feedback_kc, cparams.estimated_feedback_kd) if on_estimate
-              else (cparams.feedback_kc, cparams.feedback_kd))
-    com_feedback = ComFeedback(feedback_kind, kc, kd, cparams.feedback_ki, cparams.feedback_max_correction,
-                               cparams.feedback_blend, DT)
+    kc, kd, ki = ((cparams.estimated_feedback_kc, cparams.estimated_feedback_kd, cparams.estimated_feedback_ki)
+                  if on_estimate else (cparams.feedback_kc, cparams.feedback_kd, cparams.feedback_ki))
+    com_feedback = ComFeedback(feedback_kind, kc, kd, ki, cparams.feedback_max_correction,
+                               cparams.feedback_blend, DT, cparams.feedback_filter_time)
     timings = Timings()
     controller: Controller
     if mode == "position":
@@ -168,7 +174,7 @@ def simulate(
     shifted = zmp_shift is not None and bool(np.any(zmp_shift))
     loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=controller.foot_motion, plan_shift=shifted,
                         recovery_from_measured=mode == "torque")
-    estimator = FloatingBaseEstimator(robot, EstimatorParams(), controller.period) if sensing.estimates else None
+    estimator = FloatingBaseEstimator(robot, sensing.estimator, controller.period) if sensing.estimates else None
     return _run(scenario, robot, params, loop, plant, controller, estimator, sensing, com_feedback, timings,
                 on_progress, should_stop, shifted)
 
@@ -190,6 +196,10 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
     estimate = estimator.reset(plant.observe(), refs.lfoot, refs.rfoot) if estimator is not None else None
     state: Any = estimate if estimated else plant.truth()
     delay = DelayLine(sensing.ticks, controller.hold(refs, state) if sensing.ticks else start)
+    # the planner and the MPC run this many ticks ahead of the plant (controller.delay_compensation)
+    lead = sensing.ticks if params["controller"].delay_compensation and controller.leads_delay else 0
+    ahead: deque[BodyReferences] = deque()  # the samples planned ahead of the plant, oldest first
+    planned = 0  # the last sample planned
     fell_reason: str | None = None
     t_fall: float | None = None
     failure: str | None = None
@@ -227,14 +237,19 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         if should_stop is not None and should_stop():
             interrupted = True
             break
-        mpc_state = com_feedback.mpc_state(loop.mpc.state, state.com, state.com_vel)
         feet = state.feet_xy_yaw() if controller.foot_motion else None
         try:  # times "mpc" and (at merge points) "planner" itself
-            refs_next = loop.tick(k, mpc_state=mpc_state, measured_feet=feet, measured_com=(state.com, state.com_vel))
+            while planned < min(k + 1 + lead, loop.n - 1):  # samples k+1 .. k+1+lead, the last ones once
+                mpc_state = com_feedback.mpc_state(loop.mpc.state, state.com, state.com_vel)
+                ahead.append(loop.tick(planned, mpc_state=mpc_state, measured_feet=feet,
+                                       measured_com=(state.com, state.com_vel)))
+                planned += 1
         except InfeasibleError as exc:  # e.g. a push the MPC cannot balance from the state: the run ends here
             failure = str(exc)
             break
-        command = controller.command(refs_next, refs, state, timings)  # times "ik" or "qp_model", "qp", "ik_posture"
+        target = ahead[-1]  # the sample this command acts on: k + 1 + lead (the plan's last at its end)
+        refs_next = ahead.popleft()
+        command = controller.command(target, refs, state, timings)  # times "ik" or "qp_model", "qp", "ik_posture"
         state = act(command)
         for _ in range(controller.substeps - 1):  # a torque QP faster than the 10 ms references
             state = act(controller.inner(refs, state, timings))
@@ -272,7 +287,9 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         "plant": plant.built.applied,
         "gains": {"position_kp": params["controller"].position_kp, "position_kv": params["controller"].position_kv},
         "feedback_gains": {"kc": com_feedback.kc, "kd": com_feedback.kd, "ki": com_feedback.ki,
-                           "max_correction": com_feedback.max_correction, "blend": com_feedback.blend},
+                           "max_correction": com_feedback.max_correction, "blend": com_feedback.blend,
+                           "filter_time": com_feedback.filter_time},
+        "delay_lead": lead,
         "pushes": [{"t": p.t, "body": p.body, "force": list(p.force), "duration": p.duration} for p in scenario.pushes],
         "metrics": {**sim_metrics(frame, plan, robot), **controller.metrics(),
                     "self_collisions": plant.self_collisions.count},

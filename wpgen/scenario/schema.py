@@ -120,7 +120,15 @@ def _override_model(cls: type, name: str) -> type[BaseModel]:
 PlannerOverrides = _override_model(PlannerParams, "PlannerOverrides")
 MpcOverrides = _override_model(MpcParams, "MpcOverrides")
 IkOverrides = _override_model(IkParams, "IkOverrides")
-ControllerOverrides = _override_model(ControllerParams, "ControllerOverrides")
+ESTIMATOR_PARAMS = "estimator"
+"""Key of ``controller:`` holding per-field overrides of the floating-base estimator
+(``wpgen/estimation/params.py``: names, types and bounds are checked with the stage rules, which list the valid
+names)."""
+
+ControllerOverrides = create_model(  # type: ignore[call-overload]
+    "ControllerOverrides", __base__=_override_model(ControllerParams, "ControllerBase"),
+    **{ESTIMATOR_PARAMS: (dict[Annotated[str, Field(max_length=64)], Union[bool, float]],
+                          Field(default_factory=dict, max_length=100))})
 
 SENSOR_PARAMS = "sensor_params"
 """Key of ``plant:`` holding per-field overrides of the sensor preset (``wpgen/sim/sensor_params.py``: names and
@@ -178,11 +186,15 @@ class Scenario(_Model):
         """The parameters this scenario sets for `stage` ("planner", "mpc", "ik", "controller", "plant"; the plant's
         sensor overrides are :meth:`sensor_overrides`)."""
         model = getattr(self, stage)
-        return {k: v for k, v in model.model_dump().items() if v is not None and k not in (SENSOR_PARAMS, PLANT_PARAMS)}
+        return {k: v for k, v in model.model_dump().items() if v is not None and k not in (SENSOR_PARAMS, PLANT_PARAMS, ESTIMATOR_PARAMS)}
 
     def sensor_overrides(self) -> dict[str, float]:
         """``plant.sensor_params``: the sensor fields this scenario sets over its preset."""
         return dict(getattr(self.plant, SENSOR_PARAMS))
+
+    def estimator_overrides(self) -> dict[str, Any]:
+        """``controller.estimator``: the floating-base estimator's fields this scenario sets."""
+        return dict(getattr(self.controller, ESTIMATOR_PARAMS))
 
     def plant_overrides(self) -> dict[str, Any]:
         """``plant.params``: the plant fields this scenario sets over its preset."""
@@ -207,6 +219,7 @@ def scenario_json_schema() -> dict[str, Any]:
 
 
 __all__ = [
+    "ESTIMATOR_PARAMS",
     "MAX_DURATION",
     "PLANT_PARAMS",
     "SENSOR_PARAMS",

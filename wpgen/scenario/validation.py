@@ -32,7 +32,7 @@ from wpgen.params import (
 from wpgen.planner.rules import Problem, reference_problems
 from wpgen.robot import read_robot_yaml, urdf_location
 from wpgen.scenario.messages import describe
-from wpgen.scenario.schema import PLANT_PARAMS, SENSOR_PARAMS, Scenario, _FieldError
+from wpgen.scenario.schema import ESTIMATOR_PARAMS, PLANT_PARAMS, SENSOR_PARAMS, Scenario, _FieldError
 from wpgen.scenario.yaml_lines import Lines, dotted, nearest_line, read_yaml
 
 MAX_FILE_BYTES = 1_000_000
@@ -43,8 +43,10 @@ STAGES = {"planner": PlannerParams, "mpc": MpcParams, "ik": IkParams, "controlle
 
 
 def _defaults(robot_defaults: dict[str, Any], stage: str) -> dict[str, Any]:
-    """A stage's robot.yaml section without the plant's nested ``sensor_params`` and ``params``."""
-    return {k: v for k, v in (robot_defaults.get(stage) or {}).items() if k not in (SENSOR_PARAMS, PLANT_PARAMS)}
+    """A stage's robot.yaml section without the nested ``plant.sensor_params``, ``plant.params`` and
+    ``controller.estimator``."""
+    nested = (SENSOR_PARAMS, PLANT_PARAMS, ESTIMATOR_PARAMS)
+    return {k: v for k, v in (robot_defaults.get(stage) or {}).items() if k not in nested}
 
 
 def sensor_settings(scenario: Scenario, robot_defaults: dict[str, Any]) -> Any:
@@ -59,6 +61,19 @@ def sensor_settings(scenario: Scenario, robot_defaults: dict[str, Any]) -> Any:
     preset = build_params(PlantParams, _defaults(robot_defaults, "plant"), scenario.overrides("plant"), where="plant").sensors
     robot = dict((robot_defaults.get("plant") or {}).get(SENSOR_PARAMS) or {})
     return sensor_params(preset, {**robot, **scenario.sensor_overrides()})
+
+
+def estimator_settings(scenario: Scenario, robot_defaults: dict[str, Any]) -> Any:
+    """The :class:`~wpgen.estimation.params.EstimatorParams` of a run: its defaults, then robot.yaml's
+    ``controller.estimator``, then the scenario's.
+
+    Raises:
+        InputError: An unknown field (listing the valid names) or a value of the wrong type.
+    """
+    from wpgen.estimation.params import EstimatorParams
+
+    robot = dict((robot_defaults.get("controller") or {}).get(ESTIMATOR_PARAMS) or {})
+    return build_params(EstimatorParams, robot, scenario.estimator_overrides(), where=f"controller.{ESTIMATOR_PARAMS}")
 
 
 def plant_settings(scenario: Scenario, robot_defaults: dict[str, Any]) -> Any:
@@ -127,11 +142,16 @@ def stage_problems(scenario: Scenario, spec: dict[str, Any]) -> list[Problem]:
         plant = plant_settings(scenario, spec)
     except (InputError, TypeError) as exc:
         return [(f"plant.{PLANT_PARAMS}", str(exc))]
+    try:
+        estimator = estimator_settings(scenario, spec)
+    except (InputError, TypeError) as exc:
+        return [(f"controller.{ESTIMATOR_PARAMS}", str(exc))]
     planner, mpc = built["planner"], built["mpc"]
     rect = [min(r["x_max"] - r["x_min"], r["y_max"] - r["y_min"]) for r in (spec.get("sole_rectangle") or {}).values()]
     problems = reference_problems(scenario.reference, scenario.duration, planner, DT)
     problems += mpc_param_problems(mpc, DT, min(rect) if rect else None) + field_problems(built["ik"], "ik")
     problems += field_problems(sensors, f"plant.{SENSOR_PARAMS}") + field_problems(plant, f"plant.{PLANT_PARAMS}")
+    problems += field_problems(estimator, f"controller.{ESTIMATOR_PARAMS}")
     if mpc.horizon_samples * DT > planner.horizon:
         problems.append(("planner.horizon", f"the MPC previews {mpc.horizon_samples * DT:.2f} s, more than the "
                                             f"planner horizon ({planner.horizon} s) it previews"))
@@ -208,6 +228,6 @@ def stage_params(scenario: Scenario, robot_defaults: dict[str, dict[str, Any]]) 
     }
 
 
-__all__ = ["MAX_FILE_BYTES", "STAGES", "load_scenario", "parse_scenario", "plant_settings", "push_problems", "robot_bodies",
+__all__ = ["MAX_FILE_BYTES", "STAGES", "estimator_settings", "load_scenario", "parse_scenario", "plant_settings", "push_problems", "robot_bodies",
            "sensor_settings", "stage_params",
            "stage_problems"]
