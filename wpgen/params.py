@@ -183,11 +183,12 @@ class ControllerParams:
     feedback_kd: float = param(0.1, "s", "IK-level CoM correction, derivative on v_mpc - v_meas", bounds=(0.0, 10.0, True))
     feedback_ki: float = param(2.0, "1/s", "IK-level CoM correction, integral", bounds=(0.0, 100.0, True))
     estimated_feedback_kc: float = param(0.0, "-", "feedback_kc when the controllers run on the estimate "
-                                         "(controller.state_estimation: estimated). Measured (brisk_straight, 10 ms "
-                                         "delay, seed 0): every proportional or integral CoM correction tried topples "
-                                         "it within 6 s, on the estimate (kc 0.5-2) and on the truth (kc 0.3-3), while "
-                                         "the stance feet's measured poses and kd alone walk it (5 of 5 seeds under "
-                                         "icub sensing, where kc 2 / ki 2 fell on all 5)", bounds=(0.0, 100.0, True))
+                                         "(controller.state_estimation: estimated). Measured on brisk_straight with a "
+                                         "10 ms delay: on the truth every proportional or integral correction tried "
+                                         "(kc 0.3-3, ki 0.5-2) toppled it within 6 s; under icub sensing, seed 0, kc "
+                                         "0.5-2 toppled it or (kc 1) left 40 mm of CoM error, while the stance feet's "
+                                         "measured poses and kd alone walk it (5 of 5 seeds, where kc 2 / ki 2 fell "
+                                         "on all 5)", bounds=(0.0, 100.0, True))
     estimated_feedback_kd: float = param(0.02, "s", "feedback_kd on the estimate: the stance-leg odometry's CoM "
                                          "velocity carries the soft contacts' motion, and kd >= 0.05 topples short_walk "
                                          "within 3 s even with ideal sensors (a low-pass of 20-50 ms does not help)",
