@@ -172,3 +172,18 @@ def test_the_estimator_section_is_checked_and_reaches_the_estimator(tmp_path: Pa
     scenario = parse_scenario(text + "controller: {estimator: {contact_make_force: 120, keep_last_stance: false}}\n")
     info = simulate(with_sensing(scenario, sensors="icub"), "position", should_stop=stop_at(0.1)).info
     assert info["estimator_params"]["contact_make_force"] == 120.0 and info["estimator_params"]["keep_last_stance"] is False
+
+
+def test_a_delayed_or_estimated_loop_takes_the_robots_feedback_gains(short_walk) -> None:
+    """The ideal loop (the truth, no delay) corrects the CoM with feedback_kc/ki; a delay or the estimate switches
+    to estimated_feedback_kc/kd/ki (measured: a P/I correction topples brisk_straight under a 10 ms delay)."""
+    from wpgen.params import ControllerParams
+
+    defaults = ControllerParams()
+    for sensing, expected in (({}, (defaults.feedback_kc, defaults.feedback_kd, defaults.feedback_ki)),
+                              ({"delay": 10.0}, (defaults.estimated_feedback_kc, defaults.estimated_feedback_kd,
+                                                 defaults.estimated_feedback_ki)),
+                              ({"sensors": "icub"}, (defaults.estimated_feedback_kc, defaults.estimated_feedback_kd,
+                                                     defaults.estimated_feedback_ki))):
+        gains = simulate(with_sensing(short_walk, **sensing), "position", should_stop=stop_at(0.05)).info["feedback_gains"]
+        assert (gains["kc"], gains["kd"], gains["ki"]) == expected, sensing

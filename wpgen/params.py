@@ -182,18 +182,18 @@ class ControllerParams:
                                "1-2 drive the IK target out of reach at 6-8 s)", bounds=(0.0, 100.0, True))
     feedback_kd: float = param(0.1, "s", "IK-level CoM correction, derivative on v_mpc - v_meas", bounds=(0.0, 10.0, True))
     feedback_ki: float = param(2.0, "1/s", "IK-level CoM correction, integral", bounds=(0.0, 100.0, True))
-    estimated_feedback_kc: float = param(0.0, "-", "feedback_kc when the controllers run on the estimate "
-                                         "(controller.state_estimation: estimated). Measured on brisk_straight with a "
+    estimated_feedback_kc: float = param(0.0, "-", "feedback_kc of a robot's loop: the controllers on the "
+                                         "estimate (controller.state_estimation: estimated) or a delay > 0. Measured on brisk_straight with a "
                                          "10 ms delay: on the truth every proportional or integral correction tried "
                                          "(kc 0.3-3, ki 0.5-2) toppled it within 6 s; under icub sensing, seed 0, kc "
                                          "0.5-2 toppled it or (kc 1) left 40 mm of CoM error, while the stance feet's "
                                          "measured poses and kd alone walk it (5 of 5 seeds, where kc 2 / ki 2 fell "
                                          "on all 5)", bounds=(0.0, 100.0, True))
-    estimated_feedback_kd: float = param(0.02, "s", "feedback_kd on the estimate: the stance-leg odometry's CoM "
+    estimated_feedback_kd: float = param(0.02, "s", "feedback_kd of a robot's loop (as estimated_feedback_kc): the stance-leg odometry's CoM "
                                          "velocity carries the soft contacts' motion, and kd >= 0.05 topples short_walk "
                                          "within 3 s even with ideal sensors (a low-pass of 20-50 ms does not help)",
                                          bounds=(0.0, 10.0, True))
-    estimated_feedback_ki: float = param(0.0, "1/s", "feedback_ki on the estimate (see estimated_feedback_kc)",
+    estimated_feedback_ki: float = param(0.0, "1/s", "feedback_ki of a robot's loop (see estimated_feedback_kc)",
                                          bounds=(0.0, 100.0, True))
     feedback_filter_time: float = param(0.0, "s", "time constant of a first-order low-pass on the IK-level "
                                         "correction's position error (P and I terms; 0: none). Measured (short "

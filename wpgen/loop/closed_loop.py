@@ -149,9 +149,11 @@ def simulate(
     if mode == "torque" and feedback_kind == "ik":
         raise InputError("--feedback ik corrects the IK's CoM target, which torque mode does not use; "
                          "torque mode takes none (default) or mpc-blend")
-    on_estimate = state_estimation(cparams.state_estimation, params["plant"].sensors) == "estimated"
+    # a robot's loop (on the estimate, or with a delay) takes the estimated_feedback_* gains
+    robots_loop = (state_estimation(cparams.state_estimation, params["plant"].sensors) == "estimated"
+                   or cparams.delay > 0.0)
     kc, kd, ki = ((cparams.estimated_feedback_kc, cparams.estimated_feedback_kd, cparams.estimated_feedback_ki)
-                  if on_estimate else (cparams.feedback_kc, cparams.feedback_kd, cparams.feedback_ki))
+                  if robots_loop else (cparams.feedback_kc, cparams.feedback_kd, cparams.feedback_ki))
     com_feedback = ComFeedback(feedback_kind, kc, kd, ki, cparams.feedback_max_correction,
                                cparams.feedback_blend, DT, cparams.feedback_filter_time)
     timings = Timings()
