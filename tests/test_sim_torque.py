@@ -61,8 +61,8 @@ def test_the_qp_solution_itself_keeps_within_the_torque_limits(walk) -> None:
     assert walk.info["controller"]["qp"]["limits"]["clipped_solves"] == 0
 
 
-def test_a_qp_without_its_torque_rows_is_counted_as_clipped(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The counters can fail: with 5 N m limits a standing robot needs more; with the limit rows the QP keeps
+def test_a_qp_without_its_torque_limits_is_counted_as_clipped(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The counters can fail: with 5 N m limits a standing robot needs more; with the limits the QP keeps
     within them, without them (a QP built to break it) its solution exceeds them, counted, and is clipped."""
     robot = load_robot("icub")
     model = load_scene(robot)
@@ -85,11 +85,11 @@ def test_a_qp_without_its_torque_rows_is_counted_as_clipped(monkeypatch: pytest.
     held = qp.solve(q, v, ref, loaded)
     assert held.torque_excess <= TORQUE_LIMIT_TOLERANCE and qp.clipped_solves == 0
 
-    def without_torque_rows(feet_in_contact):  # eq. 27 only: the torque limit rows come last
-        A, b = TorqueQp._inequalities(qp, feet_in_contact)
-        return A[: -2 * qp.nj], b[: -2 * qp.nj]
+    def without_torque_limits(feet_in_contact):  # eq. 27 only: the torque bounds at +-inf
+        A, b, lower, upper = TorqueQp._inequalities(qp, feet_in_contact)
+        return A, b, np.full_like(lower, -np.inf), np.full_like(upper, np.inf)
 
-    monkeypatch.setattr(qp, "_inequalities", without_torque_rows)
+    monkeypatch.setattr(qp, "_inequalities", without_torque_limits)
     qp._solvers.clear()
     broken = qp.solve(q, v, ref, loaded)
     assert broken.torque_excess > 1.0 and qp.clipped_solves == 1 and qp.excess_max == broken.torque_excess

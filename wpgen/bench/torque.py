@@ -47,7 +47,7 @@ class PlaybackResult:
         com_rms, com_max: CoM error to the plan (3D) at the QP ticks.
         landing_mean, landing_max: Horizontal distance of each landed sole from its planned foothold,
             LANDING_DELAY (``wpgen.loop.metrics``, as the simulation) after impact; landing_yaw_max: its yaw error.
-        qp_p50, qp_p95, tick_p50, tick_p95: clarabel and whole controller tick [ms].
+        qp_p50, qp_p95, tick_p50, tick_p95: the QP backend and whole controller tick [ms].
         real_time_factor: Simulated time / wall time of the whole loop (physics included).
         counts: Statuses of the QP.
     """

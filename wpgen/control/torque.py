@@ -92,7 +92,7 @@ class TorqueController:
 
         Args:
             timings: Receives "qp_model" (the dynamics terms, eq. 12) and "qp" (state conversion, tasks eq.
-                20-22, assembly eq. 23-28 and clarabel) [s] of this solve; None: not timed (e.g. settling).
+                20-22, assembly eq. 23-28 and the QP backend) [s] of this solve; None: not timed (e.g. settling).
         """
         started = time.perf_counter()
         q, v = pinocchio_state(measured)
@@ -128,7 +128,7 @@ class TorqueController:
         return {"torque_clipped_ticks": int(limits["clipped_solves"]), "torque_excess_max": float(limits["excess_max"])}
 
     def stats(self) -> dict[str, Any]:
-        """QP statuses, fallbacks, structures, torque limits, its own timings [ms] (clarabel alone as "qp",
+        """QP statuses, fallbacks, structures, torque limits, its own timings [ms] (the QP backend alone as "qp",
         settling included) and the IK posture failures."""
         return {"qp": self.qp.statistics(), "ik_posture_failures": self.ik_failures}
 

@@ -1,4 +1,4 @@
-"""The stack-of-tasks torque QP of paper III-C (eq. 20-28), solved by clarabel.
+"""The stack-of-tasks torque QP of paper III-C (eq. 20-28), solved by a dense QP backend (daqp by default).
 
 Formulation: the paper's eq. 23. The decision variables are the control input
 u = (tau (23), f_l (6), f_r (6)), the wrenches only of the feet in contact; the
@@ -11,8 +11,8 @@ included (:mod:`wpgen.control.dynamics`; the robot description's values,
 :mod:`wpgen.control.model`). Why this form rather than nu_dot as extra variables bound
 by the dynamics equality: it is the paper's, and it is the smallest QP
 (35 variables in double support, 29 in single support, against 64 + 29 dynamics rows);
-the price is dense blocks (M^-1 couples everything), which clarabel's factorisation
-handles at this size. The dynamics therefore hold exactly at every solution.
+the price is dense blocks (M^-1 couples everything), which dense solvers handle at this
+size. The dynamics therefore hold exactly at every solution.
 
 - High priority, equalities (eq. 24): the CoM linear acceleration and each foot's 6D
   acceleration (eq. 20-22) equal feedforward + PD (SO(3) PD for orientations). A foot in
@@ -27,7 +27,8 @@ handles at this size. The dynamics therefore hold exactly at every solution.
   dynamics: the torque realising s_ddot* includes g), ``torque_weight`` ||tau||^2 and the
   load-switching term w_f (F_r ||f_l||^2 + F_l ||f_r||^2), all halved.
 - Constraints: eq. 27 per foot in contact (:mod:`wpgen.control.contacts`) and the motors'
-  torque limits (the tighter of the robot's effort limits, ``robot.actuation``, and ``torque_max``). The solution is clipped
+  torque limits (the tighter of the robot's effort limits, ``robot.actuation``, and ``torque_max``), bounds on
+  the torque variables (an active-set backend's simple bounds). The solution is clipped
   to the limits before it is applied; how often and by how much the QP's own (unclipped) solution
   exceeded them is counted (``limits`` of :meth:`TorqueQp.statistics`): beyond the solver's tolerance
   it means the limit rows did not hold.
@@ -35,12 +36,13 @@ handles at this size. The dynamics therefore hold exactly at every solution.
   normal force exceeds ``contact_force_min`` (2 N; 20 N left the robot hovering). A foot that
   is not a contact has no wrench variable: its wrench is zero by construction.
 
-Fallbacks, counted in ``counts``: if clarabel does not solve the stack, every high-priority
+Fallbacks, counted in ``counts``: if the backend does not solve the stack, every high-priority
 task is moved to the cost (with the contact and torque constraints only, the QP is always
 feasible: tau = 0, f_z = f_min); if that fails too the last torque is held.
 
-One clarabel solver is kept per structure (which feet are contacts, which tasks are strict):
-the few structures of a walk are built once and then only updated (:mod:`wpgen.control.qp`).
+One backend is kept per structure (which feet are contacts, which tasks are strict): the few
+structures of a walk are built once and then only updated (``controller.torque_qp_backend``,
+:mod:`wpgen.control.qp`).
 """
 
 from __future__ import annotations
@@ -55,7 +57,7 @@ from wpgen.actuation import BASE_NV
 from wpgen.control.contacts import ROWS_PER_FOOT, ContactRows, contact_rows
 from wpgen.control.dynamics import FEET, DynamicsTerms, WholeBodyDynamics
 from wpgen.control.model import control_model
-from wpgen.control.qp import FixedQp, QpResult
+from wpgen.control.qp import DenseQp, QpResult, make_qp
 from wpgen.control.tasks import linear_pd, pose_pd, rotation_pd, yaw_rotation
 from wpgen.control.torque_types import TorqueCommand, TorqueReference
 from wpgen.params import DT, ControllerParams
@@ -68,7 +70,7 @@ TASKS = ("com", "left", "right")
 
 TORQUE_LIMIT_TOLERANCE = 1e-6
 """An unclipped QP torque beyond its limit by more than this [N m] counts as clipped (clarabel's own
-feasibility tolerance is ~1e-8 relative)."""
+feasibility tolerance is ~1e-8 relative, daqp's is set to 1e-9)."""
 
 
 @dataclass(frozen=True)
@@ -81,10 +83,11 @@ class TaskRow:
 
 @dataclass(frozen=True)
 class QpProblem:
-    """The QP of one tick, inspectable: min 1/2 x'Px + g'x, A_eq x = b_eq, A_in x <= b_in.
+    """The QP of one tick, inspectable: min 1/2 x'Px + g'x, A_eq x = b_eq, A_in x <= b_in, lower <= x <= upper.
 
     Attributes:
         P, g, A_eq, b_eq, A_in, b_in: Dense data over x = (tau, wrenches of ``active`` feet, contact frame axes).
+        lower, upper: (n,) bounds of x: the torque limits [N m], +-inf on the wrenches.
         nu_dot_map: (N, n0): nu_dot = N x + n0 (eq. 23).
         active: Feet that are contacts; strict: tasks held as equalities.
         key: The structure (feet in contact, strict tasks) that fixes the sparsity.
@@ -96,6 +99,8 @@ class QpProblem:
     b_eq: np.ndarray
     A_in: np.ndarray
     b_in: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
     nu_dot_map: tuple[np.ndarray, np.ndarray]
     active: dict[str, bool]
     strict: dict[str, bool]
@@ -112,7 +117,8 @@ class TorqueQp:
         robot: The robot (Pinocchio model, joints, soles, chest frame, joint drives): the QP's whole model.
         params: Gains, weights and thresholds (``ControllerParams``: the ``torque_*`` fields and the WBC ones).
         dt: QP period [s]; informative (the QP is static), e.g. for the caller's torque hold.
-        rebuild: Build clarabel anew every tick instead of updating it (to measure what updating buys).
+        rebuild: Build the backend's solver anew every tick instead of updating it (clarabel: to measure what
+            updating buys).
     """
 
     def __init__(self, robot: Robot, params: ControllerParams, dt: float = DT, *, rebuild: bool = False) -> None:
@@ -133,8 +139,8 @@ class TorqueQp:
         }
         self.R_upright_chest = self.control.R_world_chest_upright
         self._joint_selection = np.eye(self.nv)[BASE_NV:]
-        self._inequality_cache: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray]] = {}
-        self._solvers: dict[tuple[bool, ...], FixedQp] = {}
+        self._inequality_cache: dict[tuple[str, ...], tuple[np.ndarray, ...]] = {}
+        self._solvers: dict[tuple[bool, ...], DenseQp] = {}
         self.last_tau = np.zeros(self.nj)
         self.counts: Counter[str] = Counter()
         self.timings = Timings()
@@ -196,10 +202,10 @@ class TorqueQp:
                              tick_time=tick, nu_dot=nu_dot, model_time=model_time, torque_excess=excess)
 
     def statistics(self) -> dict[str, object]:
-        """Counts per status (and per failed clarabel status), structures built, the torque limits (``limits``:
+        """Counts per status (and per failed backend status), structures built, the torque limits (``limits``:
         ``clipped_solves``, solves whose unclipped torque exceeded a limit by more than TORQUE_LIMIT_TOLERANCE,
         and ``excess_max`` [N m], the largest excess of any solve, 0 when every solve kept within), and the
-        timings [ms] of qp (clarabel) / model / tick."""
+        timings [ms] of qp (the backend) / model / tick."""
         return {"counts": dict(self.counts), "structures": len(self._solvers),
                 "limits": {"clipped_solves": self.clipped_solves, "excess_max": self.excess_max},
                 "timings": self.timings.summary()}
@@ -277,41 +283,47 @@ class TorqueQp:
         for i, foot in enumerate(feet):
             diagonal[self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = p.force_weight * loads[foot] + 1e-9
         P[np.diag_indices(n)] += diagonal
-        A_in, b_in = self._inequalities(tuple(feet))
+        A_in, b_in, lower, upper = self._inequalities(tuple(feet))
         hard = [t for t in TASKS if strict[t]]
         A_eq = np.vstack([G_all[t] for t in hard]) if hard else np.zeros((0, n))
         b_eq = np.concatenate([r_all[t] for t in hard]) if hard else np.zeros(0)
-        return QpProblem(P=P, g=g, A_eq=A_eq, b_eq=b_eq, A_in=A_in, b_in=b_in, nu_dot_map=(N, n0),
+        return QpProblem(P=P, g=g, A_eq=A_eq, b_eq=b_eq, A_in=A_in, b_in=b_in, lower=lower, upper=upper,
+                         nu_dot_map=(N, n0),
                          active=dict(active), strict=dict(strict))
 
-    def _inequalities(self, feet: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
-        """Constant rows ``A_in x <= b_in``: eq. 27 for each foot in ``feet``, then the torque limits."""
+    def _inequalities(self, feet: tuple[str, ...]) -> tuple[np.ndarray, ...]:
+        """Constant ``A_in, b_in, lower, upper``: the rows of eq. 27 for each foot in ``feet``, the torque limits as
+        bounds (+-inf on the wrenches)."""
         cached = self._inequality_cache.get(feet)
         if cached is not None:
             return cached
         n = self.nj + WRENCH * len(feet)
         m_contact = ROWS_PER_FOOT * len(feet)
-        A_in = np.zeros((m_contact + 2 * self.nj, n))
-        b_in = np.empty(m_contact + 2 * self.nj)
+        A_in = np.zeros((m_contact, n))
+        b_in = np.empty(m_contact)
         for i, foot in enumerate(feet):
             rows = slice(ROWS_PER_FOOT * i, ROWS_PER_FOOT * (i + 1))
             A_in[rows, self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = self.contact[foot].C
             b_in[rows] = self.contact[foot].b
-        A_in[m_contact : m_contact + self.nj, : self.nj] = np.eye(self.nj)
-        A_in[m_contact + self.nj :, : self.nj] = -np.eye(self.nj)
-        b_in[m_contact:] = np.concatenate([self.tau_max, self.tau_max])
-        A_in.setflags(write=False)
-        b_in.setflags(write=False)
-        self._inequality_cache[feet] = (A_in, b_in)
-        return A_in, b_in
+        upper = np.full(n, np.inf)
+        upper[: self.nj] = self.tau_max
+        lower = -upper
+        arrays = (A_in, b_in, lower, upper)
+        for array in arrays:
+            array.setflags(write=False)
+        self._inequality_cache[feet] = arrays
+        return arrays
 
     def _solve(self, problem: QpProblem) -> QpResult:
         solver = self._solvers.get(problem.key)
         if solver is None:
             eq_mask = np.ones(problem.A_eq.shape, dtype=bool)
             in_mask = problem.A_in != 0.0
-            solver = self._solvers[problem.key] = FixedQp(problem.P.shape[0], eq_mask, in_mask, rebuild=self.rebuild)
-        return solver.solve(problem.P, problem.g, problem.A_eq, problem.b_eq, problem.A_in, problem.b_in)
+            bounded = np.isfinite(problem.upper)
+            solver = self._solvers[problem.key] = make_qp(self.params.torque_qp_backend, problem.P.shape[0], eq_mask,
+                                                          in_mask, bounded, rebuild=self.rebuild)
+        return solver.solve(problem.P, problem.g, problem.A_eq, problem.b_eq, problem.A_in, problem.b_in,
+                            problem.lower, problem.upper)
 
     def _world_wrenches(self, x: np.ndarray, active: dict[str, bool], terms: DynamicsTerms) -> dict[str, np.ndarray]:
         """Wrench per foot in world axes at the contact point (zeros for a foot that is not a contact)."""

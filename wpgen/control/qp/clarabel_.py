@@ -1,46 +1,22 @@
-"""A QP of fixed size and sparsity solved by clarabel, built once and updated every tick.
+"""clarabel (interior point, sparse), built once per structure and updated every tick.
 
-    min_x  1/2 x^T P x + g^T x   s.t.   A_eq x = b_eq,   A_in x <= b_in
-
-The caller assembles dense blocks; :class:`FixedQp` keeps the CSC pattern of the first
-call (P: the whole upper triangle; A: the rows' masks), so every later tick only copies
-values into clarabel with ``DefaultSolver.update`` (``presolve_enable`` and
-``chordal_decomposition_enable`` off, structural zeros kept, as clarabel requires for data
-updates). Equilibration is computed once, on the first tick's data, and reused.
+:class:`FixedQp` keeps the CSC pattern of the first call (P: the whole upper triangle; A:
+the rows' masks), so every later tick only copies values into clarabel with
+``DefaultSolver.update`` (``presolve_enable`` and ``chordal_decomposition_enable`` off,
+structural zeros kept, as clarabel requires for data updates). Equilibration is computed
+once, on the first tick's data, and reused. The bounds are the last rows of the cone's
+orthant: ``x_i <= upper_i`` for each bounded variable, then ``-x_i <= -lower_i``.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 
 import clarabel
 import numpy as np
 from scipy import sparse
 
-ACCEPTED = ("Solved", "AlmostSolved")
-"""clarabel statuses whose solution is used."""
-
-
-@dataclass(frozen=True)
-class QpResult:
-    """Outcome of one solve.
-
-    Attributes:
-        x: (n,) solution (NaN-free only when ``ok``).
-        status: clarabel's status name ("Solved", "PrimalInfeasible", ...).
-        iterations: Interior-point iterations.
-        solve_time: Wall time of the update and the solve [s].
-    """
-
-    x: np.ndarray
-    status: str
-    iterations: int
-    solve_time: float
-
-    @property
-    def ok(self) -> bool:
-        return self.status in ACCEPTED and bool(np.all(np.isfinite(self.x)))
+from wpgen.control.qp.base import DenseQp, QpResult
 
 
 def solver_settings(**overrides: float | int | bool | str) -> clarabel.DefaultSettings:
@@ -76,36 +52,47 @@ class CscPattern:
         return sparse.csc_matrix((self.values(dense), self.rows.copy(), self.indptr.copy()), shape=self.shape)
 
 
-class FixedQp:
+class FixedQp(DenseQp):
     """One QP structure; clarabel built on the first :meth:`solve`, updated afterwards.
 
     Args:
-        n: Number of variables.
-        eq_mask: (m_eq, n) where A_eq may be non-zero.
-        in_mask: (m_in, n) where A_in may be non-zero.
-        rebuild: Build a new clarabel solver every tick instead of updating (to measure what updating buys).
+        n, eq_mask, in_mask, bounded, rebuild: As :class:`~wpgen.control.qp.base.DenseQp` (``rebuild``: a new
+            clarabel solver every tick instead of updating, to measure what updating buys).
         settings: clarabel settings overrides.
     """
 
-    def __init__(self, n: int, eq_mask: np.ndarray, in_mask: np.ndarray, *, rebuild: bool = False,
-                 **settings: float | int | bool | str) -> None:
-        self.n = n
-        self.m_eq = eq_mask.shape[0]
+    name = "clarabel"
+
+    def __init__(self, n: int, eq_mask: np.ndarray, in_mask: np.ndarray, bounded: np.ndarray | None = None, *,
+                 rebuild: bool = False, **settings: float | int | bool | str) -> None:
+        bounded = np.zeros(n, dtype=bool) if bounded is None else np.asarray(bounded, dtype=bool)
+        super().__init__(n, eq_mask, in_mask, bounded, rebuild=rebuild)
+        bound_rows = np.eye(n, dtype=bool)[self.bounded]
         self.P_pattern = CscPattern(np.triu(np.ones((n, n), dtype=bool)))
-        self.A_pattern = CscPattern(np.vstack([eq_mask, in_mask]))
-        self.cones = [clarabel.ZeroConeT(self.m_eq), clarabel.NonnegativeConeT(in_mask.shape[0])]
+        self.A_pattern = CscPattern(np.vstack([eq_mask, in_mask, bound_rows, bound_rows]))
+        m_orthant = self.m_in + 2 * len(self.bounded)
+        self.cones = [clarabel.ZeroConeT(self.m_eq), clarabel.NonnegativeConeT(m_orthant)]
         self.settings = solver_settings(**settings)
-        self.rebuild = rebuild
         self._solver: clarabel.DefaultSolver | None = None
         self._A = np.zeros(self.A_pattern.shape)
         self._b = np.zeros(self.A_pattern.shape[0])
+        first_bound = self.m_eq + self.m_in
+        self._upper_rows = slice(first_bound, first_bound + len(self.bounded))
+        self._lower_rows = slice(first_bound + len(self.bounded), None)
+        rows = np.arange(len(self.bounded))
+        self._A[first_bound + rows, self.bounded] = 1.0
+        self._A[first_bound + len(self.bounded) + rows, self.bounded] = -1.0
 
     def solve(self, P: np.ndarray, g: np.ndarray, A_eq: np.ndarray, b_eq: np.ndarray, A_in: np.ndarray,
-              b_in: np.ndarray) -> QpResult:
+              b_in: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> QpResult:
         """Solve with the given dense data (P symmetric, only its upper triangle is read)."""
         A, b = self._A, self._b
-        A[: self.m_eq], A[self.m_eq :] = A_eq, A_in
-        b[: self.m_eq], b[self.m_eq :] = b_eq, b_in
+        m_eq, m_rows = self.m_eq, self.m_eq + self.m_in
+        A[:m_eq], A[m_eq:m_rows] = A_eq, A_in
+        b[:m_eq], b[m_eq:m_rows] = b_eq, b_in
+        if len(self.bounded):
+            b[self._upper_rows] = upper[self.bounded]
+            b[self._lower_rows] = -lower[self.bounded]
         start = time.perf_counter()
         if self._solver is None or self.rebuild:
             self._solver = clarabel.DefaultSolver(
@@ -119,4 +106,4 @@ class FixedQp:
                         solve_time=elapsed)
 
 
-__all__ = ["ACCEPTED", "CscPattern", "FixedQp", "QpResult", "solver_settings"]
+__all__ = ["CscPattern", "FixedQp", "solver_settings"]
