@@ -23,6 +23,7 @@ IK's output *is* the plan. ``wpgen simulate`` runs the same loop with MuJoCo mea
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -92,10 +93,23 @@ def sole_derivatives(poses: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarr
 
 
 def sole_motion(poses: np.ndarray, i: int, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """(velocity (6,), acceleration (6,)) of flat sole poses (L, 4) at row i (:func:`sole_derivatives`)."""
+    """(velocity (6,), acceleration (6,)) of flat sole poses (L, 4) at row i (:func:`sole_derivatives`).
+
+    An interior row whose yaws need no unwrapping takes :func:`sole_derivatives`' central differences directly, the
+    same operations on the same numbers (0.05 ms a foot for the general path, once per foot and torque tick).
+    """
     lo, hi = max(i - 1, 0), min(i + 1, len(poses) - 1)
-    velocity, acceleration = sole_derivatives(poses[lo : hi + 1], dt)
-    return velocity[i - lo], acceleration[i - lo]
+    window = np.asarray(poses[lo : hi + 1], float)
+    if len(window) == 3 and abs(window[1, 3] - window[0, 3]) < math.pi and abs(window[2, 3] - window[1, 3]) < math.pi:
+        before, now, after = window
+        v = (after - before) / (2 * dt)
+        a = (after - 2.0 * now + before) / dt**2
+        velocity, acceleration = np.zeros(6), np.zeros(6)
+        velocity[:3], velocity[5] = v[:3], v[3]
+        acceleration[:3], acceleration[5] = a[:3], a[3]
+        return velocity, acceleration
+    velocity_rows, acceleration_rows = sole_derivatives(window, dt)
+    return velocity_rows[i - lo], acceleration_rows[i - lo]
 
 
 def schedule_row(schedule: ContactSchedule, i: int) -> dict[str, Any]:

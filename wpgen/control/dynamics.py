@@ -104,6 +104,8 @@ class WholeBodyDynamics:
         self.frame_ids = {foot: self.model.getFrameId(CONTACT_FRAMES[foot]) for foot in FEET}
         self.chest_id = self.model.getFrameId(robot.frames.chest)
         self._zero = np.zeros(self.model.nv)
+        self._lower = np.tril_indices(self.model.nv, -1)
+        """Below the diagonal: CRBA fills the upper triangle of M only."""
 
     def compute(self, q: np.ndarray, v: np.ndarray) -> DynamicsTerms:
         """The model terms at configuration ``q`` (nq,) and velocity ``v`` (nv,) (Pinocchio conventions)."""
@@ -116,8 +118,8 @@ class WholeBodyDynamics:
         pin.computeJointJacobians(model, data, q)
         frames = {fid: self._frame(fid, *motion[fid]) for fid in motion}
         J_com = pin.jacobianCenterOfMass(model, data, q, False).copy()
-        M = pin.crba(model, data, q)
-        M = np.triu(M) + np.triu(M, 1).T
+        M = pin.crba(model, data, q)  # a copy of data.M, upper triangle filled
+        M[self._lower] = M.T[self._lower]
         h = pin.nonLinearEffects(model, data, q, v) + self.damping * v
         return DynamicsTerms(
             mass_matrix=M,
@@ -139,14 +141,12 @@ class WholeBodyDynamics:
 
     def _frame(self, frame_id: int, velocity: np.ndarray, drift: np.ndarray) -> FrameTerms:
         placement = self.data.oMf[frame_id]
-        J_local = pin.getFrameJacobian(self.model, self.data, frame_id, LOCAL).copy()
-        R = placement.rotation.copy()
-        return FrameTerms(
+        return FrameTerms(  # getFrameJacobian returns a new array (Pinocchio's by-value return)
             position=placement.translation.copy(),
-            rotation=R,
+            rotation=placement.rotation.copy(),
             velocity=velocity,
-            jacobian=np.vstack([R @ J_local[:3], R @ J_local[3:]]),
-            jacobian_local=J_local,
+            jacobian=pin.getFrameJacobian(self.model, self.data, frame_id, LWA),
+            jacobian_local=pin.getFrameJacobian(self.model, self.data, frame_id, LOCAL),
             drift=drift,
         )
 

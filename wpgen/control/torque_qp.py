@@ -110,6 +110,47 @@ class QpProblem:
         return (*(self.active[f] for f in FEET), *(self.strict[t] for t in TASKS))
 
 
+TASK_ROWS = {"com": slice(0, 3), "left": slice(3, 9), "right": slice(9, 15), "torso": slice(15, 18)}
+"""Rows of the stacked tasks (CoM, feet, chest orientation); the posture's follow from POSTURE_ROW."""
+
+POSTURE_ROW = 18
+
+
+class QpLayout:
+    """Where the blocks of the QP of one structure are: the columns of each wrench, the soft and the hard task rows.
+
+    Args:
+        nv: Velocity dimension (the joints are nv - 6).
+        feet: The feet in contact, in FEET order (a wrench of 6 variables each, after the joint torques).
+        strict: Per task of TASKS, held as an equality (else in the cost with ``torque_relaxed_weight``).
+        params: The weights (``torso_weight``, ``torque_posture_weight``, ``torque_relaxed_weight``,
+            ``torque_weight``).
+    """
+
+    def __init__(self, nv: int, feet: tuple[str, ...], strict: dict[str, bool], params: ControllerParams) -> None:
+        nj = nv - BASE_NV
+        self.feet = feet
+        self.n = nj + WRENCH * len(feet)
+        self.wrenches = [(foot, slice(nj + WRENCH * i, nj + WRENCH * (i + 1))) for i, foot in enumerate(feet)]
+        """(foot, its wrench's columns of x)."""
+        self.rhs = np.zeros((nv, self.n + 1))
+        """[S^T, J_c^T, -h] of eq. 23: S^T written here, the rest every tick."""
+        self.rhs[BASE_NV:, :nj] = np.eye(nj)
+        posture = np.arange(POSTURE_ROW, POSTURE_ROW + nj)
+        soft = [(np.arange(15, 18), params.torso_weight), (posture, params.torque_posture_weight)]
+        soft += [(np.arange(TASK_ROWS[t].start, TASK_ROWS[t].stop), params.torque_relaxed_weight)
+                 for t in TASKS if not strict[t]]
+        self.soft = np.concatenate([rows for rows, _ in soft])
+        """Stacked task rows in the cost: chest, posture, then the relaxed tasks."""
+        self.root = np.concatenate([np.full(len(rows), np.sqrt(weight)) for rows, weight in soft])
+        """Square root of each soft row's weight."""
+        hard = [np.arange(TASK_ROWS[t].start, TASK_ROWS[t].stop) for t in TASKS if strict[t]]
+        self.hard = np.concatenate(hard) if hard else np.zeros(0, dtype=int)
+        """Stacked task rows held as equalities (eq. 24)."""
+        self.diagonal = np.full(self.n, params.torque_weight)
+        """The regularisation added to P's diagonal (the wrenches' entries set every tick from the load)."""
+
+
 class TorqueQp:
     """Stack-of-tasks torque controller (paper III-C) on the measured state.
 
@@ -139,6 +180,16 @@ class TorqueQp:
         }
         self.R_upright_chest = self.control.R_world_chest_upright
         self._joint_selection = np.eye(self.nv)[BASE_NV:]
+        self._contact_gains = (np.full(6, params.torque_contact_kp), np.full(6, params.torque_contact_kd))
+        self._swing_gains = (np.asarray(params.torque_feet_kp, float), np.asarray(params.torque_feet_kd, float))
+        self._below_sole = np.array([0.0, 0.0, self.dynamics.depth])
+        self._touchdown = np.array([0.0, 0.0, params.torque_touchdown_depth])
+        self._zero = np.zeros(6)
+        for constant in (*self._contact_gains, *self._swing_gains, self._below_sole, self._touchdown, self._zero):
+            constant.setflags(write=False)
+        self._task_J = np.zeros((POSTURE_ROW, self.nv))
+        self._task_r = np.zeros(POSTURE_ROW + self.nj)
+        self._layouts: dict[tuple[bool, ...], QpLayout] = {}
         self._inequality_cache: dict[tuple[str, ...], tuple[np.ndarray, ...]] = {}
         self._solvers: dict[tuple[bool, ...], DenseQp] = {}
         self.last_tau = np.zeros(self.nj)
@@ -169,20 +220,21 @@ class TorqueQp:
         tasks = self.task_rows(terms, ref, active, q[7:], v[BASE_NV:])
         problem = self.build(terms, tasks, ref.left_load, active, strict)
         result = self._solve(problem)
-        status, solve_time, iterations = "solved", result.solve_time, result.iterations
-        if not result.ok:
+        status, solve_time, iterations, ok = "solved", result.solve_time, result.iterations, result.ok
+        if not ok:
             self.counts[f"failed:{result.status}"] += 1
             problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False))
             result = self._solve(problem)
-            status, solve_time = "relaxed", solve_time + result.solve_time
-            if not result.ok:
+            status, solve_time, ok = "relaxed", solve_time + result.solve_time, result.ok
+            if not ok:
                 self.counts[f"failed:{result.status}"] += 1
         excess = 0.0
-        if result.ok:
-            excess = float(np.max(np.abs(result.x[: self.nj]) - self.tau_max, initial=0.0))
+        if ok:
+            x_tau = result.x[: self.nj]
+            excess = float(np.max(np.abs(x_tau) - self.tau_max, initial=0.0))
             self.excess_max = max(self.excess_max, excess)
             self.clipped_solves += int(excess > TORQUE_LIMIT_TOLERANCE)
-            tau = np.clip(result.x[: self.nj], -self.tau_max, self.tau_max)
+            tau = np.minimum(np.maximum(x_tau, -self.tau_max), self.tau_max)  # np.clip, without its overhead
             N, n0 = problem.nu_dot_map
             nu_dot = N @ result.x + n0
             wrenches = self._world_wrenches(result.x, active, terms)
@@ -219,24 +271,21 @@ class TorqueQp:
         com_acc = linear_pd(ref.com_acc, ref.com_vel, ref.com, terms.com_vel, terms.com, p.torque_com_kp,
                             p.torque_com_kd)
         rows = {"com": TaskRow(terms.com_jacobian, com_acc - terms.com_drift)}
-        below_sole = np.array([0.0, 0.0, self.dynamics.depth])
         for foot in FEET:
             plan, frame = ref.foot(foot), terms.feet[foot]
             R_ref = yaw_rotation(plan.pose[3])
-            position_ref = plan.pose[:3] + below_sole  # the contact frame of a flat sole
+            position_ref = plan.pose[:3] + self._below_sole  # the contact frame of a flat sole
             if active[foot]:  # rigid contact: zero acceleration plus a small PD towards the plan
-                kp, kd = np.full(6, p.torque_contact_kp), np.full(6, p.torque_contact_kd)
-                acc_ff, vel_ref = np.zeros(6), np.zeros(6)
+                (kp, kd), acc_ff, vel_ref = self._contact_gains, self._zero, self._zero
             else:
-                kp, kd = np.asarray(p.torque_feet_kp), np.asarray(p.torque_feet_kd)
-                acc_ff, vel_ref = plan.acceleration, plan.velocity
+                (kp, kd), acc_ff, vel_ref = self._swing_gains, plan.acceleration, plan.velocity
                 if plan.contact:  # planned down but the floor does not push yet: aim below the floor
-                    position_ref = position_ref - np.array([0.0, 0.0, p.torque_touchdown_depth])
+                    position_ref = position_ref - self._touchdown
             acc = pose_pd(acc_ff, vel_ref, position_ref, R_ref, frame.velocity, frame.position, frame.rotation, kp, kd)
             rows[foot] = TaskRow(frame.jacobian, acc - frame.drift)
         chest = terms.chest
         R_chest_ref = yaw_rotation(ref.torso_yaw) @ self.R_upright_chest
-        torso_acc = rotation_pd(np.zeros(3), np.zeros(3), R_chest_ref, chest.velocity[3:], chest.rotation,
+        torso_acc = rotation_pd(self._zero[:3], self._zero[:3], R_chest_ref, chest.velocity[3:], chest.rotation,
                                 p.torque_torso_kp, p.torque_torso_kd)
         rows["torso"] = TaskRow(chest.jacobian[3:], torso_acc - chest.drift[3:])
         posture_acc = p.torque_posture_kp * (ref.posture - q_joints) - p.torque_posture_kd * v_joints
@@ -248,48 +297,46 @@ class TorqueQp:
     def build(self, terms: DynamicsTerms, tasks: dict[str, TaskRow], left_load: float, active: dict[str, bool],
               strict: dict[str, bool]) -> QpProblem:
         """The QP of eq. 28 in u = (tau, wrenches of the ``active`` feet), tasks in ``strict`` as equalities."""
-        p = self.params
-        feet = [foot for foot in FEET if active[foot]]
-        n = self.nj + WRENCH * len(feet)
-        # nu_dot = M^-1 (S^T tau + J_c^T f - h) = N x + n0 (eq. 23)
-        rhs = np.zeros((self.nv, n + 1))
-        rhs[BASE_NV:, : self.nj] = np.eye(self.nj)
-        for i, foot in enumerate(feet):
-            rhs[:, self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = terms.feet[foot].jacobian_local.T
+        layout = self._layout(active, strict)
+        n = layout.n
+        # nu_dot = M^-1 (S^T tau + J_c^T f - h) = N x + n0 (eq. 23); rhs = [S^T, J_c^T, -h], S^T written once
+        rhs = layout.rhs
+        for foot, columns in layout.wrenches:
+            rhs[:, columns] = terms.feet[foot].jacobian_local.T
         rhs[:, n] = -terms.bias
         # numpy's LU, not scipy's Cholesky: scipy's threaded OpenBLAS took 30 ms here on the shared 2 cores.
         solved = np.linalg.solve(terms.mass_matrix, rhs)
         N, n0 = solved[:, :n], solved[:, n]
 
-        # Every task at once: J nu_dot(x) = r  <=>  (J N) x = r - J n0 (the posture's J selects the joints).
-        names = [*TASKS, "torso"]
-        J = np.vstack([tasks[t].J for t in names])
-        JN = J @ solved
-        sizes = [len(tasks[t].r) for t in names]
-        splits = np.cumsum(sizes)[:-1]
-        G_all = dict(zip(names, np.split(JN[:, :n], splits)))
-        r_all = dict(zip(names, np.split(np.concatenate([tasks[t].r for t in names]) - JN[:, n], splits)))
-        G_all["posture"], r_all["posture"] = N[BASE_NV:], tasks["posture"].r - n0[BASE_NV:]
-        weights = {"torso": p.torso_weight, "posture": p.torque_posture_weight}
-        weights.update({t: p.torque_relaxed_weight for t in TASKS if not strict[t]})
-        soft = list(weights)
-        root = np.concatenate([np.full(len(r_all[t]), np.sqrt(weights[t])) for t in soft])
-        G = np.vstack([G_all[t] for t in soft]) * root[:, None]
-        r = np.concatenate([r_all[t] for t in soft]) * root
+        # Every task at once: J nu_dot(x) = r  <=>  (J N) x = r - J n0 (the posture's J selects the joints): the
+        # rows of [J N, J n0] in TASK_ROWS order, the posture's last.
+        J, r = self._task_J, self._task_r
+        for name, rows in TASK_ROWS.items():
+            J[rows], r[rows] = tasks[name].J, tasks[name].r
+        r[POSTURE_ROW:] = tasks["posture"].r
+        JN = np.empty((len(r), n + 1))
+        JN[:POSTURE_ROW] = J @ solved
+        JN[POSTURE_ROW:] = solved[BASE_NV:]
+        target = r - JN[:, n]
+        G = JN[layout.soft, :n] * layout.root[:, None]
         P = G.T @ G
-        g = -(G.T @ r)
-        diagonal = np.full(n, p.torque_weight)
+        g = -(G.T @ (target[layout.soft] * layout.root))
+        diagonal = layout.diagonal.copy()
         loads = {"left": 1.0 - left_load, "right": left_load}  # F_r weighs ||f_l||^2, F_l weighs ||f_r||^2
-        for i, foot in enumerate(feet):
-            diagonal[self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = p.force_weight * loads[foot] + 1e-9
-        P[np.diag_indices(n)] += diagonal
-        A_in, b_in, lower, upper = self._inequalities(tuple(feet))
-        hard = [t for t in TASKS if strict[t]]
-        A_eq = np.vstack([G_all[t] for t in hard]) if hard else np.zeros((0, n))
-        b_eq = np.concatenate([r_all[t] for t in hard]) if hard else np.zeros(0)
-        return QpProblem(P=P, g=g, A_eq=A_eq, b_eq=b_eq, A_in=A_in, b_in=b_in, lower=lower, upper=upper,
-                         nu_dot_map=(N, n0),
-                         active=dict(active), strict=dict(strict))
+        for foot, columns in layout.wrenches:
+            diagonal[columns] = self.params.force_weight * loads[foot] + 1e-9
+        P.flat[:: n + 1] += diagonal
+        A_in, b_in, lower, upper = self._inequalities(layout.feet)
+        return QpProblem(P=P, g=g, A_eq=JN[layout.hard, :n], b_eq=target[layout.hard], A_in=A_in, b_in=b_in,
+                         lower=lower, upper=upper, nu_dot_map=(N, n0), active=dict(active), strict=dict(strict))
+
+    def _layout(self, active: dict[str, bool], strict: dict[str, bool]) -> QpLayout:
+        """The :class:`QpLayout` of one structure, built on its first use."""
+        key = (*(active[f] for f in FEET), *(strict[t] for t in TASKS))
+        layout = self._layouts.get(key)
+        if layout is None:
+            layout = self._layouts[key] = QpLayout(self.nv, tuple(f for f in FEET if active[f]), strict, self.params)
+        return layout
 
     def _inequalities(self, feet: tuple[str, ...]) -> tuple[np.ndarray, ...]:
         """Constant ``A_in, b_in, lower, upper``: the rows of eq. 27 for each foot in ``feet``, the torque limits as
@@ -339,4 +386,4 @@ class TorqueQp:
         return out
 
 
-__all__ = ["QpProblem", "TORQUE_LIMIT_TOLERANCE", "TaskRow", "TorqueQp"]
+__all__ = ["QpLayout", "QpProblem", "TASK_ROWS", "TORQUE_LIMIT_TOLERANCE", "TaskRow", "TorqueQp"]

@@ -63,9 +63,9 @@ class TorqueCommand:
         strict: {"com", "left", "right"}: the task was an equality (True) or relaxed into the cost (False).
         status: "solved" (the stack as designed), "relaxed" (fallback: every high-priority task in the
             cost) or "held" (fallback: the last torque held; zeros before any solve succeeded).
-        iterations: Interior-point iterations of the accepted solve (0 when held).
+        iterations: Solver iterations of the accepted solve (0 when held).
         fallback: A fallback produced this command.
-        solve_time: Clarabel time of the accepted solve (updates and solves of fallbacks included) [s].
+        solve_time: QP backend time of the accepted solve (updates and solves of fallbacks included) [s].
         tick_time: Whole controller tick: model terms, task references, assembly and solves [s].
         nu_dot: (nv,) accelerations the QP predicts (Pinocchio's free-flyer convention).
         model_time: The dynamics terms (M, h, Jacobians) of this tick [s], part of tick_time.
