@@ -140,18 +140,31 @@ def support_polygons(
     for side, rect in shrunk.items():
         if rect.x_min >= rect.x_max or rect.y_min >= rect.y_max:
             raise InfeasibleError("mpc", float(t[0]), f"zmp_margin {margin * 1e3:.1f} mm leaves no {side} sole area")
-    normals = np.zeros((len(t), MAX_EDGES, 2))
-    offsets = np.zeros((len(t), MAX_EDGES))
-    cache: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+    # The feet of each sample keyed by their pose rounded to 1e-9 (rounded for all samples at once: a replan's
+    # schedule has thousands of samples and a few dozen distinct polygons, each computed once, then gathered).
+    rounded = {side: np.round(np.asarray(pose)[:, [0, 1, 3]], 9).tolist() for side, pose in (("left", lfoot),
+                                                                                              ("right", rfoot))}
+    contact = {"left": np.asarray(lfoot_contact, bool).tolist(), "right": np.asarray(rfoot_contact, bool).tolist()}
+    poses = {"left": lfoot, "right": rfoot}
+    ids: dict[tuple, int] = {}
+    polygons: list[tuple[np.ndarray, np.ndarray]] = []
+    index = []
     for k in range(len(t)):
-        feet = [(side, pose[k]) for side, pose, on in (("left", lfoot, lfoot_contact), ("right", rfoot, rfoot_contact)) if on[k]]
-        if not feet:
+        sides = [side for side in ("left", "right") if contact[side][k]]
+        if not sides:
             raise InfeasibleError("mpc", float(t[k]), "no foot in contact: the ZMP has no support polygon")
-        key = tuple((side, *np.round(pose[[0, 1, 3]], 9)) for side, pose in feet)
-        if key not in cache:
-            corners = np.vstack([shrunk[side].corners_world(pose[0], pose[1], pose[3]) for side, pose in feet])
-            cache[key] = polygon_halfplanes(convex_hull(corners))
-        normals[k], offsets[k] = cache[key]
+        key = tuple((side, *rounded[side][k]) for side in sides)
+        if key not in ids:
+            corners = np.vstack([shrunk[side].corners_world(poses[side][k][0], poses[side][k][1], poses[side][k][3])
+                                 for side in sides])
+            ids[key] = len(polygons)
+            polygons.append(polygon_halfplanes(convex_hull(corners)))
+        index.append(ids[key])
+    if not polygons:
+        return SupportPolygons(np.zeros((0, MAX_EDGES, 2)), np.zeros((0, MAX_EDGES)))
+    rows = np.array(index, dtype=np.intp)
+    normals = np.stack([n for n, _ in polygons])[rows]
+    offsets = np.stack([b for _, b in polygons])[rows]
     return SupportPolygons(normals, offsets)
 
 
