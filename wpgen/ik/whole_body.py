@@ -132,10 +132,7 @@ class UnreachableTargetError(InfeasibleError):
 def sole_transform(pose: np.ndarray) -> np.ndarray:
     """4x4 ``T_world_sole`` of a flat sole at pose (x, y, z, yaw) [m, m, m, rad]."""
     c, s = math.cos(pose[3]), math.sin(pose[3])
-    T = np.eye(4)
-    T[:2, :2] = [[c, -s], [s, c]]
-    T[:3, 3] = pose[:3]
-    return T
+    return np.array([[c, -s, 0.0, pose[0]], [s, c, 0.0, pose[1]], [0.0, 0.0, 1.0, pose[2]], [0.0, 0.0, 0.0, 1.0]])
 
 
 def yaw_rotation(yaw: float) -> np.ndarray:
@@ -186,6 +183,8 @@ class WholeBodyIk:
         self._speed_upper = np.array([self.position_limits[name][1] for name in self.speed_limits])
         self._add_tasks()
         self._q_previous: np.ndarray | None = None  # result of the sample before the current state, for _predict
+        self._targets = (np.eye(4), np.eye(4), np.zeros(3), np.eye(3))
+        """(T_world_lsole, T_world_rsole, CoM, R_world_chest) targets of the current sample."""
         self.R_upright_chest = self._upright_chest_rotation()
 
     def _add_tasks(self) -> None:
@@ -238,10 +237,15 @@ class WholeBodyIk:
         self._q_previous = None
 
     def _set_targets(self, lfoot: np.ndarray, rfoot: np.ndarray, com_world: np.ndarray) -> None:
-        self.lfoot_task.T_world_frame = sole_transform(lfoot)
-        self.rfoot_task.T_world_frame = sole_transform(rfoot)
-        self.com_task.target_world = np.asarray(com_world, dtype=float)
-        self.chest_task.R_world_frame = yaw_rotation(mean_yaw(float(lfoot[3]), float(rfoot[3]))) @ self.R_upright_chest
+        """The tasks' targets, kept here too (what placo holds, read back without a copy through the binding)."""
+        T_l, T_r = sole_transform(lfoot), sole_transform(rfoot)
+        com = np.array(com_world, dtype=float)
+        R_chest = yaw_rotation(mean_yaw(float(lfoot[3]), float(rfoot[3]))) @ self.R_upright_chest
+        self.lfoot_task.T_world_frame = T_l
+        self.rfoot_task.T_world_frame = T_r
+        self.com_task.target_world = com
+        self.chest_task.R_world_frame = R_chest
+        self._targets = (T_l, T_r, com, R_chest)
 
     def _limit_speed(self, enabled: bool) -> None:
         """Narrow the position limits of the speed-limited joints to ``q_prev +- v_max dt``, or restore them."""
@@ -269,8 +273,8 @@ class WholeBodyIk:
         """(com, lfoot, rfoot, lfoot_orientation, rfoot_orientation) errors [m, rad] of the current configuration."""
         T_l = self.wrapper.get_T_world_frame(self.frames.left_sole)
         T_r = self.wrapper.get_T_world_frame(self.frames.right_sole)
-        target_l, target_r = self.lfoot_task.T_world_frame, self.rfoot_task.T_world_frame
-        d_com = self.wrapper.com_world() - self.com_task.target_world
+        target_l, target_r, target_com, _ = self._targets
+        d_com = self.wrapper.com_world() - target_com
         d_l, d_r = T_l[:3, 3] - target_l[:3, 3], T_r[:3, 3] - target_r[:3, 3]
         return (
             math.sqrt(d_com @ d_com),
@@ -283,7 +287,7 @@ class WholeBodyIk:
     def errors(self, iterations: int, hard: tuple[float, float, float, float, float] | None = None) -> TaskErrors:
         """Task errors of the current configuration against the current targets (`hard`: known hard-task errors)."""
         R_chest = self.wrapper.get_T_world_frame(self.frames.chest)[:3, :3]
-        chest = rotation_angle(self.chest_task.R_world_frame.T @ R_chest)
+        chest = rotation_angle(self._targets[3].T @ R_chest)
         return TaskErrors(*(hard or self._hard_errors()), chest=chest, iterations=iterations)
 
     def solve(
