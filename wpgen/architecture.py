@@ -100,14 +100,12 @@ def sole_motion(poses: np.ndarray, i: int, dt: float) -> tuple[np.ndarray, np.nd
     """
     lo, hi = max(i - 1, 0), min(i + 1, len(poses) - 1)
     window = np.asarray(poses[lo : hi + 1], float)
-    if len(window) == 3 and abs(window[1, 3] - window[0, 3]) < math.pi and abs(window[2, 3] - window[1, 3]) < math.pi:
-        before, now, after = window
-        v = (after - before) / (2 * dt)
-        a = (after - 2.0 * now + before) / dt**2
-        velocity, acceleration = np.zeros(6), np.zeros(6)
-        velocity[:3], velocity[5] = v[:3], v[3]
-        acceleration[:3], acceleration[5] = a[:3], a[3]
-        return velocity, acceleration
+    if len(window) == 3:
+        before, now, after = window.tolist()
+        if abs(now[3] - before[3]) < math.pi and abs(after[3] - now[3]) < math.pi:
+            v = [(after[j] - before[j]) / (2 * dt) for j in range(4)]
+            a = [(after[j] - 2.0 * now[j] + before[j]) / dt**2 for j in range(4)]
+            return (np.array([v[0], v[1], v[2], 0.0, 0.0, v[3]]), np.array([a[0], a[1], a[2], 0.0, 0.0, a[3]]))
     velocity_rows, acceleration_rows = sole_derivatives(window, dt)
     return velocity_rows[i - lo], acceleration_rows[i - lo]
 
