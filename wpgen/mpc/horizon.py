@@ -74,7 +74,7 @@ class PreviewWindows:
             segment = self.plan.segment_at(t)
         data = self.segment(segment)
         first = int(round((t - data.t0) / self.dt))
-        index = np.clip(first + self._steps, 0, len(data.zmp_ref) - 1)
+        index = np.minimum(np.maximum(first + self._steps, 0), len(data.zmp_ref) - 1)  # np.clip, without its overhead
         return TickData(chi, data.zmp_ref[index], data.polygons.take(index))
 
 
