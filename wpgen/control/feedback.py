@@ -19,6 +19,7 @@ vertical vibration made the IK targets jump out of reach within 0.1 s).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -78,11 +79,11 @@ class ComFeedback:
         self.integral = self.integral + error * self.dt
         if self.ki > 0.0:  # anti-windup: the integral alone never exceeds the clamp
             bound = self.max_correction / self.ki
-            norm = float(np.linalg.norm(self.integral))
+            norm = math.sqrt(self.integral.dot(self.integral))  # np.linalg.norm's own formula, without its overhead
             if norm > bound:
                 self.integral *= bound / norm
         correction = self.kc * error + self.kd * rate + self.ki * self.integral
-        norm = float(np.linalg.norm(correction))
+        norm = math.sqrt(correction.dot(correction))
         if norm > self.max_correction:
             correction *= self.max_correction / norm
         return np.asarray(com_next, float) + correction

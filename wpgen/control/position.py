@@ -30,6 +30,9 @@ from wpgen.timing import Timings
 STANCE_OFFSET_DECAY = 0.1
 """Time constant [s] with which a lifted foot's offset to its plan fades during the swing."""
 
+PLANAR = np.array([0, 1, 3])
+"""x, y and yaw of a sole pose (x, y, z, yaw): what a stance offset corrects."""
+
 
 class PositionController:
     """IK + CoM feedback, commanding MuJoCo's position actuators.
@@ -90,7 +93,7 @@ class PositionController:
                 offset = self._stance_offset[foot] * self._offset_decay
                 self._stance_offset[foot] = offset
             target = planned.copy()
-            target[[0, 1, 3]] += offset
+            target[PLANAR] += offset
             targets.append(target)
         return targets[0], targets[1]
 

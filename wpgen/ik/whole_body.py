@@ -50,6 +50,9 @@ from wpgen.params import DT, IkParams
 from wpgen.planner.angles import mean_yaw
 from wpgen.robot import Robot
 
+BASE_QUAT_WXYZ = np.array([6, 3, 4, 5])
+"""Where placo's configuration holds the base quaternion's w, x, y, z (it stores x, y, z, w after the position)."""
+
 UNLIMITED_SPEED = 1.0e3
 """A URDF joint speed limit at or above this [rad/s] means "no limit" (iCub's URDF writes 50000)."""
 
@@ -408,7 +411,7 @@ class WholeBodyIk:
     def configuration(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(base_position [m], base_quat_wxyz, joint angles in ``robot.joints`` order [rad])."""
         q = self.state_q()
-        return q[:3].copy(), q[[6, 3, 4, 5]].copy(), q[self.joint_indices].copy()
+        return q[:3].copy(), q[BASE_QUAT_WXYZ], q[self.joint_indices]  # fancy indexing copies
 
 
 __all__ = [
