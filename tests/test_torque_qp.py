@@ -280,9 +280,11 @@ def test_an_infeasible_stack_falls_back_to_relaxed_tasks_then_to_the_last_torque
     assert stats["relaxed"] == 1 and stats["held"] == 1 and stats["failed:NumericalError"] == 2
 
 
-def test_updating_clarabel_gives_the_solution_of_a_fresh_solver(robot, params, controller, standing):
+def test_updating_clarabel_gives_the_solution_of_a_fresh_solver(robot, params, standing):
     q, v = standing
-    rebuilt = TorqueQp(robot, params, rebuild=True)
+    with_clarabel = dataclasses.replace(params, torque_qp_backend="clarabel")
+    controller = TorqueQp(robot, with_clarabel)
+    rebuilt = TorqueQp(robot, with_clarabel, rebuild=True)
     for com_acc in ([0.0, 0.0, 0.0], [0.2, -0.1, 0.0], [-0.3, 0.2, 0.1]):
         ref = reference_at(controller, q, v, com_acc=np.array(com_acc))
         np.testing.assert_allclose(controller.solve(q, v, ref, LOADED).tau, rebuilt.solve(q, v, ref, LOADED).tau,
