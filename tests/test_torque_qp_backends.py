@@ -24,7 +24,7 @@ LOADED = {"left": 160.0, "right": 160.0}
 
 TORQUE_TOLERANCE = 1e-5
 """Agreement of a backend's torques with clarabel's [N m] here (measured: 5e-7); clarabel stops at its interior-point
-tolerance (on the 3050 QPs of straight_torque its torques differed from daqp's and quadprog's by up to 1.1e-3 N m)."""
+tolerance (on the 3050 QPs of straight_torque its torques differed from daqp's and quadprog's by up to 4.2e-4 N m)."""
 
 WRENCH_TOLERANCE = 1e-4
 """Same, contact wrenches [N, N m] (measured: 7e-7)."""

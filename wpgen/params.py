@@ -200,7 +200,7 @@ class ControllerParams:
                                     "(the paper: 100 Hz); the MPC and the references stay at 10 ms, the torque is held "
                                     "between QP solves", bounds=(1e-4, 0.01, True))
     torque_qp_backend: str = param("daqp", "-", "torque mode: the QP solver (wpgen/control/qp/; measured on "
-                                   "straight_torque's QPs: daqp 0.04 ms, quadprog 0.18, clarabel 0.95 per solve)",
+                                   "straight_torque's QPs: daqp 0.07 ms, quadprog 0.17, clarabel 0.79 per solve)",
                                    choices=("clarabel", "daqp", "quadprog"))
     settle_time: float = param(0.5, "s", "the robot stands on its initial configuration this long before t = 0",
                                bounds=(0.0, 10.0, True))

@@ -3,10 +3,11 @@
 As the MPC's (:mod:`wpgen.mpc.backends`) and qpsolvers': every backend solves the same QP
 (:mod:`wpgen.control.qp.base`), a backend whose package is not installed is not available
 (``available_backends()``), and ``controller.torque_qp_backend`` picks one. ``daqp`` is the
-default: on the QPs of straight_torque (3050 solves, 29-35 variables, 9-15 equalities, 57-68
-inequalities) it took 0.039 ms p50 against clarabel's 0.95 and quadprog's 0.18, with the same
-solution (torques within 1.1e-3 N m of clarabel's, its cost never higher by more than 1e-10:
-clarabel's own tolerance) and the same infeasible solves.
+default: on the QPs of the first 30 s of straight_torque (3050 solves, 29-35 variables, 9-15
+equalities, 11-22 contact rows, 23 bounded torques) a call took 0.074 ms p50 (1 iteration)
+against clarabel's 0.79 and quadprog's 0.17, with the same solution (torques within 4.2e-4 N m
+of clarabel's, 8.5e-4 on talos_straight's QPs; daqp's cost never higher than clarabel's by more
+than 1e-10: clarabel's own tolerance) and the same infeasible solves.
 
 Not registered, by measurement on those QPs: proxsuite's dense solver, warm started (0.14 ms
 p50, but 3 solves left unsolved at ``eps_abs`` 1e-9, 849 when started cold), and piqp's dense
