@@ -43,7 +43,10 @@ def segment_preview(schedule: ContactSchedule, soles: dict[str, SoleRectangle], 
     lcontact = lcontact | (neither & schedule.lfoot_contact)  # a foot touching for one sample only
     rcontact = rcontact | (neither & schedule.rfoot_contact)
     polygons = support_polygons(schedule.t, schedule.lfoot, schedule.rfoot, lcontact, rcontact, soles, margin)
-    return SegmentPreview(float(schedule.t[0]), np.asarray(schedule.zmp_ref, float), polygons)
+    zmp_ref = np.array(schedule.zmp_ref, float)
+    for array in (zmp_ref, polygons.normals, polygons.offsets):  # ticks may hand out views of them
+        array.setflags(write=False)
+    return SegmentPreview(float(schedule.t[0]), zmp_ref, polygons)
 
 
 class PreviewWindows:
@@ -74,6 +77,10 @@ class PreviewWindows:
             segment = self.plan.segment_at(t)
         data = self.segment(segment)
         first = int(round((t - data.t0) / self.dt))
+        if first >= 0 and first + self.horizon < len(data.zmp_ref):  # inside the segment: read-only views
+            window = slice(first + 1, first + 1 + self.horizon)
+            polygons = SupportPolygons(data.polygons.normals[window], data.polygons.offsets[window])
+            return TickData(chi, data.zmp_ref[window], polygons)
         index = np.minimum(np.maximum(first + self._steps, 0), len(data.zmp_ref) - 1)  # np.clip, without its overhead
         return TickData(chi, data.zmp_ref[index], data.polygons.take(index))
 

@@ -105,12 +105,12 @@ class RecedingMpc:
                 self._statuses[f"{name}: error"] += 1
                 continue
             self._statuses[f"{name}: {solution.status}"] += 1
-            if solution.solved and np.all(np.isfinite(solution.jerk)):
+            if solution.solved and np.isfinite(solution.jerk).all():  # array methods: np.all and np.max cost more
                 if name == self.names[0]:
                     self._iterations.append(solution.iterations)
                 else:
                     self._fallbacks.append((t, name))
-                self._preview_slack_max = max(self._preview_slack_max, float(np.max(solution.slack)))
+                self._preview_slack_max = max(self._preview_slack_max, float(solution.slack.max()))
                 return solution.jerk, max(0.0, float(solution.slack[0]))
             failures.append(f"{name}: {solution.status}")
         raise SolverError("mpc", t, "every QP backend failed (" + "; ".join(failures) + ")")
@@ -206,7 +206,7 @@ def _check_balance(t: float, com: np.ndarray, tick: TickData, times: list[float]
     Raises:
         InfeasibleError: Names the time, the distance and since when the ZMP used slack.
     """
-    outside = -np.min(tick.polygons.offsets[0] - tick.polygons.normals[0] @ com)
+    outside = -(tick.polygons.offsets[0] - tick.polygons.normals[0] @ com).min()
     if outside <= LOST_BALANCE_DISTANCE:
         return
     slack_arr = np.asarray(slack)
