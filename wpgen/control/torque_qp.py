@@ -1,4 +1,4 @@
-"""The stack-of-tasks torque QP of paper III-C (eq. 20-28), solved by clarabel.
+"""The stack-of-tasks torque QP of paper III-C (eq. 20-28), solved by a dense QP backend (daqp by default).
 
 Formulation: the paper's eq. 23. The decision variables are the control input
 u = (tau (23), f_l (6), f_r (6)), the wrenches only of the feet in contact; the
@@ -11,8 +11,8 @@ included (:mod:`wpgen.control.dynamics`; the robot description's values,
 :mod:`wpgen.control.model`). Why this form rather than nu_dot as extra variables bound
 by the dynamics equality: it is the paper's, and it is the smallest QP
 (35 variables in double support, 29 in single support, against 64 + 29 dynamics rows);
-the price is dense blocks (M^-1 couples everything), which clarabel's factorisation
-handles at this size. The dynamics therefore hold exactly at every solution.
+the price is dense blocks (M^-1 couples everything), which dense solvers handle at this
+size. The dynamics therefore hold exactly at every solution.
 
 - High priority, equalities (eq. 24): the CoM linear acceleration and each foot's 6D
   acceleration (eq. 20-22) equal feedforward + PD (SO(3) PD for orientations). A foot in
@@ -27,7 +27,8 @@ handles at this size. The dynamics therefore hold exactly at every solution.
   dynamics: the torque realising s_ddot* includes g), ``torque_weight`` ||tau||^2 and the
   load-switching term w_f (F_r ||f_l||^2 + F_l ||f_r||^2), all halved.
 - Constraints: eq. 27 per foot in contact (:mod:`wpgen.control.contacts`) and the motors'
-  torque limits (the tighter of the robot's effort limits, ``robot.actuation``, and ``torque_max``). The solution is clipped
+  torque limits (the tighter of the robot's effort limits, ``robot.actuation``, and ``torque_max``), bounds on
+  the torque variables (an active-set backend's simple bounds). The solution is clipped
   to the limits before it is applied; how often and by how much the QP's own (unclipped) solution
   exceeded them is counted (``limits`` of :meth:`TorqueQp.statistics`): beyond the solver's tolerance
   it means the limit rows did not hold.
@@ -35,12 +36,13 @@ handles at this size. The dynamics therefore hold exactly at every solution.
   normal force exceeds ``contact_force_min`` (2 N; 20 N left the robot hovering). A foot that
   is not a contact has no wrench variable: its wrench is zero by construction.
 
-Fallbacks, counted in ``counts``: if clarabel does not solve the stack, every high-priority
+Fallbacks, counted in ``counts``: if the backend does not solve the stack, every high-priority
 task is moved to the cost (with the contact and torque constraints only, the QP is always
 feasible: tau = 0, f_z = f_min); if that fails too the last torque is held.
 
-One clarabel solver is kept per structure (which feet are contacts, which tasks are strict):
-the few structures of a walk are built once and then only updated (:mod:`wpgen.control.qp`).
+One backend is kept per structure (which feet are contacts, which tasks are strict): the few
+structures of a walk are built once and then only updated (``controller.torque_qp_backend``,
+:mod:`wpgen.control.qp`).
 """
 
 from __future__ import annotations
@@ -55,7 +57,7 @@ from wpgen.actuation import BASE_NV
 from wpgen.control.contacts import ROWS_PER_FOOT, ContactRows, contact_rows
 from wpgen.control.dynamics import FEET, DynamicsTerms, WholeBodyDynamics
 from wpgen.control.model import control_model
-from wpgen.control.qp import FixedQp, QpResult
+from wpgen.control.qp import DenseQp, QpResult, make_qp
 from wpgen.control.tasks import linear_pd, pose_pd, rotation_pd, yaw_rotation
 from wpgen.control.torque_types import TorqueCommand, TorqueReference
 from wpgen.params import DT, ControllerParams
@@ -68,7 +70,7 @@ TASKS = ("com", "left", "right")
 
 TORQUE_LIMIT_TOLERANCE = 1e-6
 """An unclipped QP torque beyond its limit by more than this [N m] counts as clipped (clarabel's own
-feasibility tolerance is ~1e-8 relative)."""
+feasibility tolerance is ~1e-8 relative, daqp's is set to 1e-9)."""
 
 
 @dataclass(frozen=True)
@@ -81,10 +83,11 @@ class TaskRow:
 
 @dataclass(frozen=True)
 class QpProblem:
-    """The QP of one tick, inspectable: min 1/2 x'Px + g'x, A_eq x = b_eq, A_in x <= b_in.
+    """The QP of one tick, inspectable: min 1/2 x'Px + g'x, A_eq x = b_eq, A_in x <= b_in, lower <= x <= upper.
 
     Attributes:
         P, g, A_eq, b_eq, A_in, b_in: Dense data over x = (tau, wrenches of ``active`` feet, contact frame axes).
+        lower, upper: (n,) bounds of x: the torque limits [N m], +-inf on the wrenches.
         nu_dot_map: (N, n0): nu_dot = N x + n0 (eq. 23).
         active: Feet that are contacts; strict: tasks held as equalities.
         key: The structure (feet in contact, strict tasks) that fixes the sparsity.
@@ -96,6 +99,8 @@ class QpProblem:
     b_eq: np.ndarray
     A_in: np.ndarray
     b_in: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
     nu_dot_map: tuple[np.ndarray, np.ndarray]
     active: dict[str, bool]
     strict: dict[str, bool]
@@ -105,6 +110,47 @@ class QpProblem:
         return (*(self.active[f] for f in FEET), *(self.strict[t] for t in TASKS))
 
 
+TASK_ROWS = {"com": slice(0, 3), "left": slice(3, 9), "right": slice(9, 15), "torso": slice(15, 18)}
+"""Rows of the stacked tasks (CoM, feet, chest orientation); the posture's follow from POSTURE_ROW."""
+
+POSTURE_ROW = 18
+
+
+class QpLayout:
+    """Where the blocks of the QP of one structure are: the columns of each wrench, the soft and the hard task rows.
+
+    Args:
+        nv: Velocity dimension (the joints are nv - 6).
+        feet: The feet in contact, in FEET order (a wrench of 6 variables each, after the joint torques).
+        strict: Per task of TASKS, held as an equality (else in the cost with ``torque_relaxed_weight``).
+        params: The weights (``torso_weight``, ``torque_posture_weight``, ``torque_relaxed_weight``,
+            ``torque_weight``).
+    """
+
+    def __init__(self, nv: int, feet: tuple[str, ...], strict: dict[str, bool], params: ControllerParams) -> None:
+        nj = nv - BASE_NV
+        self.feet = feet
+        self.n = nj + WRENCH * len(feet)
+        self.wrenches = [(foot, slice(nj + WRENCH * i, nj + WRENCH * (i + 1))) for i, foot in enumerate(feet)]
+        """(foot, its wrench's columns of x)."""
+        self.rhs = np.zeros((nv, self.n + 1))
+        """[S^T, J_c^T, -h] of eq. 23: S^T written here, the rest every tick."""
+        self.rhs[BASE_NV:, :nj] = np.eye(nj)
+        posture = np.arange(POSTURE_ROW, POSTURE_ROW + nj)
+        soft = [(np.arange(15, 18), params.torso_weight), (posture, params.torque_posture_weight)]
+        soft += [(np.arange(TASK_ROWS[t].start, TASK_ROWS[t].stop), params.torque_relaxed_weight)
+                 for t in TASKS if not strict[t]]
+        self.soft = np.concatenate([rows for rows, _ in soft])
+        """Stacked task rows in the cost: chest, posture, then the relaxed tasks."""
+        self.root = np.concatenate([np.full(len(rows), np.sqrt(weight)) for rows, weight in soft])
+        """Square root of each soft row's weight."""
+        hard = [np.arange(TASK_ROWS[t].start, TASK_ROWS[t].stop) for t in TASKS if strict[t]]
+        self.hard = np.concatenate(hard) if hard else np.zeros(0, dtype=int)
+        """Stacked task rows held as equalities (eq. 24)."""
+        self.diagonal = np.full(self.n, params.torque_weight)
+        """The regularisation added to P's diagonal (the wrenches' entries set every tick from the load)."""
+
+
 class TorqueQp:
     """Stack-of-tasks torque controller (paper III-C) on the measured state.
 
@@ -112,7 +158,8 @@ class TorqueQp:
         robot: The robot (Pinocchio model, joints, soles, chest frame, joint drives): the QP's whole model.
         params: Gains, weights and thresholds (``ControllerParams``: the ``torque_*`` fields and the WBC ones).
         dt: QP period [s]; informative (the QP is static), e.g. for the caller's torque hold.
-        rebuild: Build clarabel anew every tick instead of updating it (to measure what updating buys).
+        rebuild: Build the backend's solver anew every tick instead of updating it (clarabel: to measure what
+            updating buys).
     """
 
     def __init__(self, robot: Robot, params: ControllerParams, dt: float = DT, *, rebuild: bool = False) -> None:
@@ -133,8 +180,18 @@ class TorqueQp:
         }
         self.R_upright_chest = self.control.R_world_chest_upright
         self._joint_selection = np.eye(self.nv)[BASE_NV:]
-        self._inequality_cache: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray]] = {}
-        self._solvers: dict[tuple[bool, ...], FixedQp] = {}
+        self._contact_gains = (np.full(6, params.torque_contact_kp), np.full(6, params.torque_contact_kd))
+        self._swing_gains = (np.asarray(params.torque_feet_kp, float), np.asarray(params.torque_feet_kd, float))
+        self._below_sole = np.array([0.0, 0.0, self.dynamics.depth])
+        self._touchdown = np.array([0.0, 0.0, params.torque_touchdown_depth])
+        self._zero = np.zeros(6)
+        for constant in (*self._contact_gains, *self._swing_gains, self._below_sole, self._touchdown, self._zero):
+            constant.setflags(write=False)
+        self._task_J = np.zeros((POSTURE_ROW, self.nv))
+        self._task_r = np.zeros(POSTURE_ROW + self.nj)
+        self._layouts: dict[tuple[bool, ...], QpLayout] = {}
+        self._inequality_cache: dict[tuple[str, ...], tuple[np.ndarray, ...]] = {}
+        self._solvers: dict[tuple[bool, ...], DenseQp] = {}
         self.last_tau = np.zeros(self.nj)
         self.counts: Counter[str] = Counter()
         self.timings = Timings()
@@ -163,20 +220,21 @@ class TorqueQp:
         tasks = self.task_rows(terms, ref, active, q[7:], v[BASE_NV:])
         problem = self.build(terms, tasks, ref.left_load, active, strict)
         result = self._solve(problem)
-        status, solve_time, iterations = "solved", result.solve_time, result.iterations
-        if not result.ok:
+        status, solve_time, iterations, ok = "solved", result.solve_time, result.iterations, result.ok
+        if not ok:
             self.counts[f"failed:{result.status}"] += 1
             problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False))
             result = self._solve(problem)
-            status, solve_time = "relaxed", solve_time + result.solve_time
-            if not result.ok:
+            status, solve_time, ok = "relaxed", solve_time + result.solve_time, result.ok
+            if not ok:
                 self.counts[f"failed:{result.status}"] += 1
         excess = 0.0
-        if result.ok:
-            excess = float(np.max(np.abs(result.x[: self.nj]) - self.tau_max, initial=0.0))
+        if ok:
+            x_tau = result.x[: self.nj]
+            excess = float(np.max(np.abs(x_tau) - self.tau_max, initial=0.0))
             self.excess_max = max(self.excess_max, excess)
             self.clipped_solves += int(excess > TORQUE_LIMIT_TOLERANCE)
-            tau = np.clip(result.x[: self.nj], -self.tau_max, self.tau_max)
+            tau = np.minimum(np.maximum(x_tau, -self.tau_max), self.tau_max)  # np.clip, without its overhead
             N, n0 = problem.nu_dot_map
             nu_dot = N @ result.x + n0
             wrenches = self._world_wrenches(result.x, active, terms)
@@ -196,10 +254,10 @@ class TorqueQp:
                              tick_time=tick, nu_dot=nu_dot, model_time=model_time, torque_excess=excess)
 
     def statistics(self) -> dict[str, object]:
-        """Counts per status (and per failed clarabel status), structures built, the torque limits (``limits``:
+        """Counts per status (and per failed backend status), structures built, the torque limits (``limits``:
         ``clipped_solves``, solves whose unclipped torque exceeded a limit by more than TORQUE_LIMIT_TOLERANCE,
         and ``excess_max`` [N m], the largest excess of any solve, 0 when every solve kept within), and the
-        timings [ms] of qp (clarabel) / model / tick."""
+        timings [ms] of qp (the backend) / model / tick."""
         return {"counts": dict(self.counts), "structures": len(self._solvers),
                 "limits": {"clipped_solves": self.clipped_solves, "excess_max": self.excess_max},
                 "timings": self.timings.summary()}
@@ -213,24 +271,21 @@ class TorqueQp:
         com_acc = linear_pd(ref.com_acc, ref.com_vel, ref.com, terms.com_vel, terms.com, p.torque_com_kp,
                             p.torque_com_kd)
         rows = {"com": TaskRow(terms.com_jacobian, com_acc - terms.com_drift)}
-        below_sole = np.array([0.0, 0.0, self.dynamics.depth])
         for foot in FEET:
             plan, frame = ref.foot(foot), terms.feet[foot]
             R_ref = yaw_rotation(plan.pose[3])
-            position_ref = plan.pose[:3] + below_sole  # the contact frame of a flat sole
+            position_ref = plan.pose[:3] + self._below_sole  # the contact frame of a flat sole
             if active[foot]:  # rigid contact: zero acceleration plus a small PD towards the plan
-                kp, kd = np.full(6, p.torque_contact_kp), np.full(6, p.torque_contact_kd)
-                acc_ff, vel_ref = np.zeros(6), np.zeros(6)
+                (kp, kd), acc_ff, vel_ref = self._contact_gains, self._zero, self._zero
             else:
-                kp, kd = np.asarray(p.torque_feet_kp), np.asarray(p.torque_feet_kd)
-                acc_ff, vel_ref = plan.acceleration, plan.velocity
+                (kp, kd), acc_ff, vel_ref = self._swing_gains, plan.acceleration, plan.velocity
                 if plan.contact:  # planned down but the floor does not push yet: aim below the floor
-                    position_ref = position_ref - np.array([0.0, 0.0, p.torque_touchdown_depth])
+                    position_ref = position_ref - self._touchdown
             acc = pose_pd(acc_ff, vel_ref, position_ref, R_ref, frame.velocity, frame.position, frame.rotation, kp, kd)
             rows[foot] = TaskRow(frame.jacobian, acc - frame.drift)
         chest = terms.chest
         R_chest_ref = yaw_rotation(ref.torso_yaw) @ self.R_upright_chest
-        torso_acc = rotation_pd(np.zeros(3), np.zeros(3), R_chest_ref, chest.velocity[3:], chest.rotation,
+        torso_acc = rotation_pd(self._zero[:3], self._zero[:3], R_chest_ref, chest.velocity[3:], chest.rotation,
                                 p.torque_torso_kp, p.torque_torso_kd)
         rows["torso"] = TaskRow(chest.jacobian[3:], torso_acc - chest.drift[3:])
         posture_acc = p.torque_posture_kp * (ref.posture - q_joints) - p.torque_posture_kd * v_joints
@@ -242,76 +297,80 @@ class TorqueQp:
     def build(self, terms: DynamicsTerms, tasks: dict[str, TaskRow], left_load: float, active: dict[str, bool],
               strict: dict[str, bool]) -> QpProblem:
         """The QP of eq. 28 in u = (tau, wrenches of the ``active`` feet), tasks in ``strict`` as equalities."""
-        p = self.params
-        feet = [foot for foot in FEET if active[foot]]
-        n = self.nj + WRENCH * len(feet)
-        # nu_dot = M^-1 (S^T tau + J_c^T f - h) = N x + n0 (eq. 23)
-        rhs = np.zeros((self.nv, n + 1))
-        rhs[BASE_NV:, : self.nj] = np.eye(self.nj)
-        for i, foot in enumerate(feet):
-            rhs[:, self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = terms.feet[foot].jacobian_local.T
+        layout = self._layout(active, strict)
+        n = layout.n
+        # nu_dot = M^-1 (S^T tau + J_c^T f - h) = N x + n0 (eq. 23); rhs = [S^T, J_c^T, -h], S^T written once
+        rhs = layout.rhs
+        for foot, columns in layout.wrenches:
+            rhs[:, columns] = terms.feet[foot].jacobian_local.T
         rhs[:, n] = -terms.bias
         # numpy's LU, not scipy's Cholesky: scipy's threaded OpenBLAS took 30 ms here on the shared 2 cores.
         solved = np.linalg.solve(terms.mass_matrix, rhs)
         N, n0 = solved[:, :n], solved[:, n]
 
-        # Every task at once: J nu_dot(x) = r  <=>  (J N) x = r - J n0 (the posture's J selects the joints).
-        names = [*TASKS, "torso"]
-        J = np.vstack([tasks[t].J for t in names])
-        JN = J @ solved
-        sizes = [len(tasks[t].r) for t in names]
-        splits = np.cumsum(sizes)[:-1]
-        G_all = dict(zip(names, np.split(JN[:, :n], splits)))
-        r_all = dict(zip(names, np.split(np.concatenate([tasks[t].r for t in names]) - JN[:, n], splits)))
-        G_all["posture"], r_all["posture"] = N[BASE_NV:], tasks["posture"].r - n0[BASE_NV:]
-        weights = {"torso": p.torso_weight, "posture": p.torque_posture_weight}
-        weights.update({t: p.torque_relaxed_weight for t in TASKS if not strict[t]})
-        soft = list(weights)
-        root = np.concatenate([np.full(len(r_all[t]), np.sqrt(weights[t])) for t in soft])
-        G = np.vstack([G_all[t] for t in soft]) * root[:, None]
-        r = np.concatenate([r_all[t] for t in soft]) * root
+        # Every task at once: J nu_dot(x) = r  <=>  (J N) x = r - J n0 (the posture's J selects the joints): the
+        # rows of [J N, J n0] in TASK_ROWS order, the posture's last.
+        J, r = self._task_J, self._task_r
+        for name, rows in TASK_ROWS.items():
+            J[rows], r[rows] = tasks[name].J, tasks[name].r
+        r[POSTURE_ROW:] = tasks["posture"].r
+        JN = np.empty((len(r), n + 1))
+        JN[:POSTURE_ROW] = J @ solved
+        JN[POSTURE_ROW:] = solved[BASE_NV:]
+        target = r - JN[:, n]
+        G = JN[layout.soft, :n] * layout.root[:, None]
         P = G.T @ G
-        g = -(G.T @ r)
-        diagonal = np.full(n, p.torque_weight)
+        g = -(G.T @ (target[layout.soft] * layout.root))
+        diagonal = layout.diagonal.copy()
         loads = {"left": 1.0 - left_load, "right": left_load}  # F_r weighs ||f_l||^2, F_l weighs ||f_r||^2
-        for i, foot in enumerate(feet):
-            diagonal[self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = p.force_weight * loads[foot] + 1e-9
-        P[np.diag_indices(n)] += diagonal
-        A_in, b_in = self._inequalities(tuple(feet))
-        hard = [t for t in TASKS if strict[t]]
-        A_eq = np.vstack([G_all[t] for t in hard]) if hard else np.zeros((0, n))
-        b_eq = np.concatenate([r_all[t] for t in hard]) if hard else np.zeros(0)
-        return QpProblem(P=P, g=g, A_eq=A_eq, b_eq=b_eq, A_in=A_in, b_in=b_in, nu_dot_map=(N, n0),
-                         active=dict(active), strict=dict(strict))
+        for foot, columns in layout.wrenches:
+            diagonal[columns] = self.params.force_weight * loads[foot] + 1e-9
+        P.flat[:: n + 1] += diagonal
+        A_in, b_in, lower, upper = self._inequalities(layout.feet)
+        return QpProblem(P=P, g=g, A_eq=JN[layout.hard, :n], b_eq=target[layout.hard], A_in=A_in, b_in=b_in,
+                         lower=lower, upper=upper, nu_dot_map=(N, n0), active=dict(active), strict=dict(strict))
 
-    def _inequalities(self, feet: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
-        """Constant rows ``A_in x <= b_in``: eq. 27 for each foot in ``feet``, then the torque limits."""
+    def _layout(self, active: dict[str, bool], strict: dict[str, bool]) -> QpLayout:
+        """The :class:`QpLayout` of one structure, built on its first use."""
+        key = (*(active[f] for f in FEET), *(strict[t] for t in TASKS))
+        layout = self._layouts.get(key)
+        if layout is None:
+            layout = self._layouts[key] = QpLayout(self.nv, tuple(f for f in FEET if active[f]), strict, self.params)
+        return layout
+
+    def _inequalities(self, feet: tuple[str, ...]) -> tuple[np.ndarray, ...]:
+        """Constant ``A_in, b_in, lower, upper``: the rows of eq. 27 for each foot in ``feet``, the torque limits as
+        bounds (+-inf on the wrenches)."""
         cached = self._inequality_cache.get(feet)
         if cached is not None:
             return cached
         n = self.nj + WRENCH * len(feet)
         m_contact = ROWS_PER_FOOT * len(feet)
-        A_in = np.zeros((m_contact + 2 * self.nj, n))
-        b_in = np.empty(m_contact + 2 * self.nj)
+        A_in = np.zeros((m_contact, n))
+        b_in = np.empty(m_contact)
         for i, foot in enumerate(feet):
             rows = slice(ROWS_PER_FOOT * i, ROWS_PER_FOOT * (i + 1))
             A_in[rows, self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = self.contact[foot].C
             b_in[rows] = self.contact[foot].b
-        A_in[m_contact : m_contact + self.nj, : self.nj] = np.eye(self.nj)
-        A_in[m_contact + self.nj :, : self.nj] = -np.eye(self.nj)
-        b_in[m_contact:] = np.concatenate([self.tau_max, self.tau_max])
-        A_in.setflags(write=False)
-        b_in.setflags(write=False)
-        self._inequality_cache[feet] = (A_in, b_in)
-        return A_in, b_in
+        upper = np.full(n, np.inf)
+        upper[: self.nj] = self.tau_max
+        lower = -upper
+        arrays = (A_in, b_in, lower, upper)
+        for array in arrays:
+            array.setflags(write=False)
+        self._inequality_cache[feet] = arrays
+        return arrays
 
     def _solve(self, problem: QpProblem) -> QpResult:
         solver = self._solvers.get(problem.key)
         if solver is None:
             eq_mask = np.ones(problem.A_eq.shape, dtype=bool)
             in_mask = problem.A_in != 0.0
-            solver = self._solvers[problem.key] = FixedQp(problem.P.shape[0], eq_mask, in_mask, rebuild=self.rebuild)
-        return solver.solve(problem.P, problem.g, problem.A_eq, problem.b_eq, problem.A_in, problem.b_in)
+            bounded = np.isfinite(problem.upper)
+            solver = self._solvers[problem.key] = make_qp(self.params.torque_qp_backend, problem.P.shape[0], eq_mask,
+                                                          in_mask, bounded, rebuild=self.rebuild)
+        return solver.solve(problem.P, problem.g, problem.A_eq, problem.b_eq, problem.A_in, problem.b_in,
+                            problem.lower, problem.upper)
 
     def _world_wrenches(self, x: np.ndarray, active: dict[str, bool], terms: DynamicsTerms) -> dict[str, np.ndarray]:
         """Wrench per foot in world axes at the contact point (zeros for a foot that is not a contact)."""
@@ -327,4 +386,4 @@ class TorqueQp:
         return out
 
 
-__all__ = ["QpProblem", "TORQUE_LIMIT_TOLERANCE", "TaskRow", "TorqueQp"]
+__all__ = ["QpLayout", "QpProblem", "TASK_ROWS", "TORQUE_LIMIT_TOLERANCE", "TaskRow", "TorqueQp"]
