@@ -100,3 +100,45 @@ def test_wheel_plans_simulates_and_reports_outside_the_checkout(wheel: Path, tmp
     assert info["completed"] and not info["fell"]
     run([wpgen, "report", "runs/tiny", "--modes", "torque", "--video-seconds", "0", "--quiet"], work, env)
     assert (work / "reports" / "tiny" / "index.html").is_file()
+
+
+ROBOT_WALK = """\
+name: {robot}_tiny
+description: a few seconds of joystick walk, enough to plan and simulate the robot from the wheel
+robot: {robot}
+duration: 6.0
+reference:
+  kind: joystick
+  keyframes:
+    - {{t: 0.0, x: 0.0, y: 0.0}}
+    - {{t: 0.5, x: 1.0, y: 0.0}}
+    - {{t: 2.0, x: 0.0, y: 0.0}}
+"""
+
+
+@pytest.mark.parametrize("robot", ["talos", "g1"])
+def test_wheel_plans_and_simulates_the_other_robots(wheel: Path, tmp_path: Path, robot: str) -> None:
+    """Issue 20: Talos' and the G1's descriptions install with the wheel (their URDFs and meshes from the declared
+    example-robot-data), and a fresh venv plans and simulates each outside the checkout."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    env["MUJOCO_GL"] = env.get("MUJOCO_GL", "egl")
+    venv = tmp_path / "venv"
+    run([sys.executable, "-m", "venv", "--without-pip", str(venv)], tmp_path, env)
+    python, site_packages = venv_paths(venv)
+    run([sys.executable, "-m", "pip", "--python", str(python), "install", "--no-deps", "--no-index", "--quiet",
+         str(wheel)], tmp_path, env)
+    outer = sorted({sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]})
+    (site_packages / "_wpgen_test_deps.pth").write_text(
+        "".join(f"import site; site.addsitedir({path!r})\n" for path in outer))
+    work = tmp_path / "work"
+    work.mkdir()
+    where = run([str(python), "-c", "import wpgen.robot as r; print(r.MODELS_DIR)"], work, env)
+    models = Path(where.stdout.split()[0])
+    assert models.is_relative_to(site_packages) and (models / robot / "robot.yaml").is_file()
+    scenario = work / f"{robot}.yaml"
+    scenario.write_text(ROBOT_WALK.format(robot=robot))
+    wpgen = str(venv / "bin" / "wpgen")
+    run([wpgen, "plan", str(scenario), "--quiet"], work, env)
+    run([wpgen, "simulate", f"runs/{robot}_tiny", "--mode", "position", "--quiet"], work, env)
+    info = json.loads((work / "runs" / f"{robot}_tiny" / "sim_position.json").read_text())
+    assert info["completed"] and not info["fell"]
