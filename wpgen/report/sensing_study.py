@@ -22,6 +22,8 @@ from pathlib import Path
 from typing import Any
 
 from wpgen.report.sensing import PUSH_FILE, SEED_FILE, STEP_FILE, WORLDS  # noqa: E402  (the report reads them)
+ACCEPTANCE_FILE = "icub_acceptance.json"
+"""Issue 18's acceptance sweeps summed (scenarios/sweeps/icub_acceptance_*.yaml)."""
 
 STEP_DURATIONS = (1.3, 1.0, 0.8, 0.7, 0.6, 0.5, 0.4)
 PUSH_CASES = (("double", 1), ("double", -1), ("single", 1), ("single", -1))
@@ -136,7 +138,9 @@ def seed_table(folders: list[Path]) -> dict[str, Any]:
                      "yaw_per_m_max": stat(m("est_yaw_drift_per_m"), max),
                      "est_com_rms_mean": stat(m("est_com_rms"), statistics.mean),
                      "est_com_rms_max": stat(m("est_com_rms"), max),
-                     "rtf_mean": stat(m("real_time_factor"), statistics.mean)})
+                     "rtf_mean": stat(m("real_time_factor"), statistics.mean),
+                     "self_collisions": stat(m("self_collisions"), sum),
+                     "commands_not_ok_max": stat(m("commands_not_ok"), max)})
     rows.sort(key=lambda r: (r["mode"], "unseen" in bases.get(r["scenario"], ""), r["scenario"]))  # public first
     return {"folders": [str(f) for f in folders], **_load_env(), "rows": rows}
 
@@ -154,6 +158,19 @@ def markdown(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def acceptance_markdown(rows: list[dict[str, Any]]) -> str:
+    """Issue 18's acceptance table: falls over the seeds, CoM RMS, landing, self-collisions, commands not solved."""
+    f = lambda v, scale=1e3, d=1: "—" if v is None else f"{scale * v:.{d}f}"  # noqa: E731
+    lines = ["| scenario | mode | falls / seeds | CoM RMS mean / worst [mm] | landing worst [mm] | self-collisions "
+             "| commands not ok (worst seed) |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['scenario']} | {r['mode']} | {r['falls']} / {r['runs']}"
+                     + (f" ({r['failed']} failed)" if r["failed"] else "")
+                     + f" | {f(r['com_rms_mean'])} / {f(r['com_rms_max'])} | {f(r['landing_max'])} | "
+                     f"{f(r['self_collisions'], 1, 0)} | {f(r['commands_not_ok_max'], 1, 0)} |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str]) -> int:
     study = argv[0] if argv else ""
     out = Path(argv[argv.index("--out") + 1]) if "--out" in argv else ROOT / "reports" / "sensing"
@@ -167,8 +184,13 @@ def main(argv: list[str]) -> int:
         data = seed_table(folders)
         _write(out / SEED_FILE, data)
         print(markdown(data["rows"]))
+    elif study == "acceptance":  # python -m wpgen.report.sensing_study acceptance SWEEP_DIR... [--out DIR]
+        folders = [Path(a) for a in argv[1:] if not a.startswith("--") and Path(a).is_dir()]
+        data = seed_table(folders)
+        _write(out / ACCEPTANCE_FILE, data)
+        print(acceptance_markdown(data["rows"]))
     else:
-        print("usage: python -m wpgen.report.sensing_study push|steps|seeds [SWEEP_DIR...] [--out DIR] "
+        print("usage: python -m wpgen.report.sensing_study push|steps|seeds|acceptance [SWEEP_DIR...] [--out DIR] "
               "[--modes position,torque]")
         return 2
     return 0

@@ -148,6 +148,18 @@ def _sections(folder: Path, out: Path) -> tuple[str, list[Section]]:
                                                                       "note"), rows)
         sections.append(Section("threshold", f"Threshold of {search['parameter']}", sweep["spec"].get("description", ""),
                                 (Group(name, (figure,)),), (table,)))
+    elif sweep["spec"].get("random_pushes"):
+        from wpgen.sweep import campaign
+
+        by_walk, overall = campaign.survival(frame), campaign.totals(frame)
+        (out / "campaign.md").write_text(campaign.markdown(overall) + "\n\n" + campaign.markdown(by_walk) + "\n",
+                                         encoding="utf-8")
+        tables = tuple(Table(title, "pushes survived (not fallen stop_after_push later); by magnitude: up to and above "
+                             "half the largest drawn; campaign.md", tuple(rows.columns),
+                             tuple(tuple(_fmt(v) for v in r) for r in rows.itertuples(index=False)))
+                       for title, rows in (("Survival", overall), ("Survival per walk", by_walk)))
+        sections.append(Section("campaign", "Random-push campaign", sweep["spec"].get("description", ""),
+                                (Group(name, tuple(campaign.scatter(frame, out, name))),), tables))
     elif sweep["spec"].get("cases"):
         from wpgen.sweep.robustness import heatmaps, markdown, matrix, walk_limits
 

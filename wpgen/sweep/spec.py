@@ -20,6 +20,11 @@ A robustness matrix (``scenarios/sweeps/robustness_*.yaml``) adds three keys:
       - {knob: delay, level: 10, set: {controller.delay: 10}, seeded: false}
     seeds: 10                       # plant.seed = 0 .. 9 for every case whose randomness enters (seeded, default)
 
+A push campaign (``scenarios/sweeps/push_campaign*.yaml``, issue 19) adds ``random_pushes`` (an axis "push"; see
+:mod:`wpgen.sweep.campaign`):
+
+    random_pushes: {count: 50, seed: 0, t: [2.0, 9.0], force: [0, 100], direction: [-180, 180], duration: 0.1}
+
 A case's label (the ``case`` column) is ``<knob>=<level>``; the levels of one knob are listed from the mildest.
 A case that is ``seeded: false`` (nothing random: ideal sensors and no drawn plant quantity) runs seed 0 only; a
 case with ``modes: [torque]`` (a knob of one mode's drives, e.g. the torque bandwidth) runs in those modes only.
@@ -143,8 +148,34 @@ class Case(_Model):
         return f"{self.knob}={self.level}"
 
 
-SCENARIO_AXIS, CASE_AXIS, SEED_AXIS = "scenario", "case", "plant.seed"
-"""The axes ``scenarios``, ``cases`` and ``seeds`` add (values' keys and results' columns)."""
+class RandomPushes(_Model):
+    """A push campaign: `count` pushes drawn from ``numpy.random.default_rng(seed)``, uniform in each range."""
+
+    count: int = Field(ge=1, le=MAX_VARIANTS)
+    seed: int = Field(0, ge=0)
+    t: tuple[float, float] = Field(description="[s] push start time range")
+    force: tuple[float, float] = Field(description="[N] magnitude range")
+    direction: tuple[float, float] = (-180.0, 180.0)
+    duration: float = Field(0.1, gt=0, le=10, allow_inf_nan=False)
+    body: str = Field("chest", pattern=r"^[A-Za-z0-9_]+$", max_length=64)
+
+    @model_validator(mode="after")
+    def _ranges(self) -> "RandomPushes":
+        for name, (low, high), floor in (("t", self.t, 0.0), ("force", self.force, 0.0),
+                                         ("direction", self.direction, -360.0)):
+            if not (math.isfinite(low) and math.isfinite(high)) or high < low or low < floor:
+                raise FieldProblem(f"random_pushes.{name}", f"give [low, high] with {floor:g} <= low <= high "
+                                                            f"(got [{low}, {high}])")
+        return self
+
+    def draws(self) -> list[dict[str, Any]]:
+        from wpgen.sweep.campaign import draw_pushes
+
+        return draw_pushes(self.count, self.seed, self.t, self.force, self.direction, self.duration, self.body)
+
+
+SCENARIO_AXIS, CASE_AXIS, SEED_AXIS, PUSH_AXIS = "scenario", "case", "plant.seed", "push"
+"""The axes ``scenarios``, ``cases``, ``seeds`` and ``random_pushes`` add (values' keys and results' columns)."""
 
 
 class SweepSpec(_Model):
@@ -156,6 +187,7 @@ class SweepSpec(_Model):
     scenarios: dict[str, str] | None = Field(None, min_length=1, max_length=100)
     cases: list[Case] = Field(default_factory=list, max_length=1000)
     seeds: int | None = Field(None, ge=1, le=1000)
+    random_pushes: RandomPushes | None = None
     modes: list[Literal["plan", "position", "torque"]] = Field(min_length=1)
     set: dict[str, Any] = Field(default_factory=dict)
     vary: dict[str, Union[list[Any], Range]] = Field(default_factory=dict)
@@ -204,6 +236,13 @@ class SweepSpec(_Model):
                                        f"known: {', '.join(sorted(known))}")
         if self.search is not None and self.search.parameter in self.vary:
             raise FieldProblem("search.parameter", f"{self.search.parameter} is both varied and bisected")
+        if self.random_pushes is not None:
+            if self.modes == ["plan"]:
+                raise FieldProblem("random_pushes", "a push campaign needs a simulated mode (position or torque)")
+            if any(path == "pushes" or path.startswith("pushes[") for path in [*self.set, *self.vary]):
+                raise FieldProblem("random_pushes", "random_pushes draws each variant's pushes, which set or vary also give")
+            if self.search is not None:
+                raise FieldProblem("random_pushes", "a push campaign cannot also bisect (search)")
         if self.stop_after_push is not None and self.modes == ["plan"]:
             raise FieldProblem("stop_after_push", "stop_after_push needs a simulated mode (position or torque)")
         if self.grid_size() > MAX_VARIANTS:
@@ -211,13 +250,16 @@ class SweepSpec(_Model):
         return self
 
     def axes(self) -> dict[str, list[Any]]:
-        """Each varied path and its values, in file order: ``scenario`` and ``case`` first, ``plant.seed`` last."""
+        """Each varied path and its values, in file order: ``scenario`` and ``case`` first, then ``vary``'s paths,
+        ``push`` (the campaign's), ``plant.seed`` last."""
         axes: dict[str, list[Any]] = {}
         if self.scenarios is not None:
             axes[SCENARIO_AXIS] = list(self.scenarios)
         if self.cases:
             axes[CASE_AXIS] = [c.label for c in self.cases]
         axes.update({path: v.values() if isinstance(v, Range) else list(v) for path, v in self.vary.items()})
+        if self.random_pushes is not None:
+            axes[PUSH_AXIS] = list(range(self.random_pushes.count))
         if self.seeds is not None:
             axes[SEED_AXIS] = list(range(self.seeds))
         return axes
@@ -275,4 +317,5 @@ def load_sweep(path: str | Path) -> tuple[SweepSpec, Lines]:
     return parse_sweep(text, str(p))
 
 
-__all__ = ["CASE_AXIS", "MAX_VARIANTS", "SCENARIO_AXIS", "SEED_AXIS", "Bisect", "Bound", "Case", "Range", "SweepSpec", "load_sweep", "parse_sweep"]
+__all__ = ["CASE_AXIS", "MAX_VARIANTS", "PUSH_AXIS", "SCENARIO_AXIS", "SEED_AXIS", "Bisect", "Bound", "Case",
+           "RandomPushes", "Range", "SweepSpec", "load_sweep", "parse_sweep"]

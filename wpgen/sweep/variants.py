@@ -20,8 +20,9 @@ import yaml
 from wpgen.errors import ScenarioError
 from wpgen.scenario import load_scenario, parse_scenario
 from wpgen.scenario.yaml_lines import Lines, nearest_line
+from wpgen.sweep.campaign import DRAWN, scenario_push
 from wpgen.sweep.paths import PathError, apply_override, parse_path
-from wpgen.sweep.spec import CASE_AXIS, SCENARIO_AXIS, SEED_AXIS, SweepSpec
+from wpgen.sweep.spec import CASE_AXIS, PUSH_AXIS, SCENARIO_AXIS, SEED_AXIS, SweepSpec
 
 
 @dataclass(frozen=True)
@@ -63,6 +64,7 @@ class Variants:
         self.fixed_of = {name: self._apply(base, spec.set, "set") for name, base in self.bases.items()}
         self.base = next(iter(self.bases.values()))
         self.fixed = next(iter(self.fixed_of.values()))
+        self.pushes = spec.random_pushes.draws() if spec.random_pushes is not None else []
 
     def _line(self, *path: Any) -> int | None:
         return nearest_line(self.lines, path)
@@ -106,9 +108,12 @@ class Variants:
                 except PathError as exc:
                     raise ScenarioError(self.source, f"cases.{index}.set.{path}", str(exc),
                                         self._line("cases", index, "set", path)) from None
-        sections = {SEED_AXIS: "seeds", SCENARIO_AXIS: "scenarios", CASE_AXIS: "cases", **sections}
+        sections = {SEED_AXIS: "seeds", SCENARIO_AXIS: "scenarios", CASE_AXIS: "cases", PUSH_AXIS: "random_pushes",
+                    **{k: "random_pushes" for k in DRAWN}, **sections}
+        if PUSH_AXIS in values:
+            data = apply_override(data, "pushes", [scenario_push(self.pushes[values[PUSH_AXIS]])])
         for path, value in values.items():
-            if path in (SCENARIO_AXIS, CASE_AXIS):
+            if path in (SCENARIO_AXIS, CASE_AXIS, PUSH_AXIS, *DRAWN):
                 continue
             try:
                 data = apply_override(data, path, value)
@@ -134,11 +139,14 @@ class Variants:
 
     def grid(self) -> list[dict[str, Any]]:
         """Every combination of the varied values (file order, the last path varying fastest); an unseeded case
-        runs seed 0 only."""
+        runs seed 0 only; a campaign's push index comes with its drawn values (:data:`~wpgen.sweep.campaign.DRAWN`)."""
         axes = self.spec.axes()
         combos = [dict(zip(axes, combo)) for combo in itertools.product(*axes.values())]
-        return [c for c in combos if not (CASE_AXIS in c and SEED_AXIS in c and c[SEED_AXIS] != 0
-                                          and not self.cases[c[CASE_AXIS]].seeded)]
+        combos = [c for c in combos if not (CASE_AXIS in c and SEED_AXIS in c and c[SEED_AXIS] != 0
+                                            and not self.cases[c[CASE_AXIS]].seeded)]
+        if self.pushes:
+            combos = [{**c, **{k: self.pushes[c[PUSH_AXIS]][k] for k in DRAWN}} for c in combos]
+        return combos
 
     def grid_jobs(self) -> list[Job]:
         sections = {path: "vary" for path in self.spec.vary}
