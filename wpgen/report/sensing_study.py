@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from wpgen.report.sensing import PUSH_FILE, SEED_FILE, STEP_FILE, WORLDS  # noqa: E402  (the report reads them)
+
 ACCEPTANCE_FILE = "icub_acceptance.json"
 """Issue 18's acceptance sweeps summed (scenarios/sweeps/icub_acceptance_*.yaml)."""
 
