@@ -290,17 +290,18 @@ def main(argv: list[str]) -> int:
     import argparse
 
     parser = argparse.ArgumentParser(prog="python -m wpgen.report.push_recovery", description=__doc__.split("\n")[0])
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--out", type=Path, default=None, help="default reports/push_recovery/")
     sub = parser.add_subparsers(dest="study", required=True)
-    sub.add_parser("demo")
-    th = sub.add_parser("thresholds")
+    sub.add_parser("demo", parents=[common])
+    th = sub.add_parser("thresholds", parents=[common])
     th.add_argument("--world", choices=("ideal", "icub"), default="ideal")
     th.add_argument("--mode", action="append", choices=("position", "torque"))
     th.add_argument("--case", action="append", choices=[f"{p}{d}" for p, d in CASES],
                     help="phase and direction, e.g. single+y (default: all)")
     th.add_argument("--tolerance", type=float, default=5.0)
-    ca = sub.add_parser("campaign")
+    ca = sub.add_parser("campaign", parents=[common])
     ca.add_argument("folder", type=Path)
-    parser.add_argument("--out", type=Path, default=None, help="default reports/push_recovery/")
     args = parser.parse_args(argv)
     out = args.out or studies_dir()
     if args.study == "demo":

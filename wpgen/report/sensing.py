@@ -184,28 +184,47 @@ def push_table(data: dict[str, Any]) -> Table:
                  tuple(rows))
 
 
+LOST_COM_RMS = 0.05
+"""[m] a CoM RMS above this is a robot that stopped following its walk (it may stand, stepping in place: measured,
+0.4 s steps under iCub-like sensing, 0.46 m once the estimate's yaw drifted 35 deg), not a walk that tracked it;
+every walk that tracked measured <= 23 mm (README)."""
+
+
+TRACKED_COM_RMS = 0.01
+"""[m] the sensing issue's CoM acceptance (1 cm): the step table also gives the fastest step within it."""
+
+
+def walked(row: dict[str, Any]) -> bool:
+    """A step study's row walked: no fall, no failure, the CoM RMS within :data:`LOST_COM_RMS`."""
+    return not row["fell"] and not row.get("failure") and (row.get("com_rms") is None or row["com_rms"] <= LOST_COM_RMS)
+
+
 def step_table(data: dict[str, Any]) -> Table:
     """The fastest step duration that walked, per mode and world, and the last that fell."""
     rows = []
     results = data["results"]
     for mode in dict.fromkeys(r["mode"] for r in results):
-        for world in WORLDS:
+        for world in data.get("worlds") or WORLDS:
             mine = [r for r in results if r["mode"] == mode and r["world"] == world]
-            walked = [r for r in mine if not r["fell"] and not r.get("failure")]
-            fell = [r for r in mine if r["fell"] or r.get("failure")]
-            best = min(walked, key=lambda r: r["duration"]) if walked else None
+            walks = [r for r in mine if walked(r)]
+            fell = [r for r in mine if not walked(r)]
+            best = min(walks, key=lambda r: r["duration"]) if walks else None
+            close = [r for r in walks if r.get("com_rms") is not None and r["com_rms"] <= TRACKED_COM_RMS]
             if not mine:
-                rows.append((mode, world, "not measured", "—", "—", "—", "—"))
+                rows.append((mode, world, "not measured", "—", "—", "—", "—", "—"))
                 continue
             rows.append((mode, world, f"{best['duration']:.1f}" if best else "none",
                          mm(best["com_rms"], 2) if best else "—", mm(best["landing_max"]) if best else "—",
+                         f"{min(r['duration'] for r in close):.1f}" if close else "none",
                          f"{fell[0]['duration']:.1f}" if fell else "none",
                          ", ".join(f"{r['duration']:.1f}" for r in mine)))
     return Table("Fastest step duration, ideal vs iCub-like sensing",
-                 f"Fixed 0.10 m straight steps, 30 % double support, descending from 1.3 s until the first fall: "
+                 f"Fixed 0.10 m straight steps, 30 % double support, descending from 1.3 s until the first that did not walk "
+                 f"(fell, failed, or CoM RMS above {LOST_COM_RMS * 1e3:.0f} mm: stopped following the walk): "
                  f"{data.get('command', '')}. Measured {data.get('started', '?')}.",
                  ("mode", "sensing", "fastest step that walked [s]", "its CoM RMS [mm]", "its landing max [mm]",
-                  "first that fell [s]", "durations tried [s]"), tuple(rows))
+                  f"fastest within {TRACKED_COM_RMS * 1e3:.0f} mm CoM RMS [s]", "first that did not walk [s]",
+                  "durations tried [s]"), tuple(rows))
 
 
 def studies_dir() -> Path:

@@ -82,15 +82,27 @@ def step_scenario(duration: float) -> Any:
     return parse_scenario(yaml.safe_dump(data, sort_keys=False), f"step_time {duration}")
 
 
+def walked(row: dict[str, Any]) -> bool:
+    """A step study's walk walked: it did not fall, nothing failed, and its CoM followed the plan (RMS within
+    :data:`~wpgen.report.sensing.LOST_COM_RMS`: a robot that stands but stopped walking is not a walk)."""
+    from wpgen.report.sensing import walked as walked_row
+
+    return walked_row(row)
+
+
+STEP_WORLDS = {**WORLDS, "icub+plant": {**WORLDS["icub"], "plant": "icub"}}
+"""The step study's worlds: the sensing comparison's two, and iCub-like sensing on the ``icub`` plant (issue 18)."""
+
+
 def step_study(out: Path, modes: tuple[str, ...] = ("position", "torque")) -> dict[str, Any]:
     from wpgen.loop.closed_loop import simulate
     from wpgen.scenario.sensing import with_sensing
 
     data: dict[str, Any] = {"command": "python -m wpgen.report.sensing_study steps (fixed 0.10 m steps, 30 % double "
                                        "support, 1.3 ... 0.4 s, down to the first fall)",
-                            "worlds": WORLDS, **_load_env(), "results": []}
+                            "worlds": STEP_WORLDS, **_load_env(), "results": []}
     for mode in modes:
-        for world, sensing in WORLDS.items():
+        for world, sensing in STEP_WORLDS.items():
             for duration in STEP_DURATIONS:
                 started = time.perf_counter()
                 result = simulate(with_sensing(step_scenario(duration), **sensing), mode)
@@ -103,7 +115,7 @@ def step_study(out: Path, modes: tuple[str, ...] = ("position", "torque")) -> di
                 data["results"].append(row)
                 _write(out / STEP_FILE, data)
                 print(row, flush=True)
-                if row["fell"] or row["failure"]:
+                if not walked(row):
                     break
     data["finished"] = time.strftime("%Y-%m-%d %H:%M:%S %Z")
     _write(out / STEP_FILE, data)
