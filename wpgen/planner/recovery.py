@@ -86,13 +86,15 @@ class PushRecovery:
         """Solve the capture QP for the swing at k and move it (unless within min_swing of its impact).
 
         The time to the impact T is bounded by eq. 16 (t_min <= elapsed + T <= t_max, the step counted from the
-        stance foot's impact) and by ``step_adjustment_min_swing`` <= T.
+        stance foot's impact; ``step_adjustment_t_min`` instead of t_min when set) and by
+        ``step_adjustment_min_swing`` <= T.
         """
         p, dt, step = self.params, self.dt, swing.step
         if (step.impact - k) * dt < p.step_adjustment_min_swing:
             return
         elapsed = (k - swing.stance_impact) * dt
-        low = max(p.step_adjustment_min_swing, p.t_min - elapsed)
+        t_min = p.t_min if p.step_adjustment_t_min is None else p.step_adjustment_t_min
+        low = max(p.step_adjustment_min_swing, t_min - elapsed)
         high = max(low, min(p.t_max - elapsed, (self.n - 1 - k) * dt))
         zmp = self.planner.zmp_preview(k)
         xi_ref = plan_dcm(zmp, self.adjuster.omega, dt)

@@ -14,7 +14,8 @@ stance ZMP ``p_1 = u + d`` (foothold ``u`` plus the sole's local ZMP ``d``, pape
 
     min  w_u ||u - u_nom||^2 + w_tau (tau - tau_nom)^2 + w_b ||b - b_nom||^2
     s.t. (xi - u_0) tau + u_0 = u + d + b                           (the DCM dynamics, linear in x)
-         ||u - x_stance|| <= d_max                                   (eq. 17c, a second-order cone)
+         ||u - x_stance|| <= d_max                                   (eq. 17c, a second-order cone; or
+                                                                      step_adjustment_d_max when set)
          ^r P_l,y >= w_min                                           (eq. 17e, linear: the landing yaw is the plan's)
          exp(omega T_lo) <= tau <= exp(omega T_hi)                   (eq. 16 and the swing time left)
 
@@ -168,7 +169,7 @@ class StepAdjuster:
             ineq_a.append([n[0], n[1], 0.0, 0.0, 0.0])
             ineq_b.append(float(n @ [s.x, s.y]) - p.w_min)
         cone_a = [[0.0] * 5, [-1.0, 0.0, 0.0, 0.0, 0.0], [0.0, -1.0, 0.0, 0.0, 0.0]]  # (d_max, u - x_s) in the SOC
-        cone_b = [p.d_max, -s.x, -s.y]
+        cone_b = [p.d_max if p.step_adjustment_d_max is None else p.step_adjustment_d_max, -s.x, -s.y]
         A = scipy.sparse.csc_matrix(np.array(eq_a + ineq_a + cone_a))
         b = np.array(eq_b + ineq_b + cone_b)
         cones = [clarabel.ZeroConeT(len(eq_a)), clarabel.NonnegativeConeT(len(ineq_a)), clarabel.SecondOrderConeT(3)]

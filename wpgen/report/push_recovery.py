@@ -100,9 +100,13 @@ def demo_study(out: Path, force: float = DEMO_FORCE) -> dict[str, Any]:
 
 def threshold_study(out: Path, world: str = "ideal", modes: tuple[str, ...] = ("position", "torque"),
                     cases: tuple[tuple[str, str], ...] = CASES, tolerance: float = 5.0,
-                    high: float = 300.0) -> dict[str, Any]:
+                    high: float = 300.0, recovery_limits: tuple[float, float] | None = None) -> dict[str, Any]:
     """Bisect the largest push survived on ``straight.yaml`` per mode and case, adjustment off and on; the rows
-    are merged into ``thresholds.json`` (a row of the same world, mode, case and adjustment is replaced)."""
+    are merged into ``thresholds.json`` (a row of the same world, mode, case and adjustment is replaced).
+
+    `recovery_limits` (``step_adjustment_t_min`` [s], ``step_adjustment_d_max`` [m]): adjustment on only, with
+    recovery steps allowed that fast and that long; its rows' world is ``<world>, recovery <t> s / <d> m``.
+    """
     from wpgen.loop.pushes import direction_angle, largest_push
     from wpgen.provenance import SOURCE_ROOT
     from wpgen.report.sensing import WORLDS
@@ -112,23 +116,32 @@ def threshold_study(out: Path, world: str = "ideal", modes: tuple[str, ...] = ("
     scenario = load_scenario(SOURCE_ROOT / DEMO_SCENARIO)
     if world == "icub":
         scenario = with_sensing(scenario, **WORLDS["icub"], plant="icub")
+    adjustments: tuple[bool, ...] = (False, True)
+    label = world
+    if recovery_limits is not None:
+        from wpgen.scenario.schema import PlannerOverrides
+
+        planner: dict[str, Any] = scenario.planner.model_dump(exclude_none=True) if scenario.planner is not None else {}
+        planner.update(step_adjustment_t_min=recovery_limits[0], step_adjustment_d_max=recovery_limits[1])
+        scenario = scenario.model_copy(update={"planner": PlannerOverrides.model_validate(planner)})
+        adjustments, label = (True,), f"{world}, recovery {recovery_limits[0]:g} s / {recovery_limits[1]:g} m"
     path = out / THRESHOLD_FILE
     data = _read(path) or {"results": []}
     data.update(_env(), command=f"python -m wpgen.report.push_recovery thresholds --world {world} --tolerance "
                                 f"{tolerance:g}")
     for mode in modes:
         for phase, direction in cases:
-            for adjust in (False, True):
+            for adjust in adjustments:
                 started = time.perf_counter()
                 r = largest_push(scenario, mode, phase, direction_angle(direction), high=high, tolerance=tolerance,
                                  step_adjustment=adjust)
-                row = {"world": world, "mode": mode, "phase": phase, "direction": direction, "adjustment": adjust,
+                row = {"world": label, "mode": mode, "phase": phase, "direction": direction, "adjustment": adjust,
                        "survived": r.survived, "fell": r.fell, "impulse": r.impulse, "t_push": r.t_push,
                        "trials": r.trials, "seconds": round(time.perf_counter() - started, 1)}
                 key = ("world", "mode", "phase", "direction", "adjustment")
                 data["results"] = [x for x in data["results"] if any(x[k] != row[k] for k in key)] + [row]
                 _write(path, data)
-                print(f"{world} {mode} {phase} {direction} adjustment {'on' if adjust else 'off'}: "
+                print(f"{label} {mode} {phase} {direction} adjustment {'on' if adjust else 'off'}: "
                       f"{r.survived:.0f} N (falls at {r.fell})", file=sys.stderr)
     return data
 
@@ -300,6 +313,8 @@ def main(argv: list[str]) -> int:
     th.add_argument("--case", action="append", choices=[f"{p}{d}" for p, d in CASES],
                     help="phase and direction, e.g. single+y (default: all)")
     th.add_argument("--tolerance", type=float, default=5.0)
+    th.add_argument("--recovery-limits", type=float, nargs=2, metavar=("T_MIN", "D_MAX"), default=None,
+                    help="adjustment on only, recovery steps as fast as T_MIN [s] and as long as D_MAX [m]")
     ca = sub.add_parser("campaign", parents=[common])
     ca.add_argument("folder", type=Path)
     args = parser.parse_args(argv)
@@ -309,7 +324,9 @@ def main(argv: list[str]) -> int:
         print({k: (v["fell"], len(v["adjustments"])) for k, v in data["runs"].items()})
     elif args.study == "thresholds":
         cases = tuple(c for c in CASES if args.case is None or f"{c[0]}{c[1]}" in args.case)
-        threshold_study(out, args.world, tuple(args.mode or ("position", "torque")), cases, args.tolerance)
+        limits = tuple(args.recovery_limits) if args.recovery_limits else None
+        threshold_study(out, args.world, tuple(args.mode or ("position", "torque")), cases, args.tolerance,
+                        recovery_limits=limits)
     else:
         campaign_study(args.folder, out)
     return 0

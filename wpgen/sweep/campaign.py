@@ -68,7 +68,7 @@ def survival(frame: pd.DataFrame) -> pd.DataFrame:
     keys = [k for k in ("scenario", "mode", "case") if k in frame]
     half = float(frame["push_force"].max()) / 2 if len(frame) else 0.0
     rows = []
-    for key, cell in frame.groupby(keys, sort=False):
+    for key, cell in frame.groupby(keys, sort=True):
         key = key if isinstance(key, tuple) else (key,)
         ok = cell["status"] == "ok"
         low = cell["push_force"] <= half
