@@ -1,0 +1,24 @@
+name: speed_position_icub
+description: >
+  Issue 18: the grid of speed_position.yaml in the full icub world (plant.preset icub, iCub-like sensors, the
+  floating-base estimator, a 10 ms delay; noise and plant seed 0).
+  Walking speed frontier in position control: fixed straight steps around brisk_straight (0.21 m in 0.7 s),
+  varying the step duration, the double support and the step length, with the step limits raised (t_min 0.5 s,
+  d_max 0.32 m). A variant counts when it walks the whole way without falling and CoM RMS <= 1 cm.
+base: ../brisk_straight.yaml
+modes: [position]
+set:
+  plant.preset: icub
+  plant.sensors: icub
+  plant.seed: 0
+  controller.state_estimation: estimated
+  controller.delay: 10
+  duration: 16.0
+  planner.t_min: 0.5
+  planner.d_max: 0.32
+vary:
+  reference.duration: [0.5, 0.6, 0.7]
+  reference.double_support: [0.15, 0.2]
+  reference.length: [0.21, 0.24, 0.27]
+metrics: [speed, com_rms, com_max, foot_landing_error_max, cop_zmp_rms, t_fall, real_time_factor]
+require: {com_rms: {max: 0.01}}
