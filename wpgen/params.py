@@ -118,6 +118,8 @@ class PlannerParams:
                                                  "capture; Khadiv et al. 2020 alpha_3)", bounds=(0.0, 1e9, False))
     step_adjustment_min_swing: float = param(0.15, "s", "shortest swing time left after an adjustment (the foot "
                                              "needs time to reach the new foothold)", bounds=(0.01, 5.0, True))
+    step_adjustment_lateral_only: bool = param(False, "-", "the adjusted foothold moves only along the landing sole's "
+                                               "y axis (its planned forward position kept; the impact time stays free)")
     step_adjustment_t_min: float | None = param(None, "s", "shortest step a recovery may take (unset: t_min, eq. 16; "
                                                 "wpgen: a recovery step may be faster than the gait's)",
                                                 bounds=(0.05, 10.0, True))

@@ -150,6 +150,10 @@ class StepAdjuster:
         # zero cone: r tau - u - b = d - u_0 (and tau fixed when the bounds are equal)
         eq_a = [[-1.0, 0.0, r[0], -1.0, 0.0], [0.0, -1.0, r[1], 0.0, -1.0]]
         eq_b = list(problem.landing_zmp - problem.stance_zmp)
+        if p.step_adjustment_lateral_only:  # t . (u - u_nom) = 0, t the landing sole's x axis
+            t = np.array([math.cos(problem.target.yaw), math.sin(problem.target.yaw)])
+            eq_a.append([t[0], t[1], 0.0, 0.0, 0.0])
+            eq_b.append(float(t @ u_nom))
         low, high = tau_bounds
         ineq_a: list[list[float]] = []
         ineq_b: list[float] = []
