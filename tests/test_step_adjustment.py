@@ -151,3 +151,29 @@ def test_push_that_topples_without_adjustment_is_survived_with_it() -> None:
     assert not on.info["fell"] and on.info["failure"] is None, on.info["failure"]
     adjusted = on.info["adjustments"]
     assert adjusted and adjusted[0]["foot"] == "left" and adjusted[-1]["new"][1] > adjusted[0]["old"][1]
+
+
+def test_a_recovery_shortens_the_next_double_support_and_moves_the_rest_earlier() -> None:
+    """``step_adjustment_double_support``: the double support after the adjusted impact lasts that long, the next
+    lift-off and everything after it come earlier by the cut, the events before the adjusted impact stay."""
+    from wpgen.planner.adjusted_step import adjusted_timeline, swing_at
+
+    planner, k = swing_planner("straight.yaml")
+    timeline = planner._fixed_timeline
+    swing = swing_at(timeline, k)
+    assert swing is not None
+    step = swing.step
+    following = [s for s in timeline.steps if s.lift >= step.impact]
+    planned = following[0].lift - step.impact
+    impact = step.impact - 5
+    ds = 10
+    moved = adjusted_timeline(timeline, step, step.target, impact, double_support=ds)
+    after = [s for s in moved.steps if s.lift >= impact]
+    assert after[0].lift == impact + ds
+    cut = planned - ds
+    assert [s.impact for s in after] == [s.impact - 5 - cut for s in following]
+    before = lambda steps: [(s.lift, s.impact) for s in steps if s.impact <= step.lift]  # noqa: E731
+    assert before(moved.steps) == before(timeline.steps)
+    assert all(t.end <= t2.start or t.start >= t2.end for t, t2 in zip(moved.transfers, moved.transfers[1:]))
+    unchanged = adjusted_timeline(timeline, step, step.target, impact)
+    assert [s.lift for s in unchanged.steps if s.lift >= impact][0] == impact + planned

@@ -120,6 +120,9 @@ class PlannerParams:
                                              "needs time to reach the new foothold)", bounds=(0.01, 5.0, True))
     step_adjustment_lateral_only: bool = param(False, "-", "the adjusted foothold moves only along the landing sole's "
                                                "y axis (its planned forward position kept; the impact time stays free)")
+    step_adjustment_double_support: float | None = param(None, "s", "the double support after an adjusted swing "
+                                                         "shortened to this (unset: as planned), so that the other "
+                                                         "foot steps sooner", bounds=(0.0, 5.0, True))
     step_adjustment_t_min: float | None = param(None, "s", "shortest step a recovery may take (unset: t_min, eq. 16; "
                                                 "wpgen: a recovery step may be faster than the gait's)",
                                                 bounds=(0.05, 10.0, True))

@@ -45,12 +45,24 @@ def swing_at(timeline: Timeline, k: int) -> Swing | None:
     return None
 
 
-def adjusted_timeline(timeline: Timeline, step: Step, target: SolePose, impact: int) -> Timeline:
-    """`timeline` with `step` landing at `target` at sample `impact` and the rest of the plan moved with it."""
+def adjusted_timeline(timeline: Timeline, step: Step, target: SolePose, impact: int,
+                      double_support: int | None = None) -> Timeline:
+    """`timeline` with `step` landing at `target` at sample `impact` and the rest of the plan moved with it.
+
+    `double_support` [samples]: the double support after the adjusted impact shortened to this (None, or a
+    shorter one planned: kept); the events inside it are compressed, the later ones moved earlier by the cut.
+    """
     shift = impact - step.impact
+    next_lift = min((s.lift for s in timeline.steps if s.lift >= step.impact), default=None)
+    planned = None if next_lift is None else next_lift - step.impact
+    cut = 0 if double_support is None or planned is None else max(0, planned - double_support)
 
     def later(k: int) -> int:
-        return k + shift if k >= step.impact else k
+        if k < step.impact:
+            return k
+        if cut and planned and k <= step.impact + planned:
+            return impact + round((k - step.impact) * (planned - cut) / planned)
+        return k + shift - cut
 
     def moved(pose: SolePose) -> SolePose:
         return moved_with(pose, step.target, target)

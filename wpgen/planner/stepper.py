@@ -343,7 +343,7 @@ class RecedingPlanner:
     def _adjust_fixed(self, k: int, step: Step, target: SolePose, impact: int) -> None:
         """A fixed walk's rest moved with the adjusted swing (segments from k, the later ones shifted)."""
         assert self._fixed is not None and self._fixed_timeline is not None
-        timeline = adjusted_timeline(self._fixed_timeline, step, target, impact)
+        timeline = adjusted_timeline(self._fixed_timeline, step, target, impact, self._recovery_double_support())
         new_step = next(s for s in timeline.steps if s.foot == step.foot and s.lift == step.lift)
         rows = interpolate(timeline, self.params, self.dt)
         old = slice_schedule(self._fixed.schedule, timeline.start, len(self._fixed.schedule))
@@ -355,12 +355,16 @@ class RecedingPlanner:
         self._fixed = WalkPlan(self._fixed.footholds, schedule, tuple(self.segments), "steps", lag={},
                                stats=self._fixed.stats)
 
+    def _recovery_double_support(self) -> int | None:
+        ds = self.params.step_adjustment_double_support
+        return None if ds is None else round(ds / self.dt)
+
     def _adjust_receding(self, k: int, step: Step, target: SolePose, impact: int) -> None:
         """The active replan's rest moved with the adjusted swing: a new segment from k, its part, steps and
         next merge point."""
         assert self._timeline is not None
         old_timeline = self._timeline
-        timeline = adjusted_timeline(old_timeline, step, target, impact)
+        timeline = adjusted_timeline(old_timeline, step, target, impact, self._recovery_double_support())
         new_step = next(s for s in timeline.steps if s.foot == step.foot and s.lift == step.lift)
         segment = self.segment
         first = round(segment.t_merge / self.dt)
