@@ -100,12 +100,14 @@ def demo_study(out: Path, force: float = DEMO_FORCE) -> dict[str, Any]:
 
 def threshold_study(out: Path, world: str = "ideal", modes: tuple[str, ...] = ("position", "torque"),
                     cases: tuple[tuple[str, str], ...] = CASES, tolerance: float = 5.0,
-                    high: float = 300.0, recovery_limits: tuple[float, float] | None = None) -> dict[str, Any]:
+                    high: float = 300.0, recovery_limits: tuple[float, float] | None = None,
+                    planner: dict[str, Any] | None = None) -> dict[str, Any]:
     """Bisect the largest push survived on ``straight.yaml`` per mode and case, adjustment off and on; the rows
     are merged into ``thresholds.json`` (a row of the same world, mode, case and adjustment is replaced).
 
     `recovery_limits` (``step_adjustment_t_min`` [s], ``step_adjustment_d_max`` [m]): adjustment on only, with
     recovery steps allowed that fast and that long; its rows' world is ``<world>, recovery <t> s / <d> m``.
+    `planner`: other ``planner.*`` overrides (adjustment on only; the world's label lists them).
     """
     from wpgen.loop.pushes import direction_angle, largest_push
     from wpgen.provenance import SOURCE_ROOT
@@ -121,10 +123,17 @@ def threshold_study(out: Path, world: str = "ideal", modes: tuple[str, ...] = ("
     if recovery_limits is not None:
         from wpgen.scenario.schema import PlannerOverrides
 
-        planner: dict[str, Any] = scenario.planner.model_dump(exclude_none=True) if scenario.planner is not None else {}
-        planner.update(step_adjustment_t_min=recovery_limits[0], step_adjustment_d_max=recovery_limits[1])
-        scenario = scenario.model_copy(update={"planner": PlannerOverrides.model_validate(planner)})
+        limited: dict[str, Any] = scenario.planner.model_dump(exclude_none=True) if scenario.planner is not None else {}
+        limited.update(step_adjustment_t_min=recovery_limits[0], step_adjustment_d_max=recovery_limits[1])
+        scenario = scenario.model_copy(update={"planner": PlannerOverrides.model_validate(limited)})
         adjustments, label = (True,), f"{world}, recovery {recovery_limits[0]:g} s / {recovery_limits[1]:g} m"
+    if planner:
+        from wpgen.scenario.schema import PlannerOverrides
+
+        current: dict[str, Any] = scenario.planner.model_dump(exclude_none=True) if scenario.planner is not None else {}
+        scenario = scenario.model_copy(update={"planner": PlannerOverrides.model_validate({**current, **planner})})
+        adjustments = (True,)
+        label += ", " + ", ".join(f"{k.removeprefix('step_adjustment_')} {v:g}" for k, v in planner.items())
     path = out / THRESHOLD_FILE
     data = _read(path) or {"results": []}
     data.update(_env(), command=f"python -m wpgen.report.push_recovery thresholds --world {world} --tolerance "
@@ -313,6 +322,8 @@ def main(argv: list[str]) -> int:
     th.add_argument("--case", action="append", choices=[f"{p}{d}" for p, d in CASES],
                     help="phase and direction, e.g. single+y (default: all)")
     th.add_argument("--tolerance", type=float, default=5.0)
+    th.add_argument("--planner", action="append", default=[], metavar="KEY=VALUE",
+                    help="a planner parameter for the adjustment-on runs, e.g. step_adjustment_double_support=0.1")
     th.add_argument("--recovery-limits", type=float, nargs=2, metavar=("T_MIN", "D_MAX"), default=None,
                     help="adjustment on only, recovery steps as fast as T_MIN [s] and as long as D_MAX [m]")
     ca = sub.add_parser("campaign", parents=[common])
@@ -325,8 +336,9 @@ def main(argv: list[str]) -> int:
     elif args.study == "thresholds":
         cases = tuple(c for c in CASES if args.case is None or f"{c[0]}{c[1]}" in args.case)
         limits = tuple(args.recovery_limits) if args.recovery_limits else None
+        planner = {k: float(v) for k, v in (item.split("=", 1) for item in args.planner)}
         threshold_study(out, args.world, tuple(args.mode or ("position", "torque")), cases, args.tolerance,
-                        recovery_limits=limits)
+                        recovery_limits=limits, planner=planner or None)
     else:
         campaign_study(args.folder, out)
     return 0
