@@ -336,7 +336,9 @@ def main(argv: list[str]) -> int:
     elif args.study == "thresholds":
         cases = tuple(c for c in CASES if args.case is None or f"{c[0]}{c[1]}" in args.case)
         limits = tuple(args.recovery_limits) if args.recovery_limits else None
-        planner = {k: float(v) for k, v in (item.split("=", 1) for item in args.planner)}
+        import yaml
+
+        planner = {k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.planner)}
         threshold_study(out, args.world, tuple(args.mode or ("position", "torque")), cases, args.tolerance,
                         recovery_limits=limits, planner=planner or None)
     else:
