@@ -19,3 +19,16 @@ def test_a_robot_that_stands_but_stopped_walking_is_not_a_walk() -> None:
     rows = {r[1]: r for r in step_table(data).rows}
     assert rows["ideal"][2] == "0.4" and rows["ideal"][6] == "none"
     assert rows["icub"][2] == "0.5" and rows["icub"][5] == "0.6" and rows["icub"][6] == "0.4"
+
+
+def test_the_frontier_table_puts_each_mode_ideal_beside_icub() -> None:
+    from wpgen.report.sensing import frontier_table
+
+    row = {"folder": "f", "variants": 12, "met": 3, "fell": 6, "failed": 3, "com_rms": 0.0056, "landing_max": 0.005}
+    data = {"rows": [{**row, "world": "icub", "mode": "torque", "speed": 0.198, "step": {"duration": 0.7, "length": 0.15}},
+                     {**row, "world": "ideal", "mode": "torque", "speed": 0.396, "step": {"duration": 0.5, "length": 0.21}},
+                     {**row, "world": "icub", "mode": "position", "speed": None, "step": None, "met": 0}]}
+    rows = frontier_table(data).rows
+    assert [(r[0], r[1], r[2]) for r in rows] == [("position", "icub", "none"), ("torque", "ideal", "0.396"),
+                                                  ("torque", "icub", "0.198")]
+    assert rows[1][3] == "0.21 m in 0.5 s"

@@ -31,6 +31,7 @@ WORLDS: dict[str, dict[str, Any]] = {
 PUSH_FILE = "push_thresholds.json"
 STEP_FILE = "step_time.json"
 SEED_FILE = "seed_study.json"
+FRONTIER_FILE = "speed_frontier.json"
 
 ICUB_SUFFIX = "-icub"
 """Run folder of a run's iCub-sensing simulations: ``<runs>/<label><suffix>/``."""
@@ -227,6 +228,25 @@ def step_table(data: dict[str, Any]) -> Table:
                   "durations tried [s]"), tuple(rows))
 
 
+def frontier_table(data: dict[str, Any]) -> Table:
+    """The fastest walk within 1 cm CoM RMS per mode, the ideal world beside the full icub world (issue 18)."""
+    rows = []
+    for r in sorted(data["rows"], key=lambda r: (r["mode"], r["world"] != "ideal")):
+        step = r.get("step") or {}
+        shape = (f"{step.get('length', float('nan')):.2f} m in {step.get('duration', float('nan')):.1f} s"
+                 + (f", {step['double_support']:.2f} s double support" if "double_support" in step else ""))
+        rows.append((r["mode"], r["world"], "none" if r["speed"] is None else f"{r['speed']:.3f}",
+                     shape if r["speed"] is not None else "—", mm(r["com_rms"], 1) if r["com_rms"] is not None else "—",
+                     mm(r["landing_max"], 1) if r["landing_max"] is not None else "—",
+                     f"{r['met']} / {r['variants']} (fell {r['fell']}, failed {r['failed']})"))
+    return Table("Speed frontier, ideal vs the full icub world",
+                 "Fixed straight steps of scenarios/sweeps/speed_{position,torque}[_icub].yaml (wpgen sweep; python -m "
+                 "wpgen.report.sensing_study frontier): the fastest variant that walked with CoM RMS <= 1 cm; icub: "
+                 f"plant.preset icub, iCub-like sensors, the estimator, 10 ms. Summed {data.get('started', '?')}.",
+                 ("mode", "world", "fastest [m/s]", "its steps", "its CoM RMS [mm]", "its landing max [mm]",
+                  "variants met"), tuple(rows))
+
+
 def studies_dir() -> Path:
     from wpgen.provenance import SOURCE_ROOT
 
@@ -239,8 +259,8 @@ def sensing_section(runs: list[Run], sensing: SensingRuns, studies: Path | None 
     tables = [sensing_table(runs, sensing)]
     notes = []
     for name, draw, command in ((SEED_FILE, seed_table, "seeds"), (PUSH_FILE, push_table, "push"),
-                                (STEP_FILE, step_table, "steps")):
-        data = _read(folder / name, "rows" if name == SEED_FILE else "results")
+                                (STEP_FILE, step_table, "steps"), (FRONTIER_FILE, frontier_table, "frontier")):
+        data = _read(folder / name, "rows" if name in (SEED_FILE, FRONTIER_FILE) else "results")
         if data is None:
             notes.append(f"{folder / name} not found: `python -m wpgen.report.sensing_study {command}` measures it "
                          "(not run by the report: it takes tens of minutes).")
@@ -254,5 +274,5 @@ def sensing_section(runs: list[Run], sensing: SensingRuns, studies: Path | None 
 
 
 __all__ = ["ICUB_SUFFIX", "SENSING_MODES", "SensingRuns", "gather_icub", "gather_sensing", "icub_scenario",
-           "push_table", "seed_table", "sensing_section", "sensing_table", "step_table", "PUSH_FILE", "SEED_FILE",
+           "frontier_table", "push_table", "seed_table", "sensing_section", "sensing_table", "step_table", "FRONTIER_FILE", "PUSH_FILE", "SEED_FILE",
            "STEP_FILE", "WORLDS"]

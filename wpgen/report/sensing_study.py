@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from wpgen.report.sensing import PUSH_FILE, SEED_FILE, STEP_FILE, WORLDS  # noqa: E402  (the report reads them)
+from wpgen.report.sensing import FRONTIER_FILE, PUSH_FILE, SEED_FILE, STEP_FILE, WORLDS  # noqa: E402  (the report reads them)
 
 ACCEPTANCE_FILE = "icub_acceptance.json"
 """Issue 18's acceptance sweeps summed (scenarios/sweeps/icub_acceptance_*.yaml)."""
@@ -171,6 +171,30 @@ def markdown(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def frontier_table(folders: list[Path]) -> dict[str, Any]:
+    """The speed frontier of speed_*.yaml sweep folders: per folder (world, mode), the fastest variant that meets
+    the sweep's requirements (walked, CoM RMS within 1 cm) and how the others ended."""
+    import pandas as pd
+
+    rows = []
+    for folder in folders:
+        sweep = json.loads((Path(folder) / "sweep.json").read_text(encoding="utf-8"))
+        frame = pd.read_parquet(Path(folder) / "results.parquet")
+        world = "icub" if sweep["spec"].get("set", {}).get("plant.preset") == "icub" else "ideal"
+        varied = [c for c in frame.columns if c.startswith("reference.")]
+        for mode, cell in frame.groupby("mode"):
+            met = cell[cell["meets"].astype(bool)]
+            best = met.loc[met["speed"].idxmax()] if len(met) else None
+            rows.append({"folder": str(folder), "world": world, "mode": mode, "variants": len(cell),
+                         "met": len(met), "fell": int((cell["status"] == "fell").sum()),
+                         "failed": int((cell["status"] == "failed").sum()),
+                         "speed": None if best is None else float(best["speed"]),
+                         "step": None if best is None else {k.removeprefix("reference."): float(best[k]) for k in varied},
+                         "com_rms": None if best is None else float(best["com_rms"]),
+                         "landing_max": None if best is None else float(best["foot_landing_error_max"])})
+    return {"folders": [str(f) for f in folders], **_load_env(), "rows": rows}
+
+
 def acceptance_markdown(rows: list[dict[str, Any]]) -> str:
     """Issue 18's acceptance table: falls over the seeds, CoM RMS, landing, self-collisions, commands not solved."""
     f = lambda v, scale=1e3, d=1: "—" if v is None else f"{scale * v:.{d}f}"  # noqa: E731
@@ -197,13 +221,22 @@ def main(argv: list[str]) -> int:
         data = seed_table(folders)
         _write(out / SEED_FILE, data)
         print(markdown(data["rows"]))
+    elif study == "frontier":  # python -m wpgen.report.sensing_study frontier SWEEP_DIR... [--out DIR]
+        folders = [Path(a) for a in argv[1:] if not a.startswith("--") and Path(a).is_dir()]
+        data = frontier_table(folders)
+        _write(out / FRONTIER_FILE, data)
+        from wpgen.report.sensing import frontier_table as table
+
+        t = table(data)
+        print("\n".join(["| " + " | ".join(t.header) + " |", "|" + "---|" * len(t.header)]
+                        + ["| " + " | ".join(r) + " |" for r in t.rows]))
     elif study == "acceptance":  # python -m wpgen.report.sensing_study acceptance SWEEP_DIR... [--out DIR]
         folders = [Path(a) for a in argv[1:] if not a.startswith("--") and Path(a).is_dir()]
         data = seed_table(folders)
         _write(out / ACCEPTANCE_FILE, data)
         print(acceptance_markdown(data["rows"]))
     else:
-        print("usage: python -m wpgen.report.sensing_study push|steps|seeds|acceptance [SWEEP_DIR...] [--out DIR] "
+        print("usage: python -m wpgen.report.sensing_study push|steps|seeds|acceptance|frontier [SWEEP_DIR...] [--out DIR] "
               "[--modes position,torque]")
         return 2
     return 0
