@@ -92,14 +92,17 @@ def stop_at(t_stop: float, dt: float = DT) -> Callable[[], bool]:
     return lambda: next(ticks) >= stop_tick
 
 
-def with_step_adjustment(scenario: Any, on: bool | None) -> Any:
-    """`scenario` with ``planner.step_adjustment`` set to `on` (None: unchanged)."""
-    if on is None:
-        return scenario
+def with_planner(scenario: Any, **overrides: Any) -> Any:
+    """`scenario` with these ``planner.*`` overrides added to its own (validated as a scenario's)."""
     from wpgen.scenario.schema import PlannerOverrides
 
     planner = scenario.planner.model_dump(exclude_none=True) if scenario.planner is not None else {}
-    return scenario.model_copy(update={"planner": PlannerOverrides.model_validate({**planner, "step_adjustment": on})})
+    return scenario.model_copy(update={"planner": PlannerOverrides.model_validate({**planner, **overrides})})
+
+
+def with_step_adjustment(scenario: Any, on: bool | None) -> Any:
+    """`scenario` with ``planner.step_adjustment`` set to `on` (None: unchanged)."""
+    return scenario if on is None else with_planner(scenario, step_adjustment=on)
 
 
 def survives(scenario: Any, mode: str, feedback: str | None, t_push: float, force: float, *, duration: float = 0.1,

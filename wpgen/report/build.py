@@ -17,7 +17,6 @@ from wpgen.report.figures_tracking import com_figure, left_foot_figure, timing_f
 from wpgen.report.figures_walk import footsteps_figure, steps_figure, zmp_figure
 from wpgen.report.html import Group, Section, render_index
 from wpgen.report.paper import PAPER_ROBOT, paper_claims
-from wpgen.report.push_recovery import push_recovery_section
 from wpgen.report.runs import MODES, Progress, Run, gather_run
 from wpgen.report.sensing import SENSING_MODES, SensingRuns, gather_sensing, sensing_section
 from wpgen.report.snapshots import VIDEO_SECONDS, stills, video
@@ -131,6 +130,8 @@ def build_sections(runs: list[Run], folder: Path, *, paper_set: bool, video_seco
     ]
     if sensing is not None and any(m in run.sims for run in runs for m in SENSING_MODES):
         sections.append(sensing_section(runs, sensing))
+    from wpgen.report.push_recovery import push_recovery_section  # not at import: also a study (python -m)
+
     recovery = push_recovery_section(folder)
     if recovery is not None:
         sections.append(recovery)

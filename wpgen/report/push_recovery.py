@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import sys
 import time
 from pathlib import Path
@@ -46,6 +45,12 @@ SERIES = ("t", "com_x", "com_y", "com_ref_x", "com_ref_y", "lfoot_x", "lfoot_y",
 """Columns of the simulation kept in ``recovery.json`` (from 1 s before the push)."""
 
 
+def study_env() -> dict[str, Any]:
+    from wpgen.report.sensing_study import study_env as env  # not at import: both are run as python -m
+
+    return env()
+
+
 def studies_dir() -> Path:
     from wpgen.provenance import SOURCE_ROOT
 
@@ -57,11 +62,6 @@ def _write(path: Path, data: dict[str, Any]) -> None:
 
     path.parent.mkdir(parents=True, exist_ok=True)
     write_file_atomically(path, dumps_json(data).encode())
-
-
-def _env() -> dict[str, Any]:
-    return {"started": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()),
-            "load_average": list(os.getloadavg())}
 
 
 def demo_study(out: Path, force: float = DEMO_FORCE) -> dict[str, Any]:
@@ -80,7 +80,7 @@ def demo_study(out: Path, force: float = DEMO_FORCE) -> dict[str, Any]:
     plan = plan_scenario(with_step_adjustment(base, False)).plan
     t_push = push_time(plan, "single")
     push = Push(t=t_push, body=load_robot(base.robot).frames.chest, force=[0.0, force, 0.0], duration=0.1)
-    data: dict[str, Any] = {**_env(), "scenario": DEMO_SCENARIO, "mode": "torque", "push": push.model_dump(),
+    data: dict[str, Any] = {**study_env(), "scenario": DEMO_SCENARIO, "mode": "torque", "push": push.model_dump(),
                             "omega": math.sqrt(GRAVITY / com_height),
                             "footholds": [{"foot": f.foot, "x": f.x, "y": f.y, "yaw": f.yaw, "impact": f.impact_time}
                                           for f in plan.footholds],
@@ -109,7 +109,7 @@ def threshold_study(out: Path, world: str = "ideal", modes: tuple[str, ...] = ("
     recovery steps allowed that fast and that long; its rows' world is ``<world>, recovery <t> s / <d> m``.
     `planner`: other ``planner.*`` overrides (adjustment on only; the world's label lists them).
     """
-    from wpgen.loop.pushes import direction_angle, largest_push
+    from wpgen.loop.pushes import direction_angle, largest_push, with_planner
     from wpgen.provenance import SOURCE_ROOT
     from wpgen.report.sensing import WORLDS
     from wpgen.scenario import load_scenario
@@ -121,22 +121,16 @@ def threshold_study(out: Path, world: str = "ideal", modes: tuple[str, ...] = ("
     adjustments: tuple[bool, ...] = (False, True)
     label = world
     if recovery_limits is not None:
-        from wpgen.scenario.schema import PlannerOverrides
-
-        limited: dict[str, Any] = scenario.planner.model_dump(exclude_none=True) if scenario.planner is not None else {}
-        limited.update(step_adjustment_t_min=recovery_limits[0], step_adjustment_d_max=recovery_limits[1])
-        scenario = scenario.model_copy(update={"planner": PlannerOverrides.model_validate(limited)})
+        scenario = with_planner(scenario, step_adjustment_t_min=recovery_limits[0],
+                                step_adjustment_d_max=recovery_limits[1])
         adjustments, label = (True,), f"{world}, recovery {recovery_limits[0]:g} s / {recovery_limits[1]:g} m"
     if planner:
-        from wpgen.scenario.schema import PlannerOverrides
-
-        current: dict[str, Any] = scenario.planner.model_dump(exclude_none=True) if scenario.planner is not None else {}
-        scenario = scenario.model_copy(update={"planner": PlannerOverrides.model_validate({**current, **planner})})
+        scenario = with_planner(scenario, **planner)
         adjustments = (True,)
         label += ", " + ", ".join(f"{k.removeprefix('step_adjustment_')} {v:g}" for k, v in planner.items())
     path = out / THRESHOLD_FILE
     data = _read(path) or {"results": []}
-    data.update(_env(), command=f"python -m wpgen.report.push_recovery thresholds --world {world} --tolerance "
+    data.update(study_env(), command=f"python -m wpgen.report.push_recovery thresholds --world {world} --tolerance "
                                 f"{tolerance:g}")
     for mode in modes:
         for phase, direction in cases:
@@ -166,7 +160,7 @@ def campaign_study(folder: Path, out: Path) -> dict[str, Any]:
     sweep = json.loads((folder / SWEEP_FILE).read_text())
     clean = lambda rows: [{k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in r.items()}  # noqa: E731
                           for r in rows.to_dict("records")]
-    data = {**_env(), "sweep": sweep["source"], "campaign": sweep["spec"]["random_pushes"],
+    data = {**study_env(), "sweep": sweep["source"], "campaign": sweep["spec"]["random_pushes"],
             "stop_after_push": sweep["spec"].get("stop_after_push"),
             "command": f"wpgen sweep {sweep['source']}; python -m wpgen.report.push_recovery campaign {folder}",
             "totals": clean(totals(frame)), "rows": clean(survival(frame))}

@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from wpgen.report.sensing import FRONTIER_FILE, PUSH_FILE, SEED_FILE, STEP_FILE, WORLDS  # noqa: E402  (the report reads them)
+from wpgen.report.sensing import FRONTIER_FILE, PUSH_FILE, SEED_FILE, STEP_FILE, WORLDS, walked  # noqa: E402  (the report reads them)
 
 ACCEPTANCE_FILE = "icub_acceptance.json"
 """Issue 18's acceptance sweeps summed (scenarios/sweeps/icub_acceptance_*.yaml)."""
@@ -36,7 +36,8 @@ def _write(path: Path, data: dict[str, Any]) -> None:
     path.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
 
 
-def _load_env() -> dict[str, Any]:
+def study_env() -> dict[str, Any]:
+    """When a study ran and how loaded the machine was (its JSON's ``started``, ``load_average``)."""
     import os
 
     return {"load_average": list(os.getloadavg()), "started": time.strftime("%Y-%m-%d %H:%M:%S %Z")}
@@ -50,7 +51,7 @@ def push_study(out: Path, modes: tuple[str, ...] = ("position", "torque"), toler
     walk = load_scenario(ROOT / "scenarios" / "straight.yaml")
     data: dict[str, Any] = {"command": "wpgen push scenarios/straight.yaml --mode M --phase P --direction D "
                                        f"--tolerance {tolerance} [--sensors icub --estimation estimated --delay 10 --seed 0]",
-                            "worlds": WORLDS, **_load_env(), "results": []}
+                            "worlds": WORLDS, **study_env(), "results": []}
     for mode in modes:
         for phase, direction in PUSH_CASES:
             for world, sensing in WORLDS.items():
@@ -82,14 +83,6 @@ def step_scenario(duration: float) -> Any:
     return parse_scenario(yaml.safe_dump(data, sort_keys=False), f"step_time {duration}")
 
 
-def walked(row: dict[str, Any]) -> bool:
-    """A step study's walk walked: it did not fall, nothing failed, and its CoM followed the plan (RMS within
-    :data:`~wpgen.report.sensing.LOST_COM_RMS`: a robot that stands but stopped walking is not a walk)."""
-    from wpgen.report.sensing import walked as walked_row
-
-    return walked_row(row)
-
-
 STEP_WORLDS = {**WORLDS, "icub+plant": {**WORLDS["icub"], "plant": "icub"}}
 """The step study's worlds: the sensing comparison's two, and iCub-like sensing on the ``icub`` plant (issue 18)."""
 
@@ -100,7 +93,7 @@ def step_study(out: Path, modes: tuple[str, ...] = ("position", "torque")) -> di
 
     data: dict[str, Any] = {"command": "python -m wpgen.report.sensing_study steps (fixed 0.10 m steps, 30 % double "
                                        "support, 1.3 ... 0.4 s, down to the first fall)",
-                            "worlds": STEP_WORLDS, **_load_env(), "results": []}
+                            "worlds": STEP_WORLDS, **study_env(), "results": []}
     for mode in modes:
         for world, sensing in STEP_WORLDS.items():
             for duration in STEP_DURATIONS:
@@ -155,20 +148,30 @@ def seed_table(folders: list[Path]) -> dict[str, Any]:
                      "self_collisions": stat(m("self_collisions"), sum),
                      "commands_not_ok_max": stat(m("commands_not_ok"), max)})
     rows.sort(key=lambda r: (r["mode"], "unseen" in bases.get(r["scenario"], ""), r["scenario"]))  # public first
-    return {"folders": [str(f) for f in folders], **_load_env(), "rows": rows}
+    return {"folders": [str(f) for f in folders], **study_env(), "rows": rows}
+
+
+def _number(value: Any, scale: float = 1e3, digits: int = 1) -> str:
+    return "—" if value is None else f"{scale * value:.{digits}f}"
+
+
+def _seed_row(r: dict[str, Any]) -> list[str]:
+    """The columns every seed table starts with: scenario, mode, falls / runs, CoM RMS mean / worst, landing worst."""
+    f = _number
+    return [r["scenario"], r["mode"], f"{r['falls']} / {r['runs']}" + (f" ({r['failed']} failed)" if r["failed"] else ""),
+            f"{f(r['com_rms_mean'])} / {f(r['com_rms_max'])}", f(r["landing_max"])]
 
 
 def markdown(rows: list[dict[str, Any]]) -> str:
-    f = lambda v, scale=1e3, d=1: "—" if v is None else f"{scale * v:.{d}f}"  # noqa: E731
-    lines = ["| scenario | mode | falls / runs | CoM RMS mean / worst [mm] | landing worst [mm] | drift mean / worst "
-             "[mm/m] | yaw drift worst [deg/m] | CoM estimate RMS mean / worst [mm] |", "|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        lines.append(f"| {r['scenario']} | {r['mode']} | {r['falls']} / {r['runs']}"
-                     + (f" ({r['failed']} failed)" if r["failed"] else "")
-                     + f" | {f(r['com_rms_mean'])} / {f(r['com_rms_max'])} | {f(r['landing_max'])} | "
-                     f"{f(r['drift_per_m_mean'])} / {f(r['drift_per_m_max'])} | {f(r['yaw_per_m_max'], 1, 2)} | "
-                     f"{f(r['est_com_rms_mean'], 1e3, 2)} / {f(r['est_com_rms_max'], 1e3, 2)} |")
-    return "\n".join(lines)
+    from wpgen.sweep.robustness import markdown as table
+
+    f = _number
+    header = ["scenario", "mode", "falls / runs", "CoM RMS mean / worst [mm]", "landing worst [mm]",
+              "drift mean / worst [mm/m]", "yaw drift worst [deg/m]", "CoM estimate RMS mean / worst [mm]"]
+    return table(header, [tuple(_seed_row(r) + [f"{f(r['drift_per_m_mean'])} / {f(r['drift_per_m_max'])}",
+                                                f(r["yaw_per_m_max"], 1, 2),
+                                                f"{f(r['est_com_rms_mean'], 1e3, 2)} / {f(r['est_com_rms_max'], 1e3, 2)}"])
+                          for r in rows])
 
 
 def frontier_table(folders: list[Path]) -> dict[str, Any]:
@@ -192,20 +195,17 @@ def frontier_table(folders: list[Path]) -> dict[str, Any]:
                          "step": None if best is None else {k.removeprefix("reference."): float(best[k]) for k in varied},
                          "com_rms": None if best is None else float(best["com_rms"]),
                          "landing_max": None if best is None else float(best["foot_landing_error_max"])})
-    return {"folders": [str(f) for f in folders], **_load_env(), "rows": rows}
+    return {"folders": [str(f) for f in folders], **study_env(), "rows": rows}
 
 
 def acceptance_markdown(rows: list[dict[str, Any]]) -> str:
     """Issue 18's acceptance table: falls over the seeds, CoM RMS, landing, self-collisions, commands not solved."""
-    f = lambda v, scale=1e3, d=1: "—" if v is None else f"{scale * v:.{d}f}"  # noqa: E731
-    lines = ["| scenario | mode | falls / seeds | CoM RMS mean / worst [mm] | landing worst [mm] | self-collisions "
-             "| commands not ok (worst seed) |", "|---|---|---|---|---|---|---|"]
-    for r in rows:
-        lines.append(f"| {r['scenario']} | {r['mode']} | {r['falls']} / {r['runs']}"
-                     + (f" ({r['failed']} failed)" if r["failed"] else "")
-                     + f" | {f(r['com_rms_mean'])} / {f(r['com_rms_max'])} | {f(r['landing_max'])} | "
-                     f"{f(r['self_collisions'], 1, 0)} | {f(r['commands_not_ok_max'], 1, 0)} |")
-    return "\n".join(lines)
+    from wpgen.sweep.robustness import markdown as table
+
+    header = ["scenario", "mode", "falls / seeds", "CoM RMS mean / worst [mm]", "landing worst [mm]", "self-collisions",
+              "commands not ok (worst seed)"]
+    return table(header, [tuple(_seed_row(r) + [_number(r["self_collisions"], 1, 0),
+                                                _number(r["commands_not_ok_max"], 1, 0)]) for r in rows])
 
 
 def main(argv: list[str]) -> int:
@@ -226,10 +226,10 @@ def main(argv: list[str]) -> int:
         data = frontier_table(folders)
         _write(out / FRONTIER_FILE, data)
         from wpgen.report.sensing import frontier_table as table
+        from wpgen.sweep.robustness import markdown as as_markdown
 
         t = table(data)
-        print("\n".join(["| " + " | ".join(t.header) + " |", "|" + "---|" * len(t.header)]
-                        + ["| " + " | ".join(r) + " |" for r in t.rows]))
+        print(as_markdown(list(t.header), list(t.rows)))
     elif study == "acceptance":  # python -m wpgen.report.sensing_study acceptance SWEEP_DIR... [--out DIR]
         folders = [Path(a) for a in argv[1:] if not a.startswith("--") and Path(a).is_dir()]
         data = seed_table(folders)

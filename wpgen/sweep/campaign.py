@@ -93,9 +93,9 @@ def scatter(frame: pd.DataFrame, folder: Path, name: str) -> list[Figure]:
 
     figures = []
     cases = list(dict.fromkeys(frame["case"])) if "case" in frame else [""]
+    reach = float(frame["push_force"].max()) * 1.1 or 1.0
     for mode, rows in frame.groupby("mode", sort=False):
         fig, axes = new_figure(1, 3.6, sharex=False, columns=len(cases))
-        reach = float(frame["push_force"].max()) * 1.1 or 1.0
         for ax, case in zip(axes[0], cases):
             cell = rows[rows["case"] == case] if case else rows
             rad = np.radians(cell["push_direction"].to_numpy(float))
@@ -120,15 +120,13 @@ def scatter(frame: pd.DataFrame, folder: Path, name: str) -> list[Figure]:
 
 def markdown(rows: pd.DataFrame) -> str:
     """The survival table (the README's): per row the pushes survived and the rate, by magnitude half."""
+    from wpgen.sweep.robustness import markdown as table
+
     keys = [k for k in ("scenario", "mode", "case") if k in rows]
     header = [*keys, "survived", "survival", "up to half the largest", "above half", "smallest that fell [N]"]
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    for _, r in rows.iterrows():
-        cells = [str(r[k]) for k in keys] + [f"{r['survived']}/{r['pushes']}", f"{r['survival']:.0%}",
-                                             _pct(r["survival_low"]), _pct(r["survival_high"]),
-                                             "—" if math.isnan(r["smallest_fall"]) else f"{r['smallest_fall']:.0f}"]
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+    return table(header, [tuple([str(r[k]) for k in keys] + [
+        f"{r['survived']}/{r['pushes']}", f"{r['survival']:.0%}", _pct(r["survival_low"]), _pct(r["survival_high"]),
+        "—" if math.isnan(r["smallest_fall"]) else f"{r['smallest_fall']:.0f}"]) for _, r in rows.iterrows()])
 
 
 def _pct(value: float) -> str:
