@@ -1,6 +1,6 @@
 """The `wpgen` command line: thin Typer commands that parse, call and print.
 
-Exit codes: 0 success, 1 a computation failed (or the simulated robot fell),
+Exit codes: 0 success, 1 a computation failed (or the simulated robot fell or got lost),
 2 bad input (scenario, arguments, run folder), 130 interrupted (SIGINT,
 Ctrl-C), 143 terminated (SIGTERM). Errors are one line on stderr, never a
 traceback (set WPGEN_DEBUG=1 to see one for an internal error). A signal
@@ -354,11 +354,13 @@ def simulate(
             for sig, handler in previous.items():
                 signal.signal(sig, handler)
         metrics = info["metrics"]
+        stopped = info["fell"] or info.get("lost") or info.get("failure")  # a failed walk: exit code 1
         state = "fell at t={:.2f} s ({})".format(info["t_fall"], info["fall_reason"]) if info["fell"] else (
+            "lost at t = {:.2f} s: {}".format(info["t_lost"], info["lost_reason"]) if info.get("lost") else
             f"stopped: {info['failure']}" if info.get("failure") else "completed" if info["completed"] else "stopped early")
         com = metrics.get("com_rms")
         landing = metrics.get("foot_landing_error_max")
-        if not quiet or info["fell"] or info.get("failure"):
+        if not quiet or stopped:
             err.print(f"{folder}: {mode.value} ({info['feedback']}), {state}; {info['simulated_time']:.2f} s at "
                       f"{info['real_time_factor']:.1f}x real time"
                       + (f"; CoM RMS {1e3 * com:.2f} mm" if com is not None else "")
@@ -372,7 +374,7 @@ def simulate(
                       f"{info['simulated_time']:.2f} s simulated so far to {written.name} (completed: false)"
                       + (f"; the complete {kept.name} is kept" if kept.is_file() else ""), soft_wrap=True)
             _exit_after_signal(130 if signum == signal.SIGINT else 143)
-        if info["fell"] or info.get("failure"):
+        if stopped:
             raise typer.Exit(1)
 
 

@@ -213,6 +213,18 @@ class ControllerParams:
                                         "RMS; 30 ms topples it", bounds=(0.0, 1.0, True))
     feedback_max_correction: float = param(0.02, "m", "clamp of the IK-level correction (unclamped, a push makes the "
                                            "target jump further than the joint speed limits follow)", bounds=(0.0, 0.2, True))
+    lost_com_error: float = param(0.05, "m", "a walk is lost (sim_<mode>.json lost: true; the run ends there like a "
+                                  "fall) once MuJoCo's horizontal CoM stays farther than this from the planned CoM "
+                                  "for lost_time. Measured max horizontal error of the unpushed public scenarios: "
+                                  "1.8 mm ideal (both modes), 21 mm position and 1.4 mm torque under icub sensing and "
+                                  "10 ms (seed 0), <= 40 mm the noisiest tracked walk (long_walk, seeds 0-4); walks that "
+                                  "stood off their plan: brisk_straight torque under icub 50-95 mm for 7 s, 0.4 s "
+                                  "steps 0.46 m RMS; 5 cm is the step study's line (report/sensing.py LOST_COM_RMS), "
+                                  "a third of iCub's 16 cm sole", bounds=(0.0, 10.0, False))
+    lost_time: float = param(1.0, "s", "how long the horizontal CoM error must exceed lost_com_error at every sample "
+                             "for the walk to be lost; measured: a recovered push of the campaign spends at most "
+                             "0.41 s beyond 5 cm (0.105 m at its peak), the pushes counted survived that stood off "
+                             "their plan 1.1-1.9 s of the 2.5 s watched", bounds=(0.0, 1000.0, True))
     feedback_blend: float = param(0.05, "-", "mpc-blend: share of the measured CoM state in the MPC state (0.2 and "
                                   "0.5 run away within 2 s)", bounds=(0.0, 1.0, True))
     physics_timestep: float = param(0.001, "s", "MuJoCo step (1 kHz, iCub's joint loop; the control period stays "

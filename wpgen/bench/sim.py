@@ -113,6 +113,7 @@ def closed_loop(scenario: Any, mode: str, preset: str, ticks: int, zmp_shift: An
     figures = _figures(float(info["simulated_time"]), float(info["wall_time"]), cpu[1] - cpu[0], timings,
                        int(timings.get("tick", {}).get("count", 0)))
     figures["fell"] = bool(info["fell"])
+    figures["lost"] = bool(info.get("lost"))
     figures["failure"] = info["failure"]
     return figures
 

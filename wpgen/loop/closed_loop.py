@@ -40,6 +40,7 @@ from wpgen.estimation import FloatingBaseEstimator
 from wpgen.loop.delay import DelayLine, delay_ticks
 from wpgen.loop.estimator_metrics import estimator_metrics
 from wpgen.loop.log import STATUS_CODES, SimLog
+from wpgen.loop.lost import LostDetector
 from wpgen.loop.metrics import sim_metrics
 from wpgen.params import DT, to_dict
 from wpgen.robot import Robot, load_robot
@@ -134,7 +135,10 @@ def simulate(
         should_stop: Polled every tick; True ends the run early (``completed: false``).
 
     Returns:
-        The table and the JSON of the run. A fall ends the run with ``fell: true`` and ``t_fall``.
+        The table and the JSON of the run. A fall ends the run with ``fell: true`` and ``t_fall``; a walk that
+        stands but no longer follows its plan (:mod:`wpgen.loop.lost`: the true horizontal CoM farther than
+        ``controller.lost_com_error`` [m] from the planned CoM for ``controller.lost_time`` [s]) ends it with
+        ``lost: true``, ``t_lost`` and ``lost_reason``.
 
     Raises:
         InputError: Unknown mode or feedback, an unknown push body.
@@ -204,6 +208,7 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
     planned = 0  # the last sample planned
     fell_reason: str | None = None
     t_fall: float | None = None
+    lost = LostDetector(params["controller"].lost_com_error, params["controller"].lost_time)
     failure: str | None = None
     interrupted = False
     wall_start = time.perf_counter()
@@ -228,11 +233,14 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
 
     for k in range(loop.n):
         tick_start = time.perf_counter()
-        log.append(plant.truth(), refs, com_target, q_ref, status, planned_zmp(refs), estimate)
+        truth = plant.truth()
+        log.append(truth, refs, com_target, q_ref, status, planned_zmp(refs), estimate)
         timings.add("measure", time.perf_counter() - tick_start)
         fell_reason = plant.fall()  # checked after every physics step of the last period
         if fell_reason is not None:
             t_fall = refs.t
+            break
+        if lost.update(refs.t, truth.com, refs.com):  # the ground truth against the sample's (replanned) CoM
             break
         if k == loop.n - 1:
             break
@@ -266,7 +274,8 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
     frame = log.frame()
     plan, _ = loop.result()
     simulated = float(frame["t"].iloc[-1]) if len(frame) else 0.0
-    completed = fell_reason is None and failure is None and not interrupted and len(frame) == loop.n
+    completed = (fell_reason is None and lost.t_lost is None and failure is None and not interrupted
+                 and len(frame) == loop.n)
     info = {
         "format_version": 1,
         "mode": plant.mode,
@@ -278,6 +287,11 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         "fell": fell_reason is not None,
         "t_fall": t_fall,
         "fall_reason": fell_reason,
+        "lost": lost.t_lost is not None,
+        "t_lost": lost.t_lost,
+        "lost_reason": lost.reason,
+        "lost_com_error": lost.error,
+        "lost_params": {"com_error": lost.com_error, "time": lost.time},
         "failure": failure,
         "simulated_time": simulated,
         "wall_time": wall,

@@ -2,7 +2,8 @@
 
 A push of ``force`` [N] in the ground plane, along ``angle`` [deg] from world x (90: +y, -90: -y, 0: +x, 180: -x),
 acts on the chest for ``duration`` (0.1 s; its impulse is ``force duration`` [N s]) in the middle of a double support or of a single support of the walk; the robot survives when it
-has not fallen ``watch`` seconds later (the rest of the walk is not simulated). The largest force
+has neither fallen nor got lost (stood with its CoM off the plan, :mod:`wpgen.loop.lost`) ``watch`` seconds later
+(the rest of the walk is not simulated). The largest force
 survived is bracketed to ``tolerance`` [N] by the sweeps' bisection (:class:`~wpgen.sweep.bisect.BisectGroup`),
 one trial at a time. ``step_adjustment`` (None: the scenario's ``planner.step_adjustment``) turns the push
 recovery by step adjustment on or off for every trial.
@@ -44,7 +45,8 @@ def direction_name(angle: float) -> str:
 
 @dataclass(frozen=True)
 class PushResult:
-    """Largest force survived [N] (``survived``) and smallest that toppled the robot (``fell``; None: none did).
+    """Largest force survived [N] (``survived``) and smallest that toppled the robot or left it lost (``fell``; None:
+    none did).
 
     ``angle`` [deg from world x], ``duration`` [s], ``step_adjustment``: the recovery by step adjustment was on.
     """
@@ -108,7 +110,7 @@ def with_step_adjustment(scenario: Any, on: bool | None) -> Any:
 def survives(scenario: Any, mode: str, feedback: str | None, t_push: float, force: float, *, duration: float = 0.1,
              watch: float = 2.5, body: str | None = None, angle: float = 90.0) -> bool:
     """Whether the walk survives a push of `force` [N] along `angle` [deg from world x] at `t_push` [s] (simulated
-    until t_push + watch), on `body` (default: the robot's chest link, ``frames.chest`` of its robot.yaml)."""
+    until t_push + watch: neither fallen nor lost), on `body` (default: the robot's chest link, ``frames.chest`` of its robot.yaml)."""
     from wpgen.loop.closed_loop import simulate
     from wpgen.robot import load_robot
     from wpgen.scenario.schema import Push
@@ -119,7 +121,7 @@ def survives(scenario: Any, mode: str, feedback: str | None, t_push: float, forc
     vector = [force * math.cos(math.radians(angle)), force * math.sin(math.radians(angle)), 0.0]
     pushed = scenario.model_copy(update={"pushes": [Push(t=t_push, body=body, force=vector, duration=duration)]})
     result = simulate(pushed, mode, feedback=feedback, should_stop=stop_at(t_push + watch))
-    return not result.info["fell"] and result.info["failure"] is None
+    return not result.info["fell"] and not result.info.get("lost") and result.info["failure"] is None
 
 
 def largest_push(scenario: Any, mode: str, phase: str, angle: float, *, feedback: str | None = None,

@@ -144,7 +144,7 @@ def simulate_into(scenario: Any, folder: Path, mode: str, *, feedback: str | Non
                   snapshots: list[float] | None = None) -> dict[str, Any]:
     """Simulate, write the outputs into `folder`, render the video and stills; returns the JSON written.
 
-    A run that ends (completed, fell or failed) is written as ``sim_<mode>.parquet|json`` and removes an
+    A run that ends (completed, fell, lost or failed) is written as ``sim_<mode>.parquet|json`` and removes an
     interrupted one's ``sim_<mode>.partial.*``. A run stopped by `should_stop` (Ctrl-C) is written as
     ``sim_<mode>.partial.*``, beside a previous complete result, which stays as it was; its stills are
     ``sim_<mode>.partial_snapshot_*``, and no video is rendered (the user asked to stop).

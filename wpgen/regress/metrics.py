@@ -108,6 +108,8 @@ PLAN_METRICS = (
 SIM_METRICS = (
     Metric("completed", "bool", "true", description="the simulation ran to the scenario's end"),
     Metric("fell", "bool", "false", description="a body other than the feet touched the ground, or the base dropped"),
+    Metric("lost", "bool", "false", description="the robot stood, but its CoM stayed off its plan (controller.lost_com_error "
+           "for controller.lost_time)"),
     Metric("com_rms", "m", "lower", 0.0002, 0.25, description="measured CoM vs desired (MPC output), 3D RMS"),
     Metric("com_max", "m", "lower", 0.0005, 0.25, description="same, worst sample"),
     Metric("com_rms_xy", "m", "lower", 0.0002, 0.25, description="same, horizontal RMS"),
@@ -225,6 +227,7 @@ def sim_metrics(info: dict[str, Any]) -> dict[str, Any]:
     return {
         "completed": bool(info.get("completed")),
         "fell": bool(info.get("fell")),
+        "lost": bool(info.get("lost")),
         **{name: metrics.get(name) for name in (
             "com_rms", "com_max", "com_rms_xy", "foot_landing_error_max", "foot_landing_error_mean",
             "foot_landing_yaw_error_max", "landings", "foot_tilt_max", "cop_edge_fraction", "cop_zmp_rms",

@@ -181,6 +181,8 @@ def _judge(report: ScenarioReport, baseline: Baseline | None, stages: tuple[str,
             continue
         if outcome.metrics.get("fell"):
             report.problems.append(f"{stage}.fell: {outcome.message or 'the robot fell'}")
+        elif outcome.metrics.get("lost"):
+            report.problems.append(f"{stage}.lost: {outcome.message or 'the robot stood but stopped following its plan'}")
         elif stage in SIM_MODES and not outcome.metrics.get("completed"):
             report.problems.append(f"{stage}.completed: the simulation stopped before the scenario's end")
         if update:
@@ -191,7 +193,7 @@ def _judge(report: ScenarioReport, baseline: Baseline | None, stages: tuple[str,
         checks = compare_stage(stage, recorded.get("metrics", {}), outcome.metrics)
         report.checks.extend(checks)
         for check in checks:
-            if check.verdict in ("regressed", "missing") and check.metric not in ("fell", "completed"):
+            if check.verdict in ("regressed", "missing") and check.metric not in ("fell", "lost", "completed"):
                 report.problems.append(f"regression {check.describe()}")
 
 

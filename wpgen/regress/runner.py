@@ -95,7 +95,8 @@ def _run_stage(task: Task) -> tuple[dict[str, Any], str]:
         from wpgen.loop.closed_loop import simulate
 
         info = simulate(scenario, task.stage).info
-        fell = f"fell at t={info['t_fall']:.2f} s ({info.get('fall_reason')})" if info.get("fell") else ""
+        fell = f"fell at t={info['t_fall']:.2f} s ({info.get('fall_reason')})" if info.get("fell") else (
+            f"lost at t={info['t_lost']:.2f} s ({info.get('lost_reason')})" if info.get("lost") else "")
         return sim_metrics(info), fell
     raise ValueError(f"unknown stage {task.stage!r}")
 

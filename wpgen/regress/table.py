@@ -27,6 +27,8 @@ def _stage_cell(report: ScenarioReport, stage: str) -> str:
         return "[bold red]failed[/]"
     if outcome.metrics.get("fell"):
         return f"[bold red]fell[/] {outcome.wall_time:.1f} s"
+    if outcome.metrics.get("lost"):
+        return f"[bold red]lost[/] {outcome.wall_time:.1f} s"
     return f"ok {outcome.wall_time:.1f} s"
 
 

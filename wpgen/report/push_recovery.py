@@ -91,6 +91,7 @@ def demo_study(out: Path, force: float = DEMO_FORCE) -> dict[str, Any]:
         frame = result.frame[result.frame["t"] >= t_push - 1.0]
         data["runs"]["on" if adjust else "off"] = {
             "fell": bool(result.info["fell"]), "t_fall": result.info["t_fall"], "failure": result.info["failure"],
+            "lost": bool(result.info.get("lost")), "t_lost": result.info.get("t_lost"),
             "adjustments": result.info["adjustments"],
             "series": {c: [round(float(v), 5) for v in frame[c]] for c in SERIES},
         }
@@ -211,7 +212,8 @@ def recovery_figure(data: dict[str, Any], folder: Path) -> Figure:
     for name, run in data["runs"].items():
         s = run["series"]
         xi = _dcm(s, "com", omega)
-        label = f"DCM, adjustment {name}" + (f" (fell at {run['t_fall']:.2f} s)" if run["fell"] else " (walks on)")
+        label = f"DCM, adjustment {name}" + (f" (fell at {run['t_fall']:.2f} s)" if run["fell"] else
+                                             f" (lost at {run['t_lost']:.2f} s)" if run.get("lost") else " (walks on)")
         top.plot(xi[:, 0], xi[:, 1], color=colors[name], lw=1.2, label=label)
         t = np.asarray(s["t"])
         dcm_ax.plot(t, xi[:, 1], color=colors[name], lw=1.2, label=f"measured, {name}")
@@ -280,9 +282,9 @@ def campaign_table(data: dict[str, Any]) -> Table:
     return Table("Random-push campaign",
                  f"{c.get('count', '?')} pushes of {c.get('duration', '?')} s drawn (seed {c.get('seed', '?')}) at "
                  f"t in {c.get('t')} s, {c.get('force')} N, directions {c.get('direction')} deg, per walk; survived: "
-                 f"not fallen {data.get('stop_after_push')} s later. {data.get('command', '')}; summed "
+                 f"neither fallen nor lost (standing with the CoM off its plan) {data.get('stop_after_push')} s later. {data.get('command', '')}; summed "
                  f"{data.get('started', '?')}.",
-                 ("walk", "mode", "step adjustment", "survived", "survival", "smallest that fell [N]"), tuple(rows))
+                 ("walk", "mode", "step adjustment", "survived", "survival", "smallest that fell or got lost [N]"), tuple(rows))
 
 
 def push_recovery_section(folder: Path, studies: Path | None = None) -> Section | None:

@@ -50,6 +50,11 @@ class Simulation:
     def fell(self) -> bool:
         return bool(self.info.get("fell"))
 
+    @property
+    def lost(self) -> bool:
+        """The walk stood but stopped following its plan (``lost``, :mod:`wpgen.loop.lost`)."""
+        return bool(self.info.get("lost"))
+
 
 @dataclass(frozen=True)
 class Run:
@@ -122,7 +127,7 @@ def _sim_state(folder: Path, sim_mode: str, feedback: str) -> tuple[str, str]:
         return "unreadable", f"{path}: cannot be read ({short_reason(exc)})"
     if info.get("feedback") is not None and info.get("feedback") != feedback:
         return "other", f"{path} was made with --feedback {info.get('feedback')}"
-    if not (info.get("completed") or info.get("fell")):
+    if not (info.get("completed") or info.get("fell") or info.get("lost")):
         return "stale", ""
     return "current", ""
 

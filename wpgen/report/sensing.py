@@ -152,7 +152,8 @@ def _read(path: Path, key: str = "results") -> dict[str, Any] | None:
 def seed_table(data: dict[str, Any]) -> Table:
     """The seed study (``seed_study.json``): falls and errors over the noise seeds, per scenario and mode."""
     f = lambda v, scale=1e3, d=1: "—" if v is None else f"{scale * float(v):.{d}f}"  # noqa: E731
-    rows = tuple((r["scenario"], r["mode"], f"{r['falls']} / {r['runs']}" + (f" ({r['failed']} failed)" if r["failed"] else ""),
+    rows = tuple((r["scenario"], r["mode"], f"{r['falls']} / {r['runs']}" + (f" ({r['failed']} failed)" if r["failed"] else "")
+                  + (f" ({r['lost']} lost)" if r.get("lost") else ""),
                   f"{f(r['com_rms_mean'], d=2)} / {f(r['com_rms_max'], d=2)}", f(r["landing_max"]),
                   f"{f(r['drift_per_m_mean'])} / {f(r['drift_per_m_max'])}", f(r["yaw_per_m_max"], 1.0, 2),
                   f"{f(r['est_com_rms_mean'], d=2)} / {f(r['est_com_rms_max'], d=2)}") for r in data["rows"])
@@ -188,7 +189,8 @@ def push_table(data: dict[str, Any]) -> Table:
 LOST_COM_RMS = 0.05
 """[m] a CoM RMS above this is a robot that stopped following its walk (it may stand, stepping in place: measured,
 0.4 s steps under iCub-like sensing, 0.46 m once the estimate's yaw drifted 35 deg), not a walk that tracked it;
-every walk that tracked measured <= 23 mm (README)."""
+every walk that tracked measured <= 23 mm (README). The step study's own criterion, beside the closed loop's
+``lost`` (:mod:`wpgen.loop.lost`, which ends such a run) and for its rows recorded before it."""
 
 
 TRACKED_COM_RMS = 0.01
@@ -196,8 +198,10 @@ TRACKED_COM_RMS = 0.01
 
 
 def walked(row: dict[str, Any]) -> bool:
-    """A step study's row walked: no fall, no failure, the CoM RMS within :data:`LOST_COM_RMS`."""
-    return not row["fell"] and not row.get("failure") and (row.get("com_rms") is None or row["com_rms"] <= LOST_COM_RMS)
+    """A step study's row walked: neither fell nor got lost (``lost``: the closed loop's detector), no failure, and
+    the CoM RMS within :data:`LOST_COM_RMS`."""
+    return (not row["fell"] and not row.get("lost") and not row.get("failure")
+            and (row.get("com_rms") is None or row["com_rms"] <= LOST_COM_RMS))
 
 
 def step_table(data: dict[str, Any]) -> Table:
@@ -221,7 +225,7 @@ def step_table(data: dict[str, Any]) -> Table:
                          ", ".join(f"{r['duration']:.1f}" for r in mine)))
     return Table("Fastest step duration, ideal vs iCub-like sensing",
                  f"Fixed 0.10 m straight steps, 30 % double support, descending from 1.3 s until the first that did not walk "
-                 f"(fell, failed, or CoM RMS above {LOST_COM_RMS * 1e3:.0f} mm: stopped following the walk): "
+                 f"(fell, got lost, failed, or CoM RMS above {LOST_COM_RMS * 1e3:.0f} mm: stopped following the walk): "
                  f"{data.get('command', '')}. Measured {data.get('started', '?')}.",
                  ("mode", "sensing", "fastest step that walked [s]", "its CoM RMS [mm]", "its landing max [mm]",
                   f"fastest within {TRACKED_COM_RMS * 1e3:.0f} mm CoM RMS [s]", "first that did not walk [s]",
@@ -238,7 +242,8 @@ def frontier_table(data: dict[str, Any]) -> Table:
         rows.append((r["mode"], r["world"], "none" if r["speed"] is None else f"{r['speed']:.3f}",
                      shape if r["speed"] is not None else "—", mm(r["com_rms"], 1) if r["com_rms"] is not None else "—",
                      mm(r["landing_max"], 1) if r["landing_max"] is not None else "—",
-                     f"{r['met']} / {r['variants']} (fell {r['fell']}, failed {r['failed']})"))
+                     f"{r['met']} / {r['variants']} (fell {r['fell']}"
+                     + (f", lost {r['lost']}" if r.get("lost") else "") + f", failed {r['failed']})"))
     return Table("Speed frontier, ideal vs the full icub world",
                  "Fixed straight steps of scenarios/sweeps/speed_{position,torque}[_icub].yaml (wpgen sweep; python -m "
                  "wpgen.report.sensing_study frontier): the fastest variant that walked with CoM RMS <= 1 cm; icub: "

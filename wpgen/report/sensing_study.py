@@ -102,6 +102,7 @@ def step_study(out: Path, modes: tuple[str, ...] = ("position", "torque")) -> di
                 info = result.info
                 metrics = info.get("metrics") or {}
                 row = {"world": world, "mode": mode, "duration": duration, "fell": bool(info.get("fell")),
+                       "lost": bool(info.get("lost")), "t_lost": info.get("t_lost"),
                        "failure": info.get("failure"), "t_fall": info.get("t_fall"),
                        "com_rms": metrics.get("com_rms"), "landing_max": metrics.get("foot_landing_error_max"),
                        "seconds": time.perf_counter() - started}
@@ -136,6 +137,7 @@ def seed_table(folders: list[Path]) -> dict[str, Any]:
         rows.append({"scenario": name, "mode": mode, "runs": len(results),
                      "seeds": sorted(r["values"].get("plant.seed") for r in results),
                      "falls": sum(r["status"] == "fell" for r in results),
+                     "lost": sum(r["status"] == "lost" for r in results),
                      "failed": sum(r["status"] == "failed" for r in results),
                      "com_rms_mean": stat(m("com_rms"), statistics.mean), "com_rms_max": stat(m("com_rms"), max),
                      "landing_max": stat(m("foot_landing_error_max"), max),
@@ -158,7 +160,8 @@ def _number(value: Any, scale: float = 1e3, digits: int = 1) -> str:
 def _seed_row(r: dict[str, Any]) -> list[str]:
     """The columns every seed table starts with: scenario, mode, falls / runs, CoM RMS mean / worst, landing worst."""
     f = _number
-    return [r["scenario"], r["mode"], f"{r['falls']} / {r['runs']}" + (f" ({r['failed']} failed)" if r["failed"] else ""),
+    return [r["scenario"], r["mode"], f"{r['falls']} / {r['runs']}" + (f" ({r['failed']} failed)" if r["failed"] else "")
+            + (f" ({r['lost']} lost)" if r.get("lost") else ""),
             f"{f(r['com_rms_mean'])} / {f(r['com_rms_max'])}", f(r["landing_max"])]
 
 
@@ -190,6 +193,7 @@ def frontier_table(folders: list[Path]) -> dict[str, Any]:
             best = met.loc[met["speed"].idxmax()] if len(met) else None
             rows.append({"folder": str(folder), "world": world, "mode": mode, "variants": len(cell),
                          "met": len(met), "fell": int((cell["status"] == "fell").sum()),
+                         "lost": int((cell["status"] == "lost").sum()),
                          "failed": int((cell["status"] == "failed").sum()),
                          "speed": None if best is None else float(best["speed"]),
                          "step": None if best is None else {k.removeprefix("reference."): float(best[k]) for k in varied},

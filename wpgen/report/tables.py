@@ -32,11 +32,16 @@ def mm(value: Any, digits: int = 1) -> str:
 
 def sim_outcome(sim: Any) -> tuple[bool, str]:
     """(walked, what happened) of a simulation (``sim_<mode>.json``): walked only when it ran to the scenario's end
-    (``completed``), did not fall and had no failure; otherwise the text names what ended it."""
+    (``completed``), neither fell nor got lost (stood with its CoM off the plan) and had no failure; otherwise the
+    text names what ended it."""
     info = sim.info
     if info.get("fell"):
         t_fall = info.get("t_fall")
         return False, f"fell at {float(t_fall):.2f} s" if t_fall is not None else "fell"
+    if info.get("lost"):
+        t_lost, error = info.get("t_lost"), info.get("lost_com_error")
+        return False, ("lost" + (f" at {float(t_lost):.2f} s" if t_lost is not None else "")
+                       + (f" (CoM {float(error):.2f} m off its plan)" if error is not None else ""))
     if info.get("failure"):
         failure = " ".join(str(info["failure"]).split())
         return False, f"failure: {failure if len(failure) <= 90 else failure[:89] + '…'}"
@@ -54,7 +59,7 @@ def _push_outcome(run: Run, sim: Any) -> str:
     if not run.scenario.pushes:
         return "—"
     walked, what = sim_outcome(sim)
-    return "yes" if walked else f"no ({what})" if sim.fell or sim.info.get("failure") else f"unknown ({what})"
+    return "yes" if walked else f"no ({what})" if sim.fell or sim.lost or sim.info.get("failure") else f"unknown ({what})"
 
 
 def _speed(sim: Any) -> str:

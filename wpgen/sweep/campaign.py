@@ -11,8 +11,9 @@
 
 Each variant's ``pushes`` is its one drawn push; ``push_t`` [s], ``push_force`` [N] and ``push_direction`` [deg]
 are written beside the ``push`` index in its values (the results' columns). :func:`survival` counts, per
-scenario, mode and case, the pushes survived (status ``ok``: not fallen ``stop_after_push`` seconds later);
-:func:`scatter` draws every push as its force vector, survived or fallen.
+scenario, mode and case, the pushes survived (status ``ok``: neither fallen nor lost ``stop_after_push`` seconds
+later; lost: standing with the CoM off its plan, :mod:`wpgen.loop.lost`); :func:`scatter` draws every push as its
+force vector, survived, fallen or lost.
 """
 
 from __future__ import annotations
@@ -63,8 +64,9 @@ def scenario_push(drawn: dict[str, Any]) -> dict[str, Any]:
 
 
 def survival(frame: pd.DataFrame) -> pd.DataFrame:
-    """One row per (scenario, mode, case): ``pushes``, ``survived``, ``fell``, ``failed``, ``survival`` [-], and
-    the survival of the pushes up to and above half the largest magnitude (``survival_low``, ``survival_high``)."""
+    """One row per (scenario, mode, case): ``pushes``, ``survived`` (status ok), ``fell``, ``lost``, ``failed``,
+    ``survival`` [-], the survival of the pushes up to and above half the largest magnitude (``survival_low``,
+    ``survival_high``) and ``smallest_fall`` [N], the smallest push not survived (fell, lost or failed)."""
     keys = [k for k in ("scenario", "mode", "case") if k in frame]
     half = float(frame["push_force"].max()) / 2 if len(frame) else 0.0
     rows = []
@@ -74,7 +76,7 @@ def survival(frame: pd.DataFrame) -> pd.DataFrame:
         low = cell["push_force"] <= half
         row: dict[str, Any] = dict(zip(keys, key))
         row.update(pushes=len(cell), survived=int(ok.sum()), fell=int((cell["status"] == "fell").sum()),
-                   failed=int((cell["status"] == "failed").sum()), survival=float(ok.mean()),
+                   lost=int((cell["status"] == "lost").sum()), failed=int((cell["status"] == "failed").sum()), survival=float(ok.mean()),
                    survival_low=float(ok[low].mean()) if low.any() else math.nan,
                    survival_high=float(ok[~low].mean()) if (~low).any() else math.nan,
                    smallest_fall=float(cell.loc[~ok, "push_force"].min()) if (~ok).any() else math.nan)
@@ -88,7 +90,8 @@ def totals(frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def scatter(frame: pd.DataFrame, folder: Path, name: str) -> list[Figure]:
-    """Per mode: every push as its force vector [N] (x, y world), survived (o) or fallen (x), one panel per case."""
+    """Per mode: every push as its force vector [N] (x, y world), survived (o), lost (orange square: standing off its
+    plan) or fallen (x; a failure too), one panel per case."""
     from wpgen.report.figure import new_figure, save
 
     figures = []
@@ -101,8 +104,11 @@ def scatter(frame: pd.DataFrame, folder: Path, name: str) -> list[Figure]:
             rad = np.radians(cell["push_direction"].to_numpy(float))
             fx, fy = cell["push_force"].to_numpy(float) * np.cos(rad), cell["push_force"].to_numpy(float) * np.sin(rad)
             ok = (cell["status"] == "ok").to_numpy()
+            lost = (cell["status"] == "lost").to_numpy()
             ax.scatter(fx[ok], fy[ok], s=18, facecolors="none", edgecolors="#2ca02c", label="survived")
-            ax.scatter(fx[~ok], fy[~ok], s=22, marker="x", color="#d62728", label="fell")
+            ax.scatter(fx[~ok & ~lost], fy[~ok & ~lost], s=22, marker="x", color="#d62728", label="fell")
+            if lost.any():
+                ax.scatter(fx[lost], fy[lost], s=20, marker="s", color="#ff7f0e", label="lost (off its plan)")
             ax.set_xlim(-reach, reach)
             ax.set_ylim(-reach, reach)
             ax.set_aspect("equal")
@@ -114,7 +120,7 @@ def scatter(frame: pd.DataFrame, folder: Path, name: str) -> list[Figure]:
                          else f"{mode}: {int(ok.sum())}/{len(ok)} survived", fontsize=9)
             ax.legend(loc="upper right", fontsize=7)
         figures.append(save(fig, folder, f"{name}_campaign_{mode}", f"random pushes, {mode}",
-                            "each push of the campaign as its force vector (every scenario), survived or fallen"))
+                            "each push of the campaign as its force vector (every scenario), survived, fallen or lost"))
     return figures
 
 
@@ -123,7 +129,7 @@ def markdown(rows: pd.DataFrame) -> str:
     from wpgen.sweep.robustness import markdown as table
 
     keys = [k for k in ("scenario", "mode", "case") if k in rows]
-    header = [*keys, "survived", "survival", "up to half the largest", "above half", "smallest that fell [N]"]
+    header = [*keys, "survived", "survival", "up to half the largest", "above half", "smallest that fell or got lost [N]"]
     return table(header, [tuple([str(r[k]) for k in keys] + [
         f"{r['survived']}/{r['pushes']}", f"{r['survival']:.0%}", _pct(r["survival_low"]), _pct(r["survival_high"]),
         "—" if math.isnan(r["smallest_fall"]) else f"{r['smallest_fall']:.0f}"]) for _, r in rows.iterrows()])

@@ -31,6 +31,8 @@ MAX_PANELS = 6
 
 FALL = {"marker": "x", "color": "#d62728", "s": 60, "linewidths": 2.0}
 FAILED = {"marker": "s", "color": "#7f7f7f", "s": 40}
+LOST = {"marker": "D", "color": "#ff7f0e", "s": 40}
+"""A walk that stood but stopped following its plan (status ``lost``, :mod:`wpgen.loop.lost`): orange diamond."""
 
 
 def _fmt(value: Any) -> str:
@@ -54,13 +56,17 @@ def _lines(frame: pd.DataFrame, axis: str, metric: str, folder: Path, name: str)
         rows = rows.sort_values(axis)
         ax.plot(rows[axis], rows[metric], "o-", color=_mode_color(mode), label=mode)
         fell, failed = rows[rows["status"] == "fell"], rows[rows["status"] == "failed"]
+        lost = rows[rows["status"] == "lost"]
         ax.scatter(fell[axis], fell[metric].fillna(0.0), label="fell", **FALL)
+        if len(lost):
+            ax.scatter(lost[axis], lost[metric].fillna(0.0), label="lost", **LOST)
         ax.scatter(failed[axis], np.zeros(len(failed)), label="failed", **FAILED)
     ax.set_xlabel(axis)
     ax.set_ylabel(metric)
     ax.legend()
     stem = f"{name}_{metric}"
-    return save(fig, folder, stem, metric, f"{metric} over {axis}; red crosses: fell, grey squares: failed")
+    return save(fig, folder, stem, metric, f"{metric} over {axis}; red crosses: fell, orange diamonds: lost "
+                "(stood off its plan), grey squares: failed")
 
 
 def _heatmaps(frame: pd.DataFrame, axes_names: list[str], metric: str, mode: str, folder: Path, name: str) -> Figure:
@@ -86,6 +92,8 @@ def _heatmaps(frame: pd.DataFrame, axes_names: list[str], metric: str, mode: str
                 ax.text(j, i, _fmt(r[metric]), ha="center", va="center", fontsize=7, color="white")
             if r["status"] == "fell":
                 ax.scatter([j], [i], **FALL)
+            elif r["status"] == "lost":
+                ax.scatter([j], [i], **LOST)
             elif r["status"] == "failed":
                 ax.scatter([j], [i], **FAILED)
         ax.set_xticks(range(len(xs)), [_fmt(v) for v in xs])
@@ -98,7 +106,8 @@ def _heatmaps(frame: pd.DataFrame, axes_names: list[str], metric: str, mode: str
         fig.colorbar(image, ax=ax, label=metric)
     stem = f"{name}_{mode}_{metric}"
     return save(fig, folder, stem, f"{metric} ({mode})",
-                f"{metric} over {y_name} and {x_name} in {mode} mode; red crosses: fell, grey squares: failed")
+                f"{metric} over {y_name} and {x_name} in {mode} mode; red crosses: fell, orange diamonds: lost, "
+                "grey squares: failed")
 
 
 def _label(values: dict[str, Any], sep: str = "\n") -> str:
@@ -168,7 +177,7 @@ def _sections(folder: Path, out: Path) -> tuple[str, list[Section]]:
         header, limits = walk_limits(cells, cases)
         (out / "robustness.md").write_text(markdown(header, limits) + "\n", encoding="utf-8")
         table = Table("Largest level that walks every seed", "per knob (levels from the mildest) and scenario/mode; "
-                      "in brackets the first level where a seed fell or failed (falls/seeds); robustness.md",
+                      "in brackets the first level where a seed fell, got lost or failed (falls/seeds); robustness.md",
                       tuple(header), tuple(limits))
         sections.append(Section("robustness", "Robustness matrix", sweep["spec"].get("description", ""),
                                 (Group(name, tuple(heatmaps(cells, cases, out, name))),), (table,)))

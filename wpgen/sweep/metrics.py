@@ -23,11 +23,12 @@ PLAN_METRICS = ("speed", "steps", "step_duration_min", "swing_length_max", "zmp_
                 "wbzmp_margin_min", "plan_passes", "path_error_max", "path_error_rms", "saturated_share")
 SIM_METRICS = ("speed", "com_rms", "com_max", "com_rms_xy", "foot_landing_error_max", "foot_landing_error_mean",
                "foot_landing_yaw_error_max", "foot_tilt_max", "cop_edge_fraction", "cop_zmp_rms", "cop_zmp_max",
-               "torque_clipped_ticks", "torque_excess_max", "real_time_factor", "t_fall",
+               "torque_clipped_ticks", "torque_excess_max", "real_time_factor", "t_fall", "t_lost",
                "simulated_time", "self_collisions", "commands_not_ok", "est_base_drift_per_m", "est_yaw_drift_per_m",
                "est_com_rms", "est_distance")
 METRICS = {"plan": PLAN_METRICS, "position": SIM_METRICS, "torque": SIM_METRICS}
-"""Metric names each mode can report (a metric a run does not produce is None, e.g. t_fall of a walk that stood)."""
+"""Metric names each mode can report (a metric a run does not produce is None, e.g. t_fall of a walk that stood, t_lost [s] of a walk
+that followed its plan)."""
 
 
 def walking_speed(frame: pd.DataFrame, left: str, right: str) -> float | None:
@@ -77,6 +78,7 @@ def sim_metrics(frame: pd.DataFrame, info: dict[str, Any]) -> dict[str, Any]:
     values["speed"] = walking_speed(frame, "lfoot_contact_ref", "rfoot_contact_ref")
     values["real_time_factor"] = info.get("real_time_factor")
     values["t_fall"] = info.get("t_fall")
+    values["t_lost"] = info.get("t_lost")
     values["simulated_time"] = info.get("simulated_time")
     from wpgen.regress.metrics import sim_metrics as regress_metrics
 

@@ -4,7 +4,7 @@ levels, per scenario and mode, over the seeds.
 :func:`matrix` aggregates the results (one cell per case x scenario/mode: runs, falls, failures, the mean of each
 metric over the runs that walked); :func:`walk_limits` gives, per knob and column, the largest level that still
 walks every seed (levels in file order, the mildest first: the last level before the first one where a seed
-fell or failed) and the first level that did not; :func:`markdown` writes that table (the README's);
+fell, got lost (stood with its CoM off the plan, :mod:`wpgen.loop.lost`) or failed) and the first level that did not; :func:`markdown` writes that table (the README's);
 :func:`heatmaps` draws one heatmap per metric (case x scenario/mode), falls marked.
 """
 
@@ -21,7 +21,7 @@ from wpgen.report.figure import Figure, new_figure, save
 from wpgen.sweep.spec import CASE_AXIS, SCENARIO_AXIS
 
 METRICS = {
-    "fall_rate": ("fall rate", 1.0, "share of the seeds that fell or failed [-]"),
+    "fall_rate": ("fall rate", 1.0, "share of the seeds that fell, got lost or failed [-]"),
     "com_rms": ("CoM RMS [mm]", 1e3, "CoM tracking RMS, mean over the seeds that walked [mm]"),
     "foot_landing_error_max": ("landing error [mm]", 1e3, "largest foot landing error, mean over the seeds that walked [mm]"),
     "commands_not_ok": ("QP/IK failures", 1.0, "ticks not solved as asked (torque: QP relaxed or held; position: "
@@ -38,15 +38,17 @@ def column_of(row: pd.Series) -> str:
 
 
 def matrix(frame: pd.DataFrame) -> pd.DataFrame:
-    """One row per (case, column): ``runs``, ``fell``, ``failed``, ``fall_rate`` and the means of :data:`METRICS`."""
+    """One row per (case, column): ``runs``, ``fell``, ``lost``, ``failed``, ``fall_rate`` (fell, lost or failed)
+    and the means of :data:`METRICS`."""
     frame = frame.assign(column=frame.apply(column_of, axis=1))
     rows = []
     for (case, column), cell in frame.groupby([CASE_AXIS, "column"], sort=False):
         walked = cell[cell["status"] == "ok"]
         row: dict[str, Any] = {"case": case, "column": column, "runs": len(cell),
                                "fell": int((cell["status"] == "fell").sum()),
+                               "lost": int((cell["status"] == "lost").sum()),
                                "failed": int((cell["status"] == "failed").sum())}
-        row["fall_rate"] = (row["fell"] + row["failed"]) / len(cell)
+        row["fall_rate"] = broken(row) / len(cell)
         for metric in ("com_rms", "foot_landing_error_max"):
             values = pd.to_numeric(walked.get(metric), errors="coerce").dropna() if metric in walked else []
             row[metric] = float(np.mean(values)) if len(values) else math.nan
@@ -55,6 +57,11 @@ def matrix(frame: pd.DataFrame) -> pd.DataFrame:
             row[metric] = float(np.mean(values)) if len(values) else math.nan
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def broken(cell: Any) -> int:
+    """The runs of a :func:`matrix` cell that did not walk: fell, lost or failed."""
+    return int(cell["fell"] + cell.get("lost", 0) + cell["failed"])
 
 
 def walk_limits(cells: pd.DataFrame, cases: list[dict[str, Any]]) -> tuple[list[str], list[tuple[str, ...]]]:
@@ -76,14 +83,14 @@ def walk_limits(cells: pd.DataFrame, cases: list[dict[str, Any]]) -> tuple[list[
                     continue
                 ran = True
                 c = cell.iloc[0]
-                if c["fell"] + c["failed"] == 0:
+                if broken(c) == 0:
                     walked = case["level"]
                 else:
-                    broke = (case["level"], int(c["fell"] + c["failed"]), int(c["runs"]))
+                    broke = (case["level"], broken(c), int(c["runs"]))
                     break
             text = "—" if not ran else ("none" if walked is None else str(walked))
             if broke is not None:
-                text += f" (falls at {broke[0]}: {broke[1]}/{broke[2]})"
+                text += f" (falls or lost at {broke[0]}: {broke[1]}/{broke[2]})"
             elif ran:
                 text += " (all walk)"
             row.append(text)
@@ -99,7 +106,8 @@ def markdown(header: list[str], rows: list[tuple[str, ...]]) -> str:
 
 
 def heatmaps(cells: pd.DataFrame, cases: list[dict[str, Any]], folder: Path, name: str) -> list[Figure]:
-    """One heatmap per metric: the cases (rows, file order) x the scenario/mode columns; red crosses: a seed fell."""
+    """One heatmap per metric: the cases (rows, file order) x the scenario/mode columns; red crosses: a seed fell,
+    got lost or failed."""
     labels = [f"{c['knob']}={c['level']}" for c in cases if f"{c['knob']}={c['level']}" in set(cells["case"])]
     columns = list(dict.fromkeys(cells["column"]))
     figures = []
@@ -109,7 +117,7 @@ def heatmaps(cells: pd.DataFrame, cases: list[dict[str, Any]], folder: Path, nam
         for _, c in cells.iterrows():
             i, j = labels.index(c["case"]), columns.index(c["column"])
             grid[i, j] = c[metric] * scale if not pd.isna(c[metric]) else np.nan
-            falls[i, j] = (c["fell"] + c["failed"]) / c["runs"]
+            falls[i, j] = broken(c) / c["runs"]
         fig, axes = new_figure(1, max(2.5, 0.28 * len(labels) + 1.0))
         ax = axes[0, 0]
         finite = grid[np.isfinite(grid)]

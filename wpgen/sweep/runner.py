@@ -55,7 +55,7 @@ class SweepSummary:
 
 
 def meets(result: dict[str, Any], spec: SweepSpec) -> bool:
-    """The variant ran, did not fall and every required metric is within its bounds."""
+    """The variant ran, neither fell nor got lost (status ok) and every required metric is within its bounds."""
     if result["status"] != "ok":
         return False
     metrics = result.get("metrics") or {}

@@ -1,9 +1,10 @@
 """One variant, run where Dask puts it: plan or simulate the scenario and return its result (never raises).
 
-The result is a JSON-ready dict: ``id``, ``mode``, ``values``, ``status`` (``ok``, ``fell`` or ``failed``),
+The result is a JSON-ready dict: ``id``, ``mode``, ``values``, ``status`` (``ok``, ``fell``, ``lost`` or ``failed``),
 ``error`` (the message of a failure), ``metrics``, ``seconds`` (wall time of the run on the worker), ``worker``
-(host and process), ``wpgen_version`` and ``scenario_spec``, the exact scenario run (every digit). A fall or a failure is a result
-like any other.
+(host and process), ``wpgen_version`` and ``scenario_spec``, the exact scenario run (every digit). A fall, a lost walk
+(the robot stands but its CoM stopped following the plan: :mod:`wpgen.loop.lost`) or a failure is a result like any
+other; only ``ok`` walked.
 """
 
 from __future__ import annotations
@@ -13,7 +14,8 @@ import socket
 import time
 from typing import Any
 
-STATUSES = ("ok", "fell", "failed")
+STATUSES = ("ok", "fell", "lost", "failed")
+"""A variant's outcome: walked (ok), fell, lost (stands, off its plan; ``t_lost``), failed (an error)."""
 
 
 def run_job(job: dict[str, Any]) -> dict[str, Any]:
@@ -24,8 +26,7 @@ def run_job(job: dict[str, Any]) -> dict[str, Any]:
     status, error = "failed", None
     metrics: dict[str, Any] = {}
     try:
-        metrics, fell = _run(job)
-        status = "fell" if fell else "ok"
+        metrics, status = _run(job)
     except Exception as exc:  # a variant that fails is recorded, not raised: the sweep goes on
         error = f"{type(exc).__name__}: {exc}" if not _is_wpgen(exc) else str(exc)
     return {
@@ -42,7 +43,8 @@ def _is_wpgen(exc: Exception) -> bool:
     return isinstance(exc, WpgenError)
 
 
-def _run(job: dict[str, Any]) -> tuple[dict[str, Any], bool]:
+def _run(job: dict[str, Any]) -> tuple[dict[str, Any], str]:
+    """The metrics and the status (ok, fell, lost) of a job that ran; raises on a failure."""
     from wpgen.scenario import Scenario
     from wpgen.sweep.metrics import plan_metrics, sim_metrics
 
@@ -50,7 +52,7 @@ def _run(job: dict[str, Any]) -> tuple[dict[str, Any], bool]:
     if job["mode"] == "plan":
         from wpgen.pipeline import plan_scenario
 
-        return plan_metrics(plan_scenario(scenario)), False
+        return plan_metrics(plan_scenario(scenario)), "ok"
     from wpgen.loop.closed_loop import simulate
     from wpgen.loop.pushes import stop_at
 
@@ -63,7 +65,7 @@ def _run(job: dict[str, Any]) -> tuple[dict[str, Any], bool]:
         from wpgen.errors import WpgenError
 
         raise WpgenError(f"simulation stopped: {info['failure']}")
-    return sim_metrics(result.frame, info), bool(info.get("fell"))
+    return sim_metrics(result.frame, info), "fell" if info.get("fell") else "lost" if info.get("lost") else "ok"
 
 
 def warm_up() -> str:
