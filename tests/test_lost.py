@@ -111,6 +111,16 @@ def test_lost_is_not_survived_nor_walked() -> None:
     assert walked({"fell": False, "lost": False, "failure": None, "com_rms": 0.001})
 
 
+def test_the_campaign_scatter_marks_the_lost_pushes(tmp_path: Path) -> None:
+    from wpgen.sweep.campaign import scatter
+
+    frame = pd.DataFrame({"mode": "position", "case": "step_adjustment=on", "status": ["ok", "lost", "fell"],
+                          "push_force": [10.0, 20.0, 30.0], "push_direction": [0.0, 90.0, 180.0]})
+    (figure,) = scatter(frame, tmp_path, "c")
+    assert "lost" in figure.caption
+    assert "lost (off its plan)" in (tmp_path / f"{figure.stem}.svg").read_text()
+
+
 def test_a_lost_walk_ends_there_and_the_cli_says_so(tmp_path: Path) -> None:
     scenario = tmp_path / "short_lost.yaml"
     scenario.write_text(WALK)
@@ -126,3 +136,21 @@ def test_a_lost_walk_ends_there_and_the_cli_says_so(tmp_path: Path) -> None:
     assert len(frame) == round(info["t_lost"] / DT) + 1  # everything up to t_lost is kept
     assert info["metrics"]["com_rms"] is not None  # the metrics up to that time
     assert horizontal_com_error(frame)[-round(0.05 / DT) - 1:].min() > 0.0003
+
+
+def test_a_lost_run_fails_the_regression_with_its_reason() -> None:
+    from wpgen.regress.baseline import Baseline
+    from wpgen.regress.metrics import SIM_METRICS, sim_metrics
+    from wpgen.regress.regression import ScenarioReport, _judge
+    from wpgen.regress.runner import StageOutcome
+    from wpgen.regress.table import _stage_cell
+
+    metrics = sim_metrics({"completed": False, "fell": False, "lost": True, "metrics": {}})
+    assert metrics["lost"] is True
+    message = "lost at t=3.20 s (CoM 0.0712 m off its plan: more than lost_com_error 0.05 m ...)"
+    baseline = Baseline("short_walk", {"position": {"status": "ok", "metrics": {m.name: None for m in SIM_METRICS}}})
+    report = ScenarioReport("short_walk", Path("short_walk.yaml"), Path("x.json"), {
+        "position": StageOutcome("short_walk", "position", "ok", metrics, message)})
+    _judge(report, baseline, ("position",), update=False)
+    assert report.problems[0] == f"position.lost: {message}" and report.failed
+    assert "lost" in _stage_cell(report, "position")

@@ -190,6 +190,9 @@ def test_push_survived_only_when_the_run_walked_to_its_end(report) -> None:
     assert row[column] == "no (failure: mpc at t=1.30 s: infeasible)" and row[outcome].startswith("failure")
     fell = _with_sim(pushed, "position", completed=False, fell=True, t_fall=1.5)
     assert comparison_table([fell]).rows[0][column] == "no (fell at 1.50 s)"
+    lost = _with_sim(pushed, "position", completed=False, lost=True, t_lost=2.5, lost_com_error=0.07)
+    row = comparison_table([lost]).rows[0]
+    assert row[column] == "no (lost at 2.50 s, CoM 0.07 m off its plan)" and row[outcome].startswith("lost at 2.50 s")
     stopped = _with_sim(pushed, "position", completed=False, interrupted=True, simulated_time=1.2)
     assert comparison_table([stopped]).rows[0][column] == "unknown (interrupted at 1.20 s)"
 

@@ -148,7 +148,7 @@ def test_push_that_topples_without_adjustment_is_survived_with_it() -> None:
     t_push = 3.62
     off, on = walk(95.0, False, t_push + 1.5), walk(95.0, True, t_push + 1.5)
     assert off.info["fell"] or off.info["failure"]
-    assert not on.info["fell"] and on.info["failure"] is None, on.info["failure"]
+    assert not on.info["fell"] and not on.info["lost"] and on.info["failure"] is None, on.info["failure"]
     adjusted = on.info["adjustments"]
     assert adjusted and adjusted[0]["foot"] == "left" and adjusted[-1]["new"][1] > adjusted[0]["old"][1]
 

@@ -41,7 +41,7 @@ def sim_outcome(sim: Any) -> tuple[bool, str]:
     if info.get("lost"):
         t_lost, error = info.get("t_lost"), info.get("lost_com_error")
         return False, ("lost" + (f" at {float(t_lost):.2f} s" if t_lost is not None else "")
-                       + (f" (CoM {float(error):.2f} m off its plan)" if error is not None else ""))
+                       + (f", CoM {float(error):.2f} m off its plan" if error is not None else ""))
     if info.get("failure"):
         failure = " ".join(str(info["failure"]).split())
         return False, f"failure: {failure if len(failure) <= 90 else failure[:89] + '…'}"
