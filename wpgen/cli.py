@@ -442,7 +442,8 @@ def push(
     estimation: Optional[Estimation] = SENSING["estimation"],
     plant: Optional[SensorPreset] = SENSING["plant"],
 ) -> None:
-    """Largest chest push the walk survives, by bisection over the force; reports the impulse [N s] too."""
+    """Largest chest push the walk survives (neither falls nor gets lost, its CoM off its plan, within 2.5 s), by
+    bisection over the force; reports the impulse [N s] too."""
     with _errors():
         from wpgen.loop.pushes import direction_angle, direction_name, largest_push
         from wpgen.scenario import load_scenario

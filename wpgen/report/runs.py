@@ -104,7 +104,7 @@ def wanted_feedback(scenario: Any, sim_mode: str, feedback: str | None) -> str:
 def _sim_state(folder: Path, sim_mode: str, feedback: str) -> tuple[str, str]:
     """What ``sim_<mode>.*`` of `folder` is, for a simulation with CoM loop `feedback`, and why.
 
-    ``absent``; ``current`` (ran to the end or fell, with that loop); ``stale`` (the same settings, stopped by a
+    ``absent``; ``current`` (ran to the end, fell or got lost, with that loop); ``stale`` (the same settings, stopped by a
     failure or older: re-simulating it loses nothing); ``other`` (a complete simulation made with other
     settings: someone's, not to replace); ``unreadable`` (the reason names the file).
     """
