@@ -46,6 +46,7 @@ FEET = ("left", "right")
 COP_FORCE_MIN = 1.0
 """Below this normal force [N] a foot's centre of pressure is NaN."""
 E_Z = np.array([0.0, 0.0, 1.0])
+E_Z_LIST = E_Z.tolist()
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -64,6 +65,22 @@ def _wsum(weights: list[float], vectors: list[np.ndarray]) -> np.ndarray:
     return total
 
 
+def _cross3(a: list[float], b: list[float]) -> list[float]:
+    """:func:`_cross` of two 3-vectors given as Python floats (the same operations)."""
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    return [a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0]
+
+
+def _wsum3(weights: list[float], vectors: list[list[float]]) -> list[float]:
+    """:func:`_wsum` of 3-vectors given as Python floats (the same float operations in the same order)."""
+    w = weights[0]
+    total = [0 + w * x for x in vectors[0]]
+    for w, vector in zip(weights[1:], vectors[1:]):
+        total = [t + w * x for t, x in zip(total, vector)]
+    return total
+
+
 def _rz(yaw: float) -> np.ndarray:
     c, s = math.cos(yaw), math.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
@@ -71,11 +88,6 @@ def _rz(yaw: float) -> np.ndarray:
 
 def _yaw(R: np.ndarray) -> float:
     return math.atan2(R[1, 0], R[0, 0])
-
-
-def _quat_wxyz(R: np.ndarray) -> np.ndarray:
-    x, y, z, w = pin.Quaternion(R).coeffs()
-    return np.array([w, x, y, z])
 
 
 class FloatingBaseEstimator:
@@ -94,6 +106,7 @@ class FloatingBaseEstimator:
         self.robot, self.params, self.dt = robot, params or EstimatorParams(), dt
         model = robot.model
         self.model, self.data = model, model.createData()
+        self._vcom = self.data.vcom  # Pinocchio's list of subtree CoM velocities (a view of data's, fetched once)
         frames = sensor_frames(robot)
         imu = model.frames[robot.frame_id(frames.imu)]
         if imu.parentJoint != 1:
@@ -155,32 +168,40 @@ class FloatingBaseEstimator:
     # --- one tick -------------------------------------------------------------------------------------------
 
     def _tick(self, obs: Observation, first: bool) -> EstimatedState:
+        """One estimate (module docstring, steps 1-7).
+
+        The 3-vector arithmetic between the matrix products runs on Python floats (``tolist``): the same
+        float operations in the same order as on numpy 3-vectors, so the same bits, at a fraction of numpy's
+        per-call cost on such small arrays; every matrix product stays a numpy ``dot`` on the same operands
+        (BLAS's products of small matrices do not round as the written-out sums do).
+        """
         model, data, prm, dt = self.model, self.data, self.params, self.dt
         # (1) kinematics, base at the origin and at rest
         q0, v0 = self._q0, self._v0
         q0[7:] = obs.q
         v0[6:] = obs.dq
         com_base = pin.centerOfMass(model, data, q0, v0, False).copy()
-        vcom_rel = data.vcom[0].copy()
+        vcom_rel = self._vcom[0].tolist()
         R_bs, p_bs, v_rel, w_rel = {}, {}, {}, {}
         for foot in FEET:
             T = pin.updateFramePlacement(model, data, self._sole_id[foot])
             R_bs[foot], p_bs[foot] = T.rotation, T.translation
             # base at the origin: world-aligned = base axes; the sole's velocity relative to the base
             twist = pin.getFrameVelocity(model, data, self._sole_id[foot], pin.LOCAL_WORLD_ALIGNED)
-            v_rel[foot], w_rel[foot] = twist.linear, twist.angular
+            v_rel[foot], w_rel[foot] = twist.linear.tolist(), twist.angular.tolist()
         # (2) contact wrenches in the sole frames (the foot link's weight removed, with the last orientation)
         up_base = self.R[2]  # e_z^T R_world_base with the last orientation
-        wrench = {}
+        wrench, normal = {}, {}
         for foot in FEET:
             w = self._X_sole_ft[foot].dot(obs.foot_wrench(foot)) + self._K_lift[foot].dot(up_base.dot(R_bs[foot]))
             wrench[foot] = (w[:3], w[3:])
-        contacts = self.detector.update(obs.t, {foot: float(wrench[foot][0][2]) for foot in FEET})
+            normal[foot] = float(w[2])
+        contacts = self.detector.update(obs.t, normal)
         if first:
             contacts = {foot: self.detector.triggers[foot].state for foot in FEET}
         # (4) orientation predicted by the gyro
-        gyro_base = self._R_base_imu.dot(obs.imu_gyro)
-        omega_gyro = gyro_base - self.gyro_bias
+        gyro_base = self._R_base_imu.dot(obs.imu_gyro).tolist()
+        omega_gyro = [g - b for g, b in zip(gyro_base, self.gyro_bias.tolist())]
         released = [f for f in self.pinned if not contacts[f].active]
         if prm.keep_last_stance and len(released) == len(self.pinned):
             released = []  # (3) no foot left: the last pinned feet stay (a walking robot does not fly)
@@ -190,17 +211,18 @@ class FloatingBaseEstimator:
         if first:  # the first foot's kinematics: the filter's error below stays small (no Log near pi)
             R_pred = self.pinned[held[0]][0].dot(R_bs[held[0]].T)
         else:
-            R_pred = self.R.dot(pin.exp3(omega_gyro * dt))
-        weights = self._weights(held, wrench)
+            R_pred = self.R.dot(pin.exp3(np.array([w * dt for w in omega_gyro])))
+        weights = self._weights(held, normal)
         if held:
-            error = _wsum(weights, [pin.log3(R_pred.T.dot(self.pinned[f][0].dot(R_bs[f].T))) for f in held])
+            error = _wsum3(weights, [pin.log3(R_pred.T.dot(self.pinned[f][0].dot(R_bs[f].T))).tolist() for f in held])
             if first:
-                R = R_pred.dot(pin.exp3(error))
+                R = R_pred.dot(pin.exp3(np.array(error)))
             else:  # yaw and tilt (world z and the rest) pulled with their own time constants
-                error_world = R_pred.dot(error)
-                yaw_part = error_world[2] * E_Z
-                tilt_part = error_world - yaw_part
-                R = pin.exp3(self._k_kin * yaw_part + self._k_tilt * tilt_part).dot(R_pred)
+                error_world = R_pred.dot(np.array(error)).tolist()
+                yaw_part = [error_world[2] * e for e in E_Z_LIST]
+                tilt_part = [e - y for e, y in zip(error_world, yaw_part)]
+                pull = [self._k_kin * y + self._k_tilt * t for y, t in zip(yaw_part, tilt_part)]
+                R = pin.exp3(np.array(pull)).dot(R_pred)
         else:
             R = R_pred
         if self._k_imu and not first:
@@ -211,7 +233,8 @@ class FloatingBaseEstimator:
         # (5) position
         R_p_bs = {f: R.dot(p_bs[f]) for f in FEET}
         if held:
-            p = _wsum(weights, [self.pinned[f][1] - R_p_bs[f] for f in held])
+            p = np.array(_wsum3(weights, [[a - b for a, b in zip(self.pinned[f][1].tolist(), R_p_bs[f].tolist())]
+                                          for f in held]))
         else:  # no foot stands: the accelerometer integrated (its lever arm to the base origin neglected)
             v_flight = self.v_world + (R.dot(self._R_base_imu.dot(obs.imu_acc)) - GRAVITY * E_Z) * dt
             p = self.p + 0.5 * (self.v_world + v_flight) * dt
@@ -231,43 +254,56 @@ class FloatingBaseEstimator:
                 self.pinned[foot] = (R_ws, p_ws)
         # (6) twist
         if held:
-            omega_kin = -_wsum(weights, [w_rel[f] for f in held])
-            omega = prm.gyro_weight * omega_gyro + (1.0 - prm.gyro_weight) * omega_kin
+            omega_kin = [-w for w in _wsum3(weights, [w_rel[f] for f in held])]
+            gyro_weight = prm.gyro_weight
+            omega_list = [gyro_weight * g + (1.0 - gyro_weight) * k for g, k in zip(omega_gyro, omega_kin)]
             if self._k_bias and not first:
-                self.gyro_bias = self.gyro_bias + self._k_bias * (gyro_base - omega_kin - self.gyro_bias)
-            v_base = -_wsum(weights, [_cross(omega, p_bs[f]) + v_rel[f] for f in held])
+                self.gyro_bias = np.array([b + self._k_bias * (g - k - b)
+                                           for b, g, k in zip(self.gyro_bias.tolist(), gyro_base, omega_kin)])
+            v_base_list = [-v for v in _wsum3(weights, [[c + v for c, v in zip(_cross3(omega_list, p_bs[f].tolist()), v_rel[f])]
+                                                         for f in held])]
+            omega, v_base = np.array(omega_list), np.array(v_base_list)
         else:
-            omega = omega_gyro
+            omega = np.array(omega_gyro)
             v_base = R.T.dot(v_flight)
+            omega_list, v_base_list = omega_gyro, v_base.tolist()
         self.R, self.p, self.v_world = R, p, R.dot(v_base)
         # (7) CoM, feet, contacts in the world
         com = p + R.dot(com_base)
-        com_vel = R.dot(v_base + _cross(omega, com_base) + vcom_rel)
+        com_vel = R.dot(np.array([v + c + r for v, c, r in zip(v_base_list, _cross3(omega_list, com_base.tolist()), vcom_rel)]))
+        p_list = p.tolist()
         feet, tilts, out_contacts = {}, {}, {}
         for foot in FEET:
-            R_ws, p_ws = R.dot(R_bs[foot]), p + R_p_bs[foot]
-            feet[foot] = np.array([p_ws[0], p_ws[1], p_ws[2], _yaw(R_ws)])
-            tilts[foot] = np.array([math.atan2(R_ws[2, 1], R_ws[2, 2]), math.asin(max(-1.0, min(1.0, -R_ws[2, 0])))])
+            R_ws = R.dot(R_bs[foot])
+            (r00, _, _), (r10, _, _), (r20, r21, r22) = R_ws.tolist()
+            sole = [a + b for a, b in zip(p_list, R_p_bs[foot].tolist())]  # p_world_sole = p + R p_base_sole
+            feet[foot] = np.array([sole[0], sole[1], sole[2], math.atan2(r10, r00)])
+            tilts[foot] = np.array([math.atan2(r21, r22), math.asin(max(-1.0, min(1.0, -r20)))])
             f_sole, t_sole = wrench[foot]
-            if f_sole[2] > COP_FORCE_MIN:
-                cop = (p_ws + R_ws.dot(np.array([-t_sole[1] / f_sole[2], t_sole[0] / f_sole[2], 0.0])))[:2]
+            fz = normal[foot]
+            if fz > COP_FORCE_MIN:
+                tx, ty, _ = t_sole.tolist()
+                offset = R_ws.dot(np.array([-ty / fz, tx / fz, 0.0])).tolist()
+                cop = np.array([sole[0] + offset[0], sole[1] + offset[1]])
             else:
-                cop = np.full(2, np.nan)
+                cop = np.array([math.nan, math.nan])
             out_contacts[foot] = EstimatedContact(contacts[foot].active, contacts[foot].switch_time,
                                                   R_ws.dot(f_sole), R_ws.dot(t_sole), cop)
-        quat = _quat_wxyz(R)
-        q_pin = np.concatenate([p, quat[[1, 2, 3, 0]], obs.q])
+        quat_xyzw = pin.Quaternion(R).coeffs()
+        x, y, z, w = quat_xyzw.tolist()
+        q_pin = np.concatenate([p, quat_xyzw, obs.q])
         v_pin = np.concatenate([v_base, omega, obs.dq])
         self.state = EstimatedState(
-            t=obs.t, base_position=p.copy(), base_quat_wxyz=quat, base_velocity=np.concatenate([self.v_world, omega]),
+            t=obs.t, base_position=p.copy(), base_quat_wxyz=np.array([w, x, y, z]),
+            base_velocity=np.concatenate([self.v_world, omega]),
             q=obs.q, v=obs.dq, com=com, com_vel=com_vel, lfoot=feet["left"], rfoot=feet["right"],
             contacts=out_contacts, tau=obs.tau, lfoot_tilt=tilts["left"], rfoot_tilt=tilts["right"], q_pinocchio=q_pin, v_pinocchio=v_pin, gyro_bias=self.gyro_bias.copy())
         return self.state
 
     @staticmethod
-    def _weights(held: list[str], wrench: dict[str, tuple[np.ndarray, np.ndarray]]) -> list[float]:
-        """Shares of the pinned feet in the odometry: their normal forces' (equal when none pushes)."""
-        forces = [max(float(wrench[f][0][2]), 0.0) for f in held]
+    def _weights(held: list[str], normal: dict[str, float]) -> list[float]:
+        """Shares of the pinned feet in the odometry: their normal forces' [N] (equal when none pushes)."""
+        forces = [max(normal[f], 0.0) for f in held]
         total = sum(forces)
         if total <= 0.0:
             return [1.0 / len(held)] * len(held) if held else []
