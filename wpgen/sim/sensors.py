@@ -42,12 +42,11 @@ one sensor's noise or rate leaves the other groups' noise as it was; the per-run
 samples are drawn in blocks (:class:`_Normals`), the same numbers in the same order as one draw a sample."""
 
 
-_YZX, _ZXY = np.array([1, 2, 0]), np.array([2, 0, 1])
-
-
 def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise a x b of (k, 3) arrays (``numpy.cross`` costs several times more on small arrays)."""
-    return a.take(_YZX, axis=1) * b.take(_ZXY, axis=1) - a.take(_ZXY, axis=1) * b.take(_YZX, axis=1)
+    """Row-wise a x b of (k, 3) arrays, on Python floats (``numpy.cross`` and column gathers cost several times
+    more on such small arrays; the same float operations either way)."""
+    return np.array([[a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0]
+                     for (a0, a1, a2), (b0, b1, b2) in zip(a.tolist(), b.tolist())])
 
 
 def _tilt_yaw(yaw: float, roll: float, pitch: float) -> np.ndarray:
@@ -128,6 +127,8 @@ class SensorModel:
         self._p_body_frame = np.array([a.p_body_frame for a in attached])[:, :, None]
         self._point_offset = np.array([np.zeros(3), frames.feet["left"].com_sensor, frames.feet["right"].com_sensor])[:, :, None]
         self._ft_mass = np.array([frames.feet["left"].mass, frames.feet["right"].mass])
+        self._minus_ft_mass = -self._ft_mass[:, None]
+        """(2, 1) the foot links' masses, negated [kg]: the inertial wrench is -m f_c."""
         self._soles = np.array([index.sole_sites["left"], index.sole_sites["right"]])
         self._gravity = np.array(model.opt.gravity)
         self._last: tuple[float, np.ndarray, np.ndarray] | None = None
@@ -140,12 +141,14 @@ class SensorModel:
         constants = self._rng["constants"]
         draw = constants.standard_normal(2 + 3 + 3 + 12)
         self._tilt_offset = draw[0:2] * p.imu_orientation_offset
-        self._gyro_bias = draw[2:5] * p.gyro_bias
-        self._acc_bias = draw[5:8] * p.acc_bias
+        self._gyro_bias: list[float] = (draw[2:5] * p.gyro_bias).tolist()
+        self._acc_bias: list[float] = (draw[5:8] * p.acc_bias).tolist()
         offset = draw[8:20] * np.repeat([p.ft_force_offset, p.ft_torque_offset, p.ft_force_offset, p.ft_torque_offset], 3)
-        self._ft_offset = {"left": offset[:6], "right": offset[6:]}
+        self._ft_offset = offset.reshape(2, 6)
+        """(2, 6) F/T offsets, left then right: force [N], moment [N m]."""
         self._yaw = p.imu_yaw_offset
         n = len(self.index.joints)
+        self._joint_count = n
         joint = np.repeat([p.encoder_noise, p.joint_velocity_noise, p.joint_torque_noise], n)
         self._joint_sigma = joint if joint.any() else None
         ft = np.repeat([p.ft_force_noise, p.ft_torque_noise, p.ft_force_noise, p.ft_torque_noise], 3)
@@ -154,7 +157,7 @@ class SensorModel:
         imu = np.concatenate([[p.imu_orientation_noise] * 2, [p.gyro_noise_density / math.sqrt(period)] * 3,
                               [p.acc_noise_density / math.sqrt(period)] * 3, [p.gyro_bias_walk] * 3,
                               [p.acc_bias_walk] * 3, [p.imu_yaw_drift]])
-        stationary = not (self._yaw or self._tilt_offset.any() or self._gyro_bias.any() or self._acc_bias.any())
+        stationary = not (self._yaw or self._tilt_offset.any() or any(self._gyro_bias) or any(self._acc_bias))
         self._imu_sigma = None if (stationary and not imu.any()) else imu
         self._normals = {"joints": _Normals(self._rng["joints"], 3 * n), "ft": _Normals(self._rng["ft"], 12),
                          "imu": _Normals(self._rng["imu"], 15)}
@@ -211,7 +214,7 @@ class SensorModel:
         left, right = contacts["left"], contacts["right"]
         force_contact = np.array([left.force, right.force])
         torque_sole = np.array([left.torque, right.torque])
-        inertial = -self._ft_mass[:, None] * specific[1:]
+        inertial = self._minus_ft_mass * specific[1:]
         p_ws, R_ws = p_wf[1:], R_wf[1:]
         force = force_contact + inertial
         torque = (torque_sole + _cross_rows(d.site_xpos[self._soles] - p_ws, force_contact)
@@ -242,16 +245,13 @@ class SensorModel:
         Args:
             measured: The plant's :class:`Measurement` of this instant (the truth channel), as :meth:`truth`.
         """
-        d, ix = self.data, self.index
+        d, ix, n = self.data, self.index, self._joint_count
         t = float(d.time)
         self._update(measured is None)
-        q, dq, tau = d.qpos[ix.qpos].copy(), d.qvel[ix.qvel].copy(), d.qfrc_actuator[ix.qvel].copy()
+        joints = np.concatenate([d.qpos[ix.qpos], d.qvel[ix.qvel], d.qfrc_actuator[ix.qvel]])  # q, dq, tau
         if self._joint_sigma is not None:
-            n = q.size
-            noise = self._normals["joints"].draw() * self._joint_sigma
-            q += noise[:n]
-            dq += noise[n : 2 * n]
-            tau += noise[2 * n :]
+            joints += self._normals["joints"].draw() * self._joint_sigma
+        q, dq, tau = joints[:n], joints[n : 2 * n], joints[2 * n :]
         exact = self._exact(measured)  # every read: the accelerations are means since the previous read
         if self._held_ft is None or t >= self._ft_due - HOLD_TOLERANCE:
             self._held_ft = self._sample_ft(exact[3])
@@ -265,12 +265,11 @@ class SensorModel:
                            lfoot_wrench=lfoot.copy(), rfoot_wrench=rfoot.copy(), tau=tau)
 
     def _sample_ft(self, wrench: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        left, right = wrench[0] + self._ft_offset["left"], wrench[1] + self._ft_offset["right"]
+        """One F/T sample of the exact (2, 6) wrenches: offsets, then white noise (12 normals) added."""
+        sample = wrench + self._ft_offset
         if self._ft_sigma is not None:
-            noise = self._normals["ft"].draw() * self._ft_sigma
-            left += noise[:6]
-            right += noise[6:]
-        return left, right
+            sample += (self._normals["ft"].draw() * self._ft_sigma).reshape(2, 6)
+        return sample[0], sample[1]
 
     def _sample_imu(self, t: float, R_wi: np.ndarray, gyro: np.ndarray, acc: np.ndarray
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -283,14 +282,17 @@ class SensorModel:
             return _quat_wxyz(R_wi), gyro, acc
         elapsed = 0.0 if math.isnan(self._imu_last) else max(t - self._imu_last, 0.0)
         self._imu_last = t
-        noise = self._normals["imu"].draw() * self._imu_sigma
+        noise = (self._normals["imu"].draw() * self._imu_sigma).tolist()
         root = math.sqrt(elapsed)
-        self._gyro_bias = self._gyro_bias + root * noise[8:11]
-        self._acc_bias = self._acc_bias + root * noise[11:14]
-        self._yaw += root * float(noise[14])
-        tilt = self._tilt_offset + noise[0:2]
-        R = _tilt_yaw(self._yaw, float(tilt[0]), float(tilt[1])).dot(R_wi)
-        return _quat_wxyz(R), gyro + self._gyro_bias + noise[2:5], acc + self._acc_bias + noise[5:8]
+        # 3-vectors on Python floats: the same operations as numpy's, without its per-call cost
+        self._gyro_bias = [b + root * w for b, w in zip(self._gyro_bias, noise[8:11])]
+        self._acc_bias = [b + root * w for b, w in zip(self._acc_bias, noise[11:14])]
+        self._yaw += root * noise[14]
+        roll_offset, pitch_offset = self._tilt_offset.tolist()
+        R = _tilt_yaw(self._yaw, roll_offset + noise[0], pitch_offset + noise[1]).dot(R_wi)
+        gyro_sample = [g + b + w for g, b, w in zip(gyro.tolist(), self._gyro_bias, noise[2:5])]
+        acc_sample = [a + b + w for a, b, w in zip(acc.tolist(), self._acc_bias, noise[5:8])]
+        return _quat_wxyz(R), np.array(gyro_sample), np.array(acc_sample)
 
 
 __all__ = ["STREAMS", "SensorModel"]
