@@ -232,8 +232,9 @@ class FloatingBaseEstimator:
             R = R.dot(pin.exp3(self._k_imu * _cross(up_imu, R.T.dot(E_Z))))
         # (5) position
         R_p_bs = {f: R.dot(p_bs[f]) for f in FEET}
+        R_p_bs_list = {f: v.tolist() for f, v in R_p_bs.items()}
         if held:
-            p = np.array(_wsum3(weights, [[a - b for a, b in zip(self.pinned[f][1].tolist(), R_p_bs[f].tolist())]
+            p = np.array(_wsum3(weights, [[a - b for a, b in zip(self.pinned[f][1].tolist(), R_p_bs_list[f])]
                                           for f in held]))
         else:  # no foot stands: the accelerometer integrated (its lever arm to the base origin neglected)
             v_flight = self.v_world + (R.dot(self._R_base_imu.dot(obs.imu_acc)) - GRAVITY * E_Z) * dt
@@ -276,7 +277,7 @@ class FloatingBaseEstimator:
         for foot in FEET:
             R_ws = R.dot(R_bs[foot])
             (r00, _, _), (r10, _, _), (r20, r21, r22) = R_ws.tolist()
-            sole = [a + b for a, b in zip(p_list, R_p_bs[foot].tolist())]  # p_world_sole = p + R p_base_sole
+            sole = [a + b for a, b in zip(p_list, R_p_bs_list[foot])]  # p_world_sole = p + R p_base_sole
             feet[foot] = np.array([sole[0], sole[1], sole[2], math.atan2(r10, r00)])
             tilts[foot] = np.array([math.atan2(r21, r22), math.asin(max(-1.0, min(1.0, -r20)))])
             f_sole, t_sole = wrench[foot]
