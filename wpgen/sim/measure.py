@@ -81,11 +81,12 @@ class Measurement:
 
     def cop(self) -> np.ndarray:
         """(2,) centre of pressure of both feet [m] (NaN when neither carries weight)."""
-        weights = [c.fz for c in self.contacts.values() if c.fz > 0.0]
-        if not weights or sum(weights) <= 0.0:
+        loaded = [(c.fz, c.cop.tolist()) for c in self.contacts.values() if c.fz > 0.0]
+        weight = sum(fz for fz, _ in loaded)
+        if not loaded or weight <= 0.0:
             return np.full(2, np.nan)
-        total = sum(c.fz * c.cop for c in self.contacts.values() if c.fz > 0.0)
-        return np.asarray(total) / sum(weights)
+        # sum(fz cop) / sum(fz) on Python floats: the same operations as on the (2,) arrays
+        return np.array([sum(fz * cop[0] for fz, cop in loaded) / weight, sum(fz * cop[1] for fz, cop in loaded) / weight])
 
     def feet_xy_yaw(self) -> dict[str, tuple[float, float, float]]:
         """Measured sole poses as the planner takes them: {"left": (x, y, yaw), ...} [m, rad]."""
@@ -95,8 +96,8 @@ class Measurement:
 
 def sole_pose(data: mujoco.MjData, site: int) -> np.ndarray:
     """(x, y, z, yaw) of a site [m, rad]: yaw of its x axis about world z."""
-    R = data.site_xmat[site].reshape(3, 3)
-    return np.array([*data.site_xpos[site], math.atan2(R[1, 0], R[0, 0])])
+    R = data.site_xmat[site].tolist()  # row-major: R[3 i + j] = R_ij
+    return np.array([*data.site_xpos[site].tolist(), math.atan2(R[3], R[0])])
 
 
 def sole_tilt(data: mujoco.MjData, site: int) -> np.ndarray:
@@ -105,8 +106,8 @@ def sole_tilt(data: mujoco.MjData, site: int) -> np.ndarray:
     Roll turns the sole about its own x axis (forward: rolling onto the inner or outer edge), pitch about
     the y axis once the roll is removed (positive: toes down, heel up); both are 0 for a sole flat on the floor.
     """
-    R = data.site_xmat[site].reshape(3, 3)
-    return np.array([math.atan2(R[2, 1], R[2, 2]), math.asin(max(-1.0, min(1.0, -R[2, 0])))])
+    R = data.site_xmat[site].tolist()  # row-major: R[3 i + j] = R_ij
+    return np.array([math.atan2(R[7], R[8]), math.asin(max(-1.0, min(1.0, -R[6])))])
 
 
 class Sensors:
@@ -153,25 +154,26 @@ class Sensors:
         """
         m, d, ix = self.model, self.data, self.index
         mujoco.mj_rnePostConstraint(m, d)
+        ref = d.subtree_com[self._root]
+        ref_x, ref_y, ref_z = ref.tolist()
+        pushes = bool(d.xfrc_applied.any())
         out = {}
-        for foot, body in self._foot_bodies.items():
-            wrench = d.cfrc_ext[body]
-            ref = d.subtree_com[self._root]
-            tx, ty, tz, fx, fy, fz = wrench
-            if self._pushed(body):  # xfrc_applied acts at the body's CoM: remove it, it is no contact
-                ax, ay, az, px, py, pz = d.xfrc_applied[body][[3, 4, 5, 0, 1, 2]]
-                lx, ly, lz = d.xipos[body] - ref
+        for foot, body in self._foot_bodies.items():  # on Python floats: numpy's per-call cost exceeds the work
+            tx, ty, tz, fx, fy, fz = d.cfrc_ext[body].tolist()
+            if pushes and self._pushed(body):  # xfrc_applied acts at the body's CoM: remove it, it is no contact
+                ax, ay, az, px, py, pz = d.xfrc_applied[body][[3, 4, 5, 0, 1, 2]].tolist()
+                lx, ly, lz = (d.xipos[body] - ref).tolist()
                 fx, fy, fz = fx - px, fy - py, fz - pz
                 tx, ty, tz = tx - ax - (ly * pz - lz * py), ty - ay - (lz * px - lx * pz), tz - az - (lx * py - ly * px)
-            sx, sy, sz = d.site_xpos[ix.sole_sites[foot]]
-            rx, ry, rz = ref[0] - sx, ref[1] - sy, ref[2] - sz  # moment about the sole origin: + (ref - sole) x f
-            torque = np.array([tx + ry * fz - rz * fy, ty + rz * fx - rx * fz, tz + rx * fy - ry * fx])
+            sx, sy, sz = d.site_xpos[ix.sole_sites[foot]].tolist()
+            rx, ry, rz = ref_x - sx, ref_y - sy, ref_z - sz  # moment about the sole origin: + (ref - sole) x f
+            mx, my, mz = tx + ry * fz - rz * fy, ty + rz * fx - rx * fz, tz + rx * fy - ry * fx
             if fz > 1e-9:
                 h = self._floor_z - sz
-                cop = np.array([sx + (h * fx - torque[1]) / fz, sy + (torque[0] + h * fy) / fz])
+                cop = np.array([sx + (h * fx - my) / fz, sy + (mx + h * fy) / fz])
             else:
-                cop = np.full(2, np.nan)
-            out[foot] = FootContact(force=np.array([fx, fy, fz]), torque=torque, cop=cop)
+                cop = np.array([math.nan, math.nan])
+            out[foot] = FootContact(force=np.array([fx, fy, fz]), torque=np.array([mx, my, mz]), cop=cop)
         return out
 
     def _pushed(self, body: int) -> bool:
@@ -189,14 +191,14 @@ class Sensors:
             base_position=d.qpos[b : b + 3].copy(),
             base_quat_wxyz=d.qpos[b + 3 : b + 7].copy(),
             base_velocity=d.qvel[ix.base_qvel : ix.base_qvel + 6].copy(),
-            q=d.qpos[ix.qpos].copy(),
-            v=d.qvel[ix.qvel].copy(),
+            q=d.qpos[ix.qpos],  # index arrays: these are copies
+            v=d.qvel[ix.qvel],
             com=d.subtree_com[ix.base_body].copy(),
             com_vel=self._jac_com @ d.qvel,
             lfoot=sole_pose(d, ix.sole_sites["left"]),
             rfoot=sole_pose(d, ix.sole_sites["right"]),
             contacts=self.foot_contacts(),
-            tau=d.qfrc_actuator[ix.qvel].copy(),
+            tau=d.qfrc_actuator[ix.qvel],
             lfoot_tilt=sole_tilt(d, ix.sole_sites["left"]),
             rfoot_tilt=sole_tilt(d, ix.sole_sites["right"]),
         )
