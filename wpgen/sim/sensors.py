@@ -188,14 +188,14 @@ class SensorModel:
         forward dynamics' ``qacc`` is not it: the servos' damping acts implicitly), and what a 100 Hz IMU
         averaging over its period reports. At the first read the acceleration is 0 (the robot at rest).
         """
-        d = self.data
-        R_wb = d.xmat[self._bodies].reshape(3, 3, 3)
+        d = self.data  # rows gathered with take(axis=0): the same copies as fancy indexing, at half its cost
+        R_wb = d.xmat.take(self._bodies, axis=0).reshape(3, 3, 3)
         R_wf = R_wb @ self._R_body_frame
-        p_wf = d.xpos[self._bodies] + (R_wb @ self._p_body_frame)[:, :, 0]
+        p_wf = d.xpos.take(self._bodies, axis=0) + (R_wb @ self._p_body_frame)[:, :, 0]
         points = p_wf + (R_wf @ self._point_offset)[:, :, 0]
-        cvel = d.cvel[self._bodies]
+        cvel = d.cvel.take(self._bodies, axis=0)
         omega = cvel[:, :3]
-        velocity = cvel[:, 3:] + _cross_rows(omega, points - d.subtree_com[self._roots])
+        velocity = cvel[:, 3:] + _cross_rows(omega, points - d.subtree_com.take(self._roots, axis=0))
         t = float(d.time)
         if self._last is None:
             acc = np.zeros((3, 3))
@@ -217,7 +217,7 @@ class SensorModel:
         inertial = self._minus_ft_mass * specific[1:]
         p_ws, R_ws = p_wf[1:], R_wf[1:]
         force = force_contact + inertial
-        torque = (torque_sole + _cross_rows(d.site_xpos[self._soles] - p_ws, force_contact)
+        torque = (torque_sole + _cross_rows(d.site_xpos.take(self._soles, axis=0) - p_ws, force_contact)
                   + _cross_rows(points[1:] - p_ws, inertial))
         R_sw = R_ws.transpose(0, 2, 1)
         wrench = np.concatenate([(R_sw @ force[:, :, None])[:, :, 0], (R_sw @ torque[:, :, None])[:, :, 0]], axis=1)
