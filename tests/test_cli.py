@@ -447,3 +447,19 @@ def test_view_of_a_scenario_file_replays_its_run(planned: Path, tmp_path: Path, 
     finally:
         config.logfile = logfile
         config.set()
+
+
+def test_blas_runs_one_thread_unless_the_user_says_otherwise():
+    """`import wpgen` pins BLAS to one thread (the same bits from `wpgen simulate` as from a sweep's worker), and
+    keeps a value the user exported."""
+    import os
+    import subprocess
+    import sys
+
+    code = "import wpgen, os; print(os.environ['OPENBLAS_NUM_THREADS'], os.environ['OMP_NUM_THREADS'])"
+    env = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["1", "1"]
+    out = subprocess.run([sys.executable, "-c", code], env={**env, "OPENBLAS_NUM_THREADS": "2"}, capture_output=True,
+                         text=True, check=True).stdout
+    assert out.split() == ["2", "1"]
