@@ -40,10 +40,10 @@ CONTROLLER_MODULES = ("planner", "momentum", "mpc", "ik", "ik_posture", "qp_mode
 paper's "less than 8 ms" speaks of (IV-A) is their sum per 10 ms tick. ``momentum``: wpgen's preview of each
 new plan for the MPC's momentum correction (:mod:`wpgen.dynamics.loop_shift`), at replans."""
 
-MODULES = (*CONTROLLER_MODULES, "estimation", "measure", "physics", "tick")
+MODULES = (*CONTROLLER_MODULES, "estimation", "sensors", "measure", "physics", "tick")
 """Every module the simulation loop times: the controller's, the floating-base estimator (for the log's ``est_*`` columns
 unless the sensors are ideal on the ground truth; it feeds the controllers under ``controller.state_estimation:
-estimated``), the simulated sensors (the truth and the observation read, logging), the MuJoCo physics steps and the
+estimated``), the simulated sensors (``sensors``: the observation, once per period when the estimator runs), the truth read and the log (``measure``, once per tick), the MuJoCo physics steps and the
 whole tick (``wpgen.loop.closed_loop``)."""
 
 

@@ -31,7 +31,7 @@ from wpgen.timing import MODULES, Timings
 DEFAULT_SCENARIO = Path("scenarios/turn_right.yaml")
 PRESETS = ("ideal", "icub")
 MODES = ("position", "torque")
-TABLE_MODULES = ("tick", "physics", "measure", "estimation", "mpc", "ik", "ik_posture", "qp_model", "qp")
+TABLE_MODULES = ("tick", "physics", "measure", "sensors", "estimation", "mpc", "ik", "ik_posture", "qp_model", "qp")
 """Per-module p50 columns of the table (every module's p50 is in the JSON)."""
 
 TABLE_HEADER = ("run", "wall s", "RTF", "tick/phys", "cpu/play", *TABLE_MODULES, "icub +%", "icub +% cpu")

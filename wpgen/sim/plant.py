@@ -102,7 +102,7 @@ class MujocoPlant:
         seed: Seed of the sensor noise and of the plant's draws (``plant.seed``).
         plant: The plant's description (``plant.preset`` with ``plant.params``; default: ``ideal``, the MJCF as built).
         preset: The preset ``plant`` came from, for the record (``sim_<mode>.json`` ``plant``).
-        timings: Receives "physics" (the MuJoCo steps of :meth:`step`) and "measure" (the sensors' reading) [s].
+        timings: Receives "physics" (the MuJoCo steps of :meth:`step`) and "sensors" (the simulated sensors' reading, :meth:`step`) [s].
 
     Raises:
         InputError: A period that is not a whole number of physics steps.
@@ -213,7 +213,7 @@ class MujocoPlant:
         self.actuate(command)
         started = time.perf_counter()
         obs = self.observe()
-        self.timings.add("measure", time.perf_counter() - started)
+        self.timings.add("sensors", time.perf_counter() - started)
         return obs
 
     def actuate(self, command: SetPoints | Torques) -> None:
