@@ -266,6 +266,15 @@ class ControllerParams:
                                           bounds=(0.0, 0.02, True))
     torque_cop_margin: float = param(0.01, "m", "torque QP keeps each foot's CoP this far inside the sole",
                                      bounds=(0.0, 0.03, True))
+    torque_joint_limits: bool = param(False, "-", "torque QP: the joints' position limits (URDF) as bounds on their "
+                                      "accelerations, a position bound and a viability bound (Del Prete 2018, "
+                                      "wpgen/control/joint_limits.py); off: the QP ignores them (a pushed torso "
+                                      "rolled into its +-0.52 rad stop, issue 19)")
+    torque_joint_braking: float = param(30.0, "rad/s^2", "torque QP joint limits: the deceleration a joint is assumed "
+                                        "to have towards its limit (the viability bound: it must stop before it)",
+                                        bounds=(0.1, 1e4, True))
+    torque_joint_limit_margin: float = param(0.02, "rad", "torque QP joint limits: kept this far inside the URDF "
+                                             "range", bounds=(0.0, 0.5, True))
     delay: float = param(0.0, "ms", "measurement-to-actuation delay: the command computed from the observation "
                          "of tick k acts from tick k + delay / period (a whole number of command periods: 10 ms, "
                          "or controller.torque_qp_period in torque mode; realism: 20 ms topples both modes today)",

@@ -26,7 +26,9 @@ size. The dynamics therefore hold exactly at every solution.
   posture (PD; the gravity compensation of "PD + gravity compensation" comes from the
   dynamics: the torque realising s_ddot* includes g), ``torque_weight`` ||tau||^2 and the
   load-switching term w_f (F_r ||f_l||^2 + F_l ||f_r||^2), all halved.
-- Constraints: eq. 27 per foot in contact (:mod:`wpgen.control.contacts`) and the motors'
+- Constraints: eq. 27 per foot in contact (:mod:`wpgen.control.contacts`), with
+  ``controller.torque_joint_limits`` the joints' position limits as bounds on their accelerations
+  (:mod:`wpgen.control.joint_limits`, rows ``a_min <= (N x + n0)_joints <= a_max`` after the contact rows), and the motors'
   torque limits (the tighter of the robot's effort limits, ``robot.actuation``, and ``torque_max``), bounds on
   the torque variables (an active-set backend's simple bounds). The solution is clipped
   to the limits before it is applied; how often and by how much the QP's own (unclipped) solution
@@ -56,6 +58,7 @@ import numpy as np
 from wpgen.actuation import BASE_NV
 from wpgen.control.contacts import ROWS_PER_FOOT, ContactRows, contact_rows
 from wpgen.control.dynamics import FEET, DynamicsTerms, WholeBodyDynamics
+from wpgen.control.joint_limits import acceleration_bounds
 from wpgen.control.model import control_model
 from wpgen.control.qp import DenseQp, QpResult, make_qp
 from wpgen.control.tasks import linear_pd, pose_pd, rotation_pd, yaw_rotation
@@ -90,7 +93,7 @@ class QpProblem:
         lower, upper: (n,) bounds of x: the torque limits [N m], +-inf on the wrenches.
         nu_dot_map: (N, n0): nu_dot = N x + n0 (eq. 23).
         active: Feet that are contacts; strict: tasks held as equalities.
-        key: The structure (feet in contact, strict tasks) that fixes the sparsity.
+        key: The structure (feet in contact, strict tasks, inequality rows) that fixes the sparsity.
     """
 
     P: np.ndarray
@@ -106,8 +109,8 @@ class QpProblem:
     strict: dict[str, bool]
 
     @property
-    def key(self) -> tuple[bool, ...]:
-        return (*(self.active[f] for f in FEET), *(self.strict[t] for t in TASKS))
+    def key(self) -> tuple[bool | int, ...]:
+        return (*(self.active[f] for f in FEET), *(self.strict[t] for t in TASKS), self.A_in.shape[0])
 
 
 TASK_ROWS = {"com": slice(0, 3), "left": slice(3, 9), "right": slice(9, 15), "torso": slice(15, 18)}
@@ -179,6 +182,9 @@ class TorqueQp:
             for foot in FEET
         }
         self.R_upright_chest = self.control.R_world_chest_upright
+        model = self.dynamics.model
+        self.joint_range = (np.asarray(model.lowerPositionLimit[7:], float), np.asarray(model.upperPositionLimit[7:], float))
+        """(lower, upper) (23,) joint position limits [rad] (URDF), bounded with ``torque_joint_limits``."""
         self._joint_selection = np.eye(self.nv)[BASE_NV:]
         self._contact_gains = (np.full(6, params.torque_contact_kp), np.full(6, params.torque_contact_kd))
         self._swing_gains = (np.asarray(params.torque_feet_kp, float), np.asarray(params.torque_feet_kd, float))
@@ -191,7 +197,7 @@ class TorqueQp:
         self._task_r = np.zeros(POSTURE_ROW + self.nj)
         self._layouts: dict[tuple[bool, ...], QpLayout] = {}
         self._inequality_cache: dict[tuple[str, ...], tuple[np.ndarray, ...]] = {}
-        self._solvers: dict[tuple[bool, ...], DenseQp] = {}
+        self._solvers: dict[tuple[bool | int, ...], DenseQp] = {}
         self.last_tau = np.zeros(self.nj)
         self.counts: Counter[str] = Counter()
         self.timings = Timings()
@@ -218,16 +224,26 @@ class TorqueQp:
         active = {foot: planned[foot] and loaded[foot] for foot in FEET}
         strict = {"com": True, **{foot: planned[foot] == loaded[foot] for foot in FEET}}
         tasks = self.task_rows(terms, ref, active, q[7:], v[BASE_NV:])
-        problem = self.build(terms, tasks, ref.left_load, active, strict)
+        bounds = None
+        if self.params.torque_joint_limits:
+            bounds = acceleration_bounds(q[7:], v[BASE_NV:], *self.joint_range, self.params.torque_qp_period,
+                                         self.params.torque_joint_braking, self.params.torque_joint_limit_margin)
+        problem = self.build(terms, tasks, ref.left_load, active, strict, bounds)
         result = self._solve(problem)
         status, solve_time, iterations, ok = "solved", result.solve_time, result.iterations, result.ok
         if not ok:
             self.counts[f"failed:{result.status}"] += 1
-            problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False))
+            problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False), bounds)
             result = self._solve(problem)
             status, solve_time, ok = "relaxed", solve_time + result.solve_time, result.ok
             if not ok:
                 self.counts[f"failed:{result.status}"] += 1
+            if not ok and bounds is not None:  # the joint bounds beyond what the torques can give: without them
+                problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False))
+                result = self._solve(problem)
+                solve_time, ok = solve_time + result.solve_time, result.ok
+                if not ok:
+                    self.counts[f"failed:{result.status}"] += 1
         excess = 0.0
         if ok:
             x_tau = result.x[: self.nj]
@@ -295,8 +311,9 @@ class TorqueQp:
     # -------------------------------------------------------------------- QP
 
     def build(self, terms: DynamicsTerms, tasks: dict[str, TaskRow], left_load: float, active: dict[str, bool],
-              strict: dict[str, bool]) -> QpProblem:
-        """The QP of eq. 28 in u = (tau, wrenches of the ``active`` feet), tasks in ``strict`` as equalities."""
+              strict: dict[str, bool], joint_bounds: tuple[np.ndarray, np.ndarray] | None = None) -> QpProblem:
+        """The QP of eq. 28 in u = (tau, wrenches of the ``active`` feet), tasks in ``strict`` as equalities;
+        `joint_bounds` (a_min, a_max) (23,) [rad/s^2] on the joint accelerations, rows after the contact rows."""
         layout = self._layout(active, strict)
         n = layout.n
         # nu_dot = M^-1 (S^T tau + J_c^T f - h) = N x + n0 (eq. 23); rhs = [S^T, J_c^T, -h], S^T written once
@@ -327,6 +344,11 @@ class TorqueQp:
             diagonal[columns] = self.params.force_weight * loads[foot] + 1e-9
         P.flat[:: n + 1] += diagonal
         A_in, b_in, lower, upper = self._inequalities(layout.feet)
+        if joint_bounds is not None:  # a_min - n0 <= N_joints x <= a_max - n0
+            a_min, a_max = joint_bounds
+            N_j, n0_j = N[BASE_NV:], n0[BASE_NV:]
+            A_in = np.vstack([A_in, N_j, -N_j])
+            b_in = np.concatenate([b_in, a_max - n0_j, n0_j - a_min])
         return QpProblem(P=P, g=g, A_eq=JN[layout.hard, :n], b_eq=target[layout.hard], A_in=A_in, b_in=b_in,
                          lower=lower, upper=upper, nu_dot_map=(N, n0), active=dict(active), strict=dict(strict))
 
@@ -366,6 +388,7 @@ class TorqueQp:
         if solver is None:
             eq_mask = np.ones(problem.A_eq.shape, dtype=bool)
             in_mask = problem.A_in != 0.0
+            in_mask[ROWS_PER_FOOT * sum(problem.active.values()):] = True  # joint-limit rows: dense, any value
             bounded = np.isfinite(problem.upper)
             solver = self._solvers[problem.key] = make_qp(self.params.torque_qp_backend, problem.P.shape[0], eq_mask,
                                                           in_mask, bounded, rebuild=self.rebuild)

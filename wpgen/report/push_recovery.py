@@ -101,13 +101,15 @@ def demo_study(out: Path, force: float = DEMO_FORCE) -> dict[str, Any]:
 def threshold_study(out: Path, world: str = "ideal", modes: tuple[str, ...] = ("position", "torque"),
                     cases: tuple[tuple[str, str], ...] = CASES, tolerance: float = 5.0,
                     high: float = 300.0, recovery_limits: tuple[float, float] | None = None,
-                    planner: dict[str, Any] | None = None) -> dict[str, Any]:
+                    planner: dict[str, Any] | None = None, controller: dict[str, Any] | None = None) -> dict[str, Any]:
     """Bisect the largest push survived on ``straight.yaml`` per mode and case, adjustment off and on; the rows
     are merged into ``thresholds.json`` (a row of the same world, mode, case and adjustment is replaced).
 
     `recovery_limits` (``step_adjustment_t_min`` [s], ``step_adjustment_d_max`` [m]): adjustment on only, with
     recovery steps allowed that fast and that long; its rows' world is ``<world>, recovery <t> s / <d> m``.
     `planner`: other ``planner.*`` overrides (adjustment on only; the world's label lists them).
+    `controller`: ``controller.*`` overrides (both off and on, as they change the walk without adjustment too; the
+    world's label lists them as ``controller.<name> <value>``).
     """
     from wpgen.loop.pushes import direction_angle, largest_push, with_planner
     from wpgen.provenance import SOURCE_ROOT
@@ -128,6 +130,12 @@ def threshold_study(out: Path, world: str = "ideal", modes: tuple[str, ...] = ("
         scenario = with_planner(scenario, **planner)
         adjustments = (True,)
         label += ", " + ", ".join(f"{k.removeprefix('step_adjustment_')} {v:g}" for k, v in planner.items())
+    if controller:
+        from wpgen.scenario.schema import ControllerOverrides
+
+        current = scenario.controller.model_dump(exclude_none=True)
+        scenario = scenario.model_copy(update={"controller": ControllerOverrides.model_validate({**current, **controller})})
+        label += ", " + ", ".join(f"controller.{k} {v}" for k, v in controller.items())
     path = out / THRESHOLD_FILE
     data = _read(path) or {"results": []}
     data.update(study_env(), command=f"python -m wpgen.report.push_recovery thresholds --world {world} --tolerance "
@@ -318,6 +326,8 @@ def main(argv: list[str]) -> int:
     th.add_argument("--tolerance", type=float, default=5.0)
     th.add_argument("--planner", action="append", default=[], metavar="KEY=VALUE",
                     help="a planner parameter for the adjustment-on runs, e.g. step_adjustment_double_support=0.1")
+    th.add_argument("--controller", action="append", default=[], metavar="KEY=VALUE",
+                    help="a controller parameter for the off and on runs, e.g. torque_joint_limits=true")
     th.add_argument("--recovery-limits", type=float, nargs=2, metavar=("T_MIN", "D_MAX"), default=None,
                     help="adjustment on only, recovery steps as fast as T_MIN [s] and as long as D_MAX [m]")
     ca = sub.add_parser("campaign", parents=[common])
@@ -333,8 +343,9 @@ def main(argv: list[str]) -> int:
         import yaml
 
         planner = {k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.planner)}
+        controller = {k: yaml.safe_load(v) for k, v in (item.split("=", 1) for item in args.controller)}
         threshold_study(out, args.world, tuple(args.mode or ("position", "torque")), cases, args.tolerance,
-                        recovery_limits=limits, planner=planner or None)
+                        recovery_limits=limits, planner=planner or None, controller=controller or None)
     else:
         campaign_study(args.folder, out)
     return 0
