@@ -122,13 +122,20 @@ def test_retargeted_swing_is_continuous_and_lands_on_the_new_foothold(name: str)
     assert swing_after.step.target == target and nominal == step
 
 
-def walk(push: float | None, adjust: bool, until: float):
-    """The straight walk in torque mode, optionally pushed (+y, mid single support, 0.1 s), stopped at `until` [s]."""
+def walk(push: float | None, adjust: bool, until: float, planner: dict | None = None, controller: dict | None = None):
+    """The straight walk in torque mode, optionally pushed (along y, `push` [N] signed, mid single support, 0.1 s),
+    stopped at `until` [s]; `planner`, `controller`: overrides."""
     from wpgen.loop.closed_loop import simulate
+    from wpgen.loop.pushes import with_planner
     from wpgen.pipeline import plan_scenario
-    from wpgen.scenario.schema import Push
+    from wpgen.scenario.schema import ControllerOverrides, Push
 
     scenario = with_step_adjustment(load_scenario(SCENARIOS / "straight.yaml"), adjust)
+    if planner:
+        scenario = with_planner(scenario, **planner)
+    if controller:
+        scenario = scenario.model_copy(update={"controller": ControllerOverrides.model_validate(
+            {**scenario.controller.model_dump(exclude_none=True), **controller})})
     pushes = []
     if push is not None:
         pushes = [Push(t=push_time(plan_scenario(scenario).plan, "single"), body="chest", force=[0.0, push, 0.0],
@@ -140,6 +147,31 @@ def test_unpushed_walk_is_identical_with_adjustment_on() -> None:
     """Below the threshold nothing moves: the first steps of an unpushed walk are the same bytes either way."""
     off, on = walk(None, False, 1.6), walk(None, True, 1.6)  # the first swing: 0.83 .. 1.43 s
     assert off.frame.equals(on.frame) and on.info["adjustments"] == []
+
+
+EDGE_RECOVERY = {"planner": {"step_adjustment_sole_margin": 0.0}, "controller": {"torque_joint_limits": True}}
+"""The recovery for a push towards the stance foot's side: the whole sole (no ZMP / CoP margin) while it lasts and
+the torque QP's joint limits (the pushed torso no longer rolls into its stop)."""
+
+
+def test_unpushed_walk_is_identical_with_the_edge_recovery_on() -> None:
+    """The sole margin applies only in a recovery and the joint bounds never bind unpushed: the same bytes."""
+    off, on = walk(None, False, 1.6), walk(None, True, 1.6, **EDGE_RECOVERY)
+    assert off.frame.equals(on.frame) and on.info["adjustments"] == []
+
+
+def test_push_towards_the_stance_side_is_survived_on_the_soles_edge() -> None:
+    """80 N for 0.1 s at the chest towards the stance foot's side (-y, mid single support; threshold 66 N with and
+    without adjustment): falls with step adjustment alone, survives with the edge recovery, whose CoP reached the
+    stance sole's edge (further out than the 1 cm margin allows)."""
+    t_push = 3.62
+    old = walk(-80.0, True, t_push + 1.5)
+    new = walk(-80.0, True, t_push + 1.5, **EDGE_RECOVERY)
+    assert old.info["fell"] or old.info["failure"]
+    assert not new.info["fell"] and new.info["failure"] is None, new.info["failure"]
+    frame = new.frame[(new.frame["t"] > t_push) & (new.frame["t"] < t_push + 0.3)]
+    edge = frame["rfoot_y"] - 0.041  # the right sole's outer edge (robot.yaml sole_rectangle y_min)
+    assert float((frame["rfoot_cop_y"] - edge).min()) < 0.005
 
 
 def test_push_that_topples_without_adjustment_is_survived_with_it() -> None:

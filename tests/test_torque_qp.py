@@ -325,3 +325,42 @@ def test_walks_the_first_step_of_straight_yaml_in_mujoco(tmp_path):
     assert not result.fell
     assert result.com_rms < 1e-3 and result.landing_max < 2e-3
     assert result.counts == {"solved": 200}
+
+
+def test_joint_limits_brake_a_joint_heading_for_its_stop(robot, params, standing):
+    """``torque_joint_limits``: the torso roll 0.05 rad from its stop and turning towards it at 3 rad/s (as the
+    pushed torso of issue 19) is given a joint acceleration within the bounds of wpgen.control.joint_limits, i.e.
+    braking; without the option the QP lets it go on."""
+    from wpgen.control.joint_limits import acceleration_bounds
+
+    q, v = standing[0].copy(), standing[1].copy()
+    j = robot.joints.index("torso_roll")
+    q[7 + j] = -0.524 + 0.05
+    v[6 + j] = -3.0
+    limited = TorqueQp(robot, dataclasses.replace(params, torque_joint_limits=True))
+    free = TorqueQp(robot, params)
+    ref = reference_at(free, q, v)
+    a_min, a_max = acceleration_bounds(q[7:], v[6:], *limited.joint_range, params.torque_qp_period,
+                                       params.torque_joint_braking, params.torque_joint_limit_margin)
+    assert a_min[j] > 0.0  # it must brake
+    braked = limited.solve(q, v, ref, LOADED)
+    assert braked.status in ("solved", "relaxed")
+    assert a_min[j] - 1e-6 <= braked.nu_dot[6 + j] <= a_max[j] + 1e-6
+    assert free.solve(q, v, ref, LOADED).nu_dot[6 + j] < a_min[j]
+
+
+def test_a_references_cop_margin_replaces_the_controllers(robot, params, controller, standing):
+    """``TorqueReference.cop_margin`` (a push recovery's ``step_adjustment_sole_margin``): the contact rows of that
+    margin, cached apart from the controller's own."""
+    q, v = standing
+    A_own, *_ = controller._inequalities(("left", "right"))
+    A_edge, *_ = controller._inequalities(("left", "right"), 0.0)
+    np.testing.assert_array_equal(A_own != 0.0, A_edge != 0.0)  # one sparsity: the backends' structures hold
+    sole = robot.soles["right"]
+    fz = 150.0
+    on_edge = np.array([0.0, 0.0, fz, sole.y_min * fz, 0.0, 0.0])  # CoP on the sole's -y edge: m_x / f_z = y_min
+    own = controller._contact_by_margin[params.torque_cop_margin]["right"]
+    edge = controller._contact_by_margin[0.0]["right"]
+    assert own.slack(on_edge).min() < -1e-3 and edge.slack(on_edge).min() > -1e-9
+    command = controller.solve(q, v, reference_at(controller, q, v, cop_margin=0.0), LOADED)
+    assert command.status == "solved"

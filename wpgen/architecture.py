@@ -15,7 +15,10 @@ plan's (the MPC's predicted state); beyond ``step_adjustment_threshold`` during 
 and impact are moved to capture it (:class:`~wpgen.planner.step_adjustment.StepAdjuster`, Khadiv et al. 2020)
 and the planner replaces its plan from the next sample (:meth:`~wpgen.planner.stepper.RecedingPlanner.adjust`),
 so the MPC previews the new support polygons and the body follows the retargeted swing foot; during the
-recovery the MPC solves from the measured CoM in torque control (:class:`~wpgen.planner.recovery.PushRecovery`).
+recovery the MPC solves from the measured CoM in torque control (:class:`~wpgen.planner.recovery.PushRecovery`),
+and with ``step_adjustment_sole_margin`` the MPC's support polygons and the torque QP's CoP bounds keep that
+margin to the soles' edges instead of ``mpc.zmp_margin`` / ``controller.torque_cop_margin`` (a push towards the
+stance foot's side, which no step of the swing foot can follow, is balanced on that foot's edge).
 
 ``wpgen plan`` is this loop with no plant: the measured state is the predicted one, so the
 IK's output *is* the plan. ``wpgen simulate`` runs the same loop with MuJoCo measuring.
@@ -29,6 +32,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from wpgen.mpc.horizon import PreviewWindows
 from wpgen.mpc.zmp_mpc import ZmpMpc
 from wpgen.params import DT
 from wpgen.planner.recovery import PushRecovery
@@ -54,6 +58,8 @@ class BodyReferences:
         left_load: Share of the weight on the left foot [0, 1].
         lfoot_motion, rfoot_motion: (velocity (6,), acceleration (6,)) of the planned soles, world, linear then
             angular [m/s, rad/s, m/s^2, rad/s^2], by central differences of the plan (None unless asked for).
+        sole_margin: Distance [m] the torque QP keeps the CoP inside the soles at this sample (None: its own
+            ``controller.torque_cop_margin``); ``planner.step_adjustment_sole_margin`` while a push recovery lasts.
     """
 
     k: int
@@ -68,6 +74,7 @@ class BodyReferences:
     left_load: float
     lfoot_motion: tuple[np.ndarray, np.ndarray] | None = None
     rfoot_motion: tuple[np.ndarray, np.ndarray] | None = None
+    sole_margin: float | None = None
 
 
 def sole_derivatives(poses: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -164,6 +171,11 @@ class PlanningLoop:
         self.recovery_from_measured = recovery_from_measured
         if params["planner"].step_adjustment:
             self.recovery = PushRecovery(StepAdjuster(params["planner"], self.com_height, dt), self.planner, self.n)
+        self.recovery_margin: float | None = params["planner"].step_adjustment_sole_margin if self.recovery else None
+        """[m] the sole margin of the MPC and the torque QP while a recovery lasts (None: theirs throughout)."""
+        self._windows = (self.mpc.windows, None if self.recovery_margin is None else
+                         PreviewWindows(None, robot.soles, self.recovery_margin, self.mpc.problem.horizon, dt))
+        self._recovering = False
         first = self.planner.segment.schedule
         self.mpc.start(0.0, first.zmp_ref[0])
         if self.shift is not None:
@@ -188,6 +200,7 @@ class PlanningLoop:
             com_acc=np.array([chi[2, 0], chi[2, 1], 0.0]),
             **schedule_row(segment.schedule, i),
             **motion,
+            sole_margin=self.recovery_margin if self._recovering else None,
         )
 
     def tick(self, k: int, *, mpc_state: np.ndarray | None = None, measured_feet: dict[str, Any] | None = None,
@@ -209,6 +222,9 @@ class PlanningLoop:
             assert measured_com is not None
             mpc_state = self.mpc.state.copy()
             mpc_state[0], mpc_state[1] = measured_com[0][:2], measured_com[1][:2]
+        self._recovering = recovering
+        if self._windows[1] is not None:  # the recovery's sole margin: its own preview (support polygons)
+            self.mpc.windows = self._windows[1] if recovering else self._windows[0]
         self.mpc.tick(k * self.dt, self.planner.segment, mpc_state)
         if self.shift is not None:
             self.shift.record(k + 1, self.mpc.state)

@@ -129,6 +129,11 @@ class PlannerParams:
     step_adjustment_d_max: float | None = param(None, "m", "farthest foothold from the stance foot a recovery may "
                                                 "choose (unset: d_max, eq. 17c; wpgen: a recovery step may be longer)",
                                                 bounds=(0.01, 2.0, True))
+    step_adjustment_sole_margin: float | None = param(None, "m", "while a recovery lasts the MPC's ZMP and the torque "
+                                                      "QP's CoP keep this far inside the soles (unset: "
+                                                      "mpc.zmp_margin and controller.torque_cop_margin; wpgen: a "
+                                                      "push towards the stance foot's side is balanced on its edge)",
+                                                      bounds=(0.0, 0.03, True))
 
 
 @dataclass(frozen=True)

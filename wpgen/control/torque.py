@@ -73,7 +73,8 @@ class TorqueController:
             feet[side] = FootReference(pose=pose, velocity=velocity, acceleration=acceleration, contact=contact)
         return TorqueReference(com=refs.com, com_vel=refs.com_vel, com_acc=refs.com_acc, left=feet["left"],
                                right=feet["right"], left_load=refs.left_load, posture=self.posture,
-                               torso_yaw=mean_yaw(float(refs.lfoot[3]), float(refs.rfoot[3])))
+                               torso_yaw=mean_yaw(float(refs.lfoot[3]), float(refs.rfoot[3])),
+                               cop_margin=refs.sole_margin)
 
     def hold(self, refs: BodyReferences, state: RobotState) -> TorqueCommand:
         """The QP standing on the references of sample 0 (settling before t = 0; not timed)."""

@@ -176,11 +176,8 @@ class TorqueQp:
         self.nj = self.nv - BASE_NV
         self.tau_max = np.minimum(self.control.torque_limits, params.torque_max)
         """(23,) torque bound per joint [N m]."""
-        self.contact: dict[str, ContactRows] = {
-            foot: contact_rows(robot.soles[foot], params.friction, params.torsional_friction, params.fz_min,
-                               params.torque_cop_margin)
-            for foot in FEET
-        }
+        self.contact: dict[str, ContactRows] = {foot: self._contact_rows(foot, params.torque_cop_margin) for foot in FEET}
+        self._contact_by_margin: dict[float, dict[str, ContactRows]] = {params.torque_cop_margin: self.contact}
         self.R_upright_chest = self.control.R_world_chest_upright
         model = self.dynamics.model
         self.joint_range = (np.asarray(model.lowerPositionLimit[7:], float), np.asarray(model.upperPositionLimit[7:], float))
@@ -196,7 +193,7 @@ class TorqueQp:
         self._task_J = np.zeros((POSTURE_ROW, self.nv))
         self._task_r = np.zeros(POSTURE_ROW + self.nj)
         self._layouts: dict[tuple[bool, ...], QpLayout] = {}
-        self._inequality_cache: dict[tuple[str, ...], tuple[np.ndarray, ...]] = {}
+        self._inequality_cache: dict[tuple[str | float, ...], tuple[np.ndarray, ...]] = {}
         self._solvers: dict[tuple[bool | int, ...], DenseQp] = {}
         self.last_tau = np.zeros(self.nj)
         self.counts: Counter[str] = Counter()
@@ -228,18 +225,18 @@ class TorqueQp:
         if self.params.torque_joint_limits:
             bounds = acceleration_bounds(q[7:], v[BASE_NV:], *self.joint_range, self.params.torque_qp_period,
                                          self.params.torque_joint_braking, self.params.torque_joint_limit_margin)
-        problem = self.build(terms, tasks, ref.left_load, active, strict, bounds)
+        problem = self.build(terms, tasks, ref.left_load, active, strict, bounds, ref.cop_margin)
         result = self._solve(problem)
         status, solve_time, iterations, ok = "solved", result.solve_time, result.iterations, result.ok
         if not ok:
             self.counts[f"failed:{result.status}"] += 1
-            problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False), bounds)
+            problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False), bounds, ref.cop_margin)
             result = self._solve(problem)
             status, solve_time, ok = "relaxed", solve_time + result.solve_time, result.ok
             if not ok:
                 self.counts[f"failed:{result.status}"] += 1
             if not ok and bounds is not None:  # the joint bounds beyond what the torques can give: without them
-                problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False))
+                problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False), margin=ref.cop_margin)
                 result = self._solve(problem)
                 solve_time, ok = solve_time + result.solve_time, result.ok
                 if not ok:
@@ -311,9 +308,11 @@ class TorqueQp:
     # -------------------------------------------------------------------- QP
 
     def build(self, terms: DynamicsTerms, tasks: dict[str, TaskRow], left_load: float, active: dict[str, bool],
-              strict: dict[str, bool], joint_bounds: tuple[np.ndarray, np.ndarray] | None = None) -> QpProblem:
+              strict: dict[str, bool], joint_bounds: tuple[np.ndarray, np.ndarray] | None = None,
+              margin: float | None = None) -> QpProblem:
         """The QP of eq. 28 in u = (tau, wrenches of the ``active`` feet), tasks in ``strict`` as equalities;
-        `joint_bounds` (a_min, a_max) (23,) [rad/s^2] on the joint accelerations, rows after the contact rows."""
+        `joint_bounds` (a_min, a_max) (23,) [rad/s^2] on the joint accelerations, rows after the contact rows;
+        `margin` [m] of the CoP inside the soles (None: ``torque_cop_margin``)."""
         layout = self._layout(active, strict)
         n = layout.n
         # nu_dot = M^-1 (S^T tau + J_c^T f - h) = N x + n0 (eq. 23); rhs = [S^T, J_c^T, -h], S^T written once
@@ -343,7 +342,7 @@ class TorqueQp:
         for foot, columns in layout.wrenches:
             diagonal[columns] = self.params.force_weight * loads[foot] + 1e-9
         P.flat[:: n + 1] += diagonal
-        A_in, b_in, lower, upper = self._inequalities(layout.feet)
+        A_in, b_in, lower, upper = self._inequalities(layout.feet, margin)
         if joint_bounds is not None:  # a_min - n0 <= N_joints x <= a_max - n0
             a_min, a_max = joint_bounds
             N_j, n0_j = N[BASE_NV:], n0[BASE_NV:]
@@ -360,10 +359,21 @@ class TorqueQp:
             layout = self._layouts[key] = QpLayout(self.nv, tuple(f for f in FEET if active[f]), strict, self.params)
         return layout
 
-    def _inequalities(self, feet: tuple[str, ...]) -> tuple[np.ndarray, ...]:
-        """Constant ``A_in, b_in, lower, upper``: the rows of eq. 27 for each foot in ``feet``, the torque limits as
-        bounds (+-inf on the wrenches)."""
-        cached = self._inequality_cache.get(feet)
+    def _contact_rows(self, foot: str, margin: float) -> ContactRows:
+        p = self.params
+        return contact_rows(self.robot.soles[foot], p.friction, p.torsional_friction, p.fz_min, margin)
+
+    def _inequalities(self, feet: tuple[str, ...], margin: float | None = None) -> tuple[np.ndarray, ...]:
+        """Constant ``A_in, b_in, lower, upper``: the rows of eq. 27 for each foot in ``feet`` (the CoP `margin` [m]
+        inside the soles, None: ``torque_cop_margin``), the torque limits as bounds (+-inf on the wrenches)."""
+        key: tuple[str | float, ...] = feet
+        contact = self.contact
+        if margin is not None and margin != self.params.torque_cop_margin:
+            key = (*feet, margin)
+            if margin not in self._contact_by_margin:
+                self._contact_by_margin[margin] = {foot: self._contact_rows(foot, margin) for foot in FEET}
+            contact = self._contact_by_margin[margin]
+        cached = self._inequality_cache.get(key)
         if cached is not None:
             return cached
         n = self.nj + WRENCH * len(feet)
@@ -372,15 +382,15 @@ class TorqueQp:
         b_in = np.empty(m_contact)
         for i, foot in enumerate(feet):
             rows = slice(ROWS_PER_FOOT * i, ROWS_PER_FOOT * (i + 1))
-            A_in[rows, self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = self.contact[foot].C
-            b_in[rows] = self.contact[foot].b
+            A_in[rows, self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = contact[foot].C
+            b_in[rows] = contact[foot].b
         upper = np.full(n, np.inf)
         upper[: self.nj] = self.tau_max
         lower = -upper
         arrays = (A_in, b_in, lower, upper)
         for array in arrays:
             array.setflags(write=False)
-        self._inequality_cache[feet] = arrays
+        self._inequality_cache[key] = arrays
         return arrays
 
     def _solve(self, problem: QpProblem) -> QpResult:

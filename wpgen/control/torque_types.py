@@ -34,6 +34,7 @@ class TorqueReference:
         left_load: Share of the weight the plan puts on the left foot [0, 1] (right: 1 - left_load).
         posture: (23,) joint angles [rad] in ``robot.joints`` order (e.g. the IK output of the plan).
         torso_yaw: Heading of the upright chest [rad] (e.g. the mean yaw of the feet).
+        cop_margin: Distance [m] each foot's CoP keeps inside its sole (None: ``controller.torque_cop_margin``).
     """
 
     com: np.ndarray
@@ -44,6 +45,7 @@ class TorqueReference:
     left_load: float
     posture: np.ndarray
     torso_yaw: float = 0.0
+    cop_margin: float | None = None
 
     def foot(self, side: str) -> FootReference:
         """The plan of foot ``side`` ("left" or "right")."""

@@ -14,6 +14,10 @@ solves from the measured CoM (position and velocity; ``PlanningLoop(recovery_fro
 CoM is one the pushed body cannot return to, and the MPC has to move the ZMP onto the adjusted support polygons
 from where the body is. Position control keeps the MPC on its plan: its CoM loop corrects the IK's target by the
 measured error to that plan, which a reset would cancel (measured: thresholds fell by a third with it).
+While a recovery lasts, ``step_adjustment_sole_margin`` (unset by default) replaces the MPC's ``zmp_margin`` and the
+torque QP's ``torque_cop_margin`` (:class:`~wpgen.architecture.PlanningLoop`): a push towards the stance foot's side
+in single support (the DCM heads for that foot's outer edge, where no foothold of the swing foot can follow without
+crossing) is balanced on the stance sole up to its edge.
 """
 
 from __future__ import annotations

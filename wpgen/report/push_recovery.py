@@ -133,7 +133,7 @@ def threshold_study(out: Path, world: str = "ideal", modes: tuple[str, ...] = ("
     if controller:
         from wpgen.scenario.schema import ControllerOverrides
 
-        current = scenario.controller.model_dump(exclude_none=True)
+        current: dict[str, Any] = scenario.controller.model_dump(exclude_none=True)  # type: ignore[attr-defined]
         scenario = scenario.model_copy(update={"controller": ControllerOverrides.model_validate({**current, **controller})})
         label += ", " + ", ".join(f"controller.{k} {v}" for k, v in controller.items())
     path = out / THRESHOLD_FILE
