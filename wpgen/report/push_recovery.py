@@ -138,8 +138,11 @@ def threshold_study(out: Path, world: str = "ideal", modes: tuple[str, ...] = ("
         label += ", " + ", ".join(f"controller.{k} {v}" for k, v in controller.items())
     path = out / THRESHOLD_FILE
     data = _read(path) or {"results": []}
+    flags = "".join([f" --recovery-limits {recovery_limits[0]:g} {recovery_limits[1]:g}" if recovery_limits else "",
+                     *(f" --planner {k}={v}" for k, v in (planner or {}).items()),
+                     *(f" --controller {k}={v}" for k, v in (controller or {}).items())])
     data.update(study_env(), command=f"python -m wpgen.report.push_recovery thresholds --world {world} --tolerance "
-                                f"{tolerance:g}")
+                                f"{tolerance:g}{flags}")
     for mode in modes:
         for phase, direction in cases:
             for adjust in adjustments:
