@@ -26,7 +26,9 @@ size. The dynamics therefore hold exactly at every solution.
   posture (PD; the gravity compensation of "PD + gravity compensation" comes from the
   dynamics: the torque realising s_ddot* includes g), ``torque_weight`` ||tau||^2 and the
   load-switching term w_f (F_r ||f_l||^2 + F_l ||f_r||^2), all halved.
-- Constraints: eq. 27 per foot in contact (:mod:`wpgen.control.contacts`) and the motors'
+- Constraints: eq. 27 per foot in contact (:mod:`wpgen.control.contacts`), with
+  ``controller.torque_joint_limits`` the joints' position limits as bounds on their accelerations
+  (:mod:`wpgen.control.joint_limits`, rows ``a_min <= (N x + n0)_joints <= a_max`` after the contact rows), and the motors'
   torque limits (the tighter of the robot's effort limits, ``robot.actuation``, and ``torque_max``), bounds on
   the torque variables (an active-set backend's simple bounds). The solution is clipped
   to the limits before it is applied; how often and by how much the QP's own (unclipped) solution
@@ -56,6 +58,7 @@ import numpy as np
 from wpgen.actuation import BASE_NV
 from wpgen.control.contacts import ROWS_PER_FOOT, ContactRows, contact_rows
 from wpgen.control.dynamics import FEET, DynamicsTerms, WholeBodyDynamics
+from wpgen.control.joint_limits import acceleration_bounds
 from wpgen.control.model import control_model
 from wpgen.control.qp import DenseQp, QpResult, make_qp
 from wpgen.control.tasks import linear_pd, pose_pd, rotation_pd, yaw_rotation
@@ -90,7 +93,7 @@ class QpProblem:
         lower, upper: (n,) bounds of x: the torque limits [N m], +-inf on the wrenches.
         nu_dot_map: (N, n0): nu_dot = N x + n0 (eq. 23).
         active: Feet that are contacts; strict: tasks held as equalities.
-        key: The structure (feet in contact, strict tasks) that fixes the sparsity.
+        key: The structure (feet in contact, strict tasks, inequality rows) that fixes the sparsity.
     """
 
     P: np.ndarray
@@ -106,8 +109,8 @@ class QpProblem:
     strict: dict[str, bool]
 
     @property
-    def key(self) -> tuple[bool, ...]:
-        return (*(self.active[f] for f in FEET), *(self.strict[t] for t in TASKS))
+    def key(self) -> tuple[bool | int, ...]:
+        return (*(self.active[f] for f in FEET), *(self.strict[t] for t in TASKS), self.A_in.shape[0])
 
 
 TASK_ROWS = {"com": slice(0, 3), "left": slice(3, 9), "right": slice(9, 15), "torso": slice(15, 18)}
@@ -173,12 +176,12 @@ class TorqueQp:
         self.nj = self.nv - BASE_NV
         self.tau_max = np.minimum(self.control.torque_limits, params.torque_max)
         """(23,) torque bound per joint [N m]."""
-        self.contact: dict[str, ContactRows] = {
-            foot: contact_rows(robot.soles[foot], params.friction, params.torsional_friction, params.fz_min,
-                               params.torque_cop_margin)
-            for foot in FEET
-        }
+        self.contact: dict[str, ContactRows] = {foot: self._contact_rows(foot, params.torque_cop_margin) for foot in FEET}
+        self._contact_by_margin: dict[float, dict[str, ContactRows]] = {params.torque_cop_margin: self.contact}
         self.R_upright_chest = self.control.R_world_chest_upright
+        model = self.dynamics.model
+        self.joint_range = (np.asarray(model.lowerPositionLimit[7:], float), np.asarray(model.upperPositionLimit[7:], float))
+        """(lower, upper) (23,) joint position limits [rad] (URDF), bounded with ``torque_joint_limits``."""
         self._joint_selection = np.eye(self.nv)[BASE_NV:]
         self._contact_gains = (np.full(6, params.torque_contact_kp), np.full(6, params.torque_contact_kd))
         self._swing_gains = (np.asarray(params.torque_feet_kp, float), np.asarray(params.torque_feet_kd, float))
@@ -190,8 +193,8 @@ class TorqueQp:
         self._task_J = np.zeros((POSTURE_ROW, self.nv))
         self._task_r = np.zeros(POSTURE_ROW + self.nj)
         self._layouts: dict[tuple[bool, ...], QpLayout] = {}
-        self._inequality_cache: dict[tuple[str, ...], tuple[np.ndarray, ...]] = {}
-        self._solvers: dict[tuple[bool, ...], DenseQp] = {}
+        self._inequality_cache: dict[tuple[str | float, ...], tuple[np.ndarray, ...]] = {}
+        self._solvers: dict[tuple[bool | int, ...], DenseQp] = {}
         self.last_tau = np.zeros(self.nj)
         self.counts: Counter[str] = Counter()
         self.timings = Timings()
@@ -218,16 +221,26 @@ class TorqueQp:
         active = {foot: planned[foot] and loaded[foot] for foot in FEET}
         strict = {"com": True, **{foot: planned[foot] == loaded[foot] for foot in FEET}}
         tasks = self.task_rows(terms, ref, active, q[7:], v[BASE_NV:])
-        problem = self.build(terms, tasks, ref.left_load, active, strict)
+        bounds = None
+        if self.params.torque_joint_limits:
+            bounds = acceleration_bounds(q[7:], v[BASE_NV:], *self.joint_range, self.params.torque_qp_period,
+                                         self.params.torque_joint_braking, self.params.torque_joint_limit_margin)
+        problem = self.build(terms, tasks, ref.left_load, active, strict, bounds, ref.cop_margin)
         result = self._solve(problem)
         status, solve_time, iterations, ok = "solved", result.solve_time, result.iterations, result.ok
         if not ok:
             self.counts[f"failed:{result.status}"] += 1
-            problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False))
+            problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False), bounds, ref.cop_margin)
             result = self._solve(problem)
             status, solve_time, ok = "relaxed", solve_time + result.solve_time, result.ok
             if not ok:
                 self.counts[f"failed:{result.status}"] += 1
+            if not ok and bounds is not None:  # the joint bounds beyond what the torques can give: without them
+                problem = self.build(terms, tasks, ref.left_load, active, dict.fromkeys(TASKS, False), margin=ref.cop_margin)
+                result = self._solve(problem)
+                solve_time, ok = solve_time + result.solve_time, result.ok
+                if not ok:
+                    self.counts[f"failed:{result.status}"] += 1
         excess = 0.0
         if ok:
             x_tau = result.x[: self.nj]
@@ -295,8 +308,11 @@ class TorqueQp:
     # -------------------------------------------------------------------- QP
 
     def build(self, terms: DynamicsTerms, tasks: dict[str, TaskRow], left_load: float, active: dict[str, bool],
-              strict: dict[str, bool]) -> QpProblem:
-        """The QP of eq. 28 in u = (tau, wrenches of the ``active`` feet), tasks in ``strict`` as equalities."""
+              strict: dict[str, bool], joint_bounds: tuple[np.ndarray, np.ndarray] | None = None,
+              margin: float | None = None) -> QpProblem:
+        """The QP of eq. 28 in u = (tau, wrenches of the ``active`` feet), tasks in ``strict`` as equalities;
+        `joint_bounds` (a_min, a_max) (23,) [rad/s^2] on the joint accelerations, rows after the contact rows;
+        `margin` [m] of the CoP inside the soles (None: ``torque_cop_margin``)."""
         layout = self._layout(active, strict)
         n = layout.n
         # nu_dot = M^-1 (S^T tau + J_c^T f - h) = N x + n0 (eq. 23); rhs = [S^T, J_c^T, -h], S^T written once
@@ -326,7 +342,12 @@ class TorqueQp:
         for foot, columns in layout.wrenches:
             diagonal[columns] = self.params.force_weight * loads[foot] + 1e-9
         P.flat[:: n + 1] += diagonal
-        A_in, b_in, lower, upper = self._inequalities(layout.feet)
+        A_in, b_in, lower, upper = self._inequalities(layout.feet, margin)
+        if joint_bounds is not None:  # a_min - n0 <= N_joints x <= a_max - n0
+            a_min, a_max = joint_bounds
+            N_j, n0_j = N[BASE_NV:], n0[BASE_NV:]
+            A_in = np.vstack([A_in, N_j, -N_j])
+            b_in = np.concatenate([b_in, a_max - n0_j, n0_j - a_min])
         return QpProblem(P=P, g=g, A_eq=JN[layout.hard, :n], b_eq=target[layout.hard], A_in=A_in, b_in=b_in,
                          lower=lower, upper=upper, nu_dot_map=(N, n0), active=dict(active), strict=dict(strict))
 
@@ -338,10 +359,21 @@ class TorqueQp:
             layout = self._layouts[key] = QpLayout(self.nv, tuple(f for f in FEET if active[f]), strict, self.params)
         return layout
 
-    def _inequalities(self, feet: tuple[str, ...]) -> tuple[np.ndarray, ...]:
-        """Constant ``A_in, b_in, lower, upper``: the rows of eq. 27 for each foot in ``feet``, the torque limits as
-        bounds (+-inf on the wrenches)."""
-        cached = self._inequality_cache.get(feet)
+    def _contact_rows(self, foot: str, margin: float) -> ContactRows:
+        p = self.params
+        return contact_rows(self.robot.soles[foot], p.friction, p.torsional_friction, p.fz_min, margin)
+
+    def _inequalities(self, feet: tuple[str, ...], margin: float | None = None) -> tuple[np.ndarray, ...]:
+        """Constant ``A_in, b_in, lower, upper``: the rows of eq. 27 for each foot in ``feet`` (the CoP `margin` [m]
+        inside the soles, None: ``torque_cop_margin``), the torque limits as bounds (+-inf on the wrenches)."""
+        key: tuple[str | float, ...] = feet
+        contact = self.contact
+        if margin is not None and margin != self.params.torque_cop_margin:
+            key = (*feet, margin)
+            if margin not in self._contact_by_margin:
+                self._contact_by_margin[margin] = {foot: self._contact_rows(foot, margin) for foot in FEET}
+            contact = self._contact_by_margin[margin]
+        cached = self._inequality_cache.get(key)
         if cached is not None:
             return cached
         n = self.nj + WRENCH * len(feet)
@@ -350,15 +382,15 @@ class TorqueQp:
         b_in = np.empty(m_contact)
         for i, foot in enumerate(feet):
             rows = slice(ROWS_PER_FOOT * i, ROWS_PER_FOOT * (i + 1))
-            A_in[rows, self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = self.contact[foot].C
-            b_in[rows] = self.contact[foot].b
+            A_in[rows, self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)] = contact[foot].C
+            b_in[rows] = contact[foot].b
         upper = np.full(n, np.inf)
         upper[: self.nj] = self.tau_max
         lower = -upper
         arrays = (A_in, b_in, lower, upper)
         for array in arrays:
             array.setflags(write=False)
-        self._inequality_cache[feet] = arrays
+        self._inequality_cache[key] = arrays
         return arrays
 
     def _solve(self, problem: QpProblem) -> QpResult:
@@ -366,6 +398,7 @@ class TorqueQp:
         if solver is None:
             eq_mask = np.ones(problem.A_eq.shape, dtype=bool)
             in_mask = problem.A_in != 0.0
+            in_mask[ROWS_PER_FOOT * sum(problem.active.values()):] = True  # joint-limit rows: dense, any value
             bounded = np.isfinite(problem.upper)
             solver = self._solvers[problem.key] = make_qp(self.params.torque_qp_backend, problem.P.shape[0], eq_mask,
                                                           in_mask, bounded, rebuild=self.rebuild)
