@@ -85,8 +85,8 @@ def test_a_qp_without_its_torque_limits_is_counted_as_clipped(monkeypatch: pytes
     held = qp.solve(q, v, ref, loaded)
     assert held.torque_excess <= TORQUE_LIMIT_TOLERANCE and qp.clipped_solves == 0
 
-    def without_torque_limits(feet_in_contact):  # eq. 27 only: the torque bounds at +-inf
-        A, b, lower, upper = TorqueQp._inequalities(qp, feet_in_contact)
+    def without_torque_limits(feet_in_contact, margin=None):  # eq. 27 only: the torque bounds at +-inf
+        A, b, lower, upper = TorqueQp._inequalities(qp, feet_in_contact, margin)
         return A, b, np.full_like(lower, -np.inf), np.full_like(upper, np.inf)
 
     monkeypatch.setattr(qp, "_inequalities", without_torque_limits)
