@@ -90,9 +90,11 @@ def totals(frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def scatter(frame: pd.DataFrame, folder: Path, name: str) -> list[Figure]:
-    """Per mode: every push as its force vector [N] (x, y world), survived (o), lost (orange square: standing off its
-    plan) or fallen (x; a failure too), one panel per case."""
+    """Per mode: every push as its force vector [N] (x, y world), survived (o), lost (the sweep figures' orange
+    diamond, :data:`wpgen.sweep.figures.LOST`: standing off its plan) or fallen (x; a failure too), one panel per
+    case."""
     from wpgen.report.figure import new_figure, save
+    from wpgen.sweep.figures import LOST
 
     figures = []
     cases = list(dict.fromkeys(frame["case"])) if "case" in frame else [""]
@@ -108,7 +110,7 @@ def scatter(frame: pd.DataFrame, folder: Path, name: str) -> list[Figure]:
             ax.scatter(fx[ok], fy[ok], s=18, facecolors="none", edgecolors="#2ca02c", label="survived")
             ax.scatter(fx[~ok & ~lost], fy[~ok & ~lost], s=22, marker="x", color="#d62728", label="fell")
             if lost.any():
-                ax.scatter(fx[lost], fy[lost], s=20, marker="s", color="#ff7f0e", label="lost (off its plan)")
+                ax.scatter(fx[lost], fy[lost], label="lost (off its plan)", **{**LOST, "s": 20})
             ax.set_xlim(-reach, reach)
             ax.set_ylim(-reach, reach)
             ax.set_aspect("equal")
