@@ -259,3 +259,58 @@ def test_a_separate_tilt_time_constant_equal_to_the_yaw_one_changes_nothing():
     np.testing.assert_allclose([s.com for s in split["states"]], [s.com for s in single["states"]], atol=1e-9)
     slow = run_estimator(rec, "icub", EstimatorParams(kinematic_tilt_time=0.5))
     assert slow["com_rms"] <= 0.002 and slow["position_drift_per_m"] <= 0.01
+
+
+def _turned_under_the_encoders(rec, start: float, duration: float, angle: float) -> list:
+    """The icub observations of `rec` as if the robot had turned by `angle` [rad] about the vertical from `start`
+    over `duration` [s] while its stance foot slid round on the floor: the IMU filter's orientation and the gyro
+    see the turn, the encoders and the F/T do not."""
+    import pinocchio as pin
+
+    out = []
+    for obs in rec.observations["icub"]:
+        share = min(max((obs.t - start) / duration, 0.0), 1.0)
+        w, x, y, z = obs.imu_quat_wxyz
+        R = pin.utils.rpyToMatrix(0.0, 0.0, share * angle) @ pin.Quaternion(w, x, y, z).toRotationMatrix()
+        q = pin.Quaternion(R).coeffs()  # x, y, z, w
+        rate = angle / duration if 0.0 < obs.t - start < duration else 0.0
+        gyro = obs.imu_gyro + rate * (R.T @ np.array([0.0, 0.0, 1.0]))  # the world's z in the IMU frame
+        out.append(dataclasses.replace(obs, imu_quat_wxyz=np.array([q[3], q[0], q[1], q[2]]), imu_gyro=gyro))
+    return out
+
+
+def test_slip_gate_follows_a_stance_foot_that_turns_on_the_floor():
+    """A turn the IMU sees and the legs do not (a stance foot sliding round): with ``slip_yaw_gate`` the
+    estimated yaw follows it, less the gate; without, legged odometry holds the yaw where the feet were pinned."""
+    from dataclasses import replace
+
+    from wpgen.estimation import EstimatorParams, FloatingBaseEstimator
+    from wpgen.robot import load_robot
+
+    rec = record_walk()
+    turn, start = 2.0 * DEG, 4.0
+    observations = _turned_under_the_encoders(rec, start, 1.0, turn)
+    robot = load_robot("icub")
+
+    def final_yaw_change(params):
+        estimator = FloatingBaseEstimator(robot, params)
+        states = [estimator.reset(observations[0], rec.lfoot0, rec.rfoot0)]
+        states += [estimator.update(obs) for obs in observations[1:]]
+        before = next(s for s in states if s.t >= start - 0.01)
+        yaw = lambda s: math.atan2(2 * (s.base_quat_wxyz[0] * s.base_quat_wxyz[3] + s.base_quat_wxyz[1] * s.base_quat_wxyz[2]),
+                                   1 - 2 * (s.base_quat_wxyz[2] ** 2 + s.base_quat_wxyz[3] ** 2))
+        truth_change = math.remainder(_truth_yaw(rec, states[-1].t) - _truth_yaw(rec, before.t), math.tau)
+        return math.remainder(yaw(states[-1]) - yaw(before), math.tau) - truth_change, estimator
+
+    gate = 0.001
+    held, _ = final_yaw_change(EstimatorParams())
+    followed, estimator = final_yaw_change(replace(EstimatorParams(), slip_yaw_gate=gate, slip_yaw_walk=0.002))
+    assert abs(held) < 0.3 * DEG, math.degrees(held)
+    assert estimator.slip_corrections > 0
+    assert turn - 3 * gate - 0.3 * DEG < followed <= turn + 0.3 * DEG, math.degrees(followed)
+
+
+def _truth_yaw(rec, t: float) -> float:
+    m = min(rec.truth, key=lambda m: abs(m.t - t))
+    w, x, y, z = m.base_quat_wxyz
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))

@@ -14,6 +14,8 @@ Each tick, from an :class:`~wpgen.observation.Observation` only (equations numbe
    the feet's shares of the normal force, ``R = Exp(k_yaw e_z + k_tilt e_xy) R-`` with ``k = dt / tau``: yaw held
    to the pinned feet, tilt (roll, pitch) on its own, longer time constant, so that a stance foot rocking on its
    edge (not flat, as the pin assumes) is followed by the gyro; optionally towards the IMU filter's tilt.
+   Before it (4b, ``slip_yaw_gate``): a pinned foot that turns on the floor (a slip about the normal, unseen by
+   the encoders) is detected against the IMU filter's yaw and its pinned yaw follows (:meth:`_follow_slips`).
 5. Position: ``p = sum_i w_i (p_world_sole,i - R p_base_sole,i)``. When every foot's contact breaks, the last
    pinned feet stay pinned (``keep_last_stance``: the F/T of a foot taking over the load can read below the
    break threshold for a few ticks while the other already lifts); without that option, no foot in contact (a
@@ -143,6 +145,11 @@ class FloatingBaseEstimator:
         self.v_world = np.zeros(3)
         self.gyro_bias = np.zeros(3)
         self.pinned: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        self._slip_reference: dict[str, tuple[float, float]] = {}
+        """A pinned foot's yaw of its kinematic base orientation minus the IMU filter's [rad], and the time [s],
+        when it was pinned (:meth:`_follow_slips`)."""
+        self.slip_corrections = 0
+        """Ticks on which a pinned foot's yaw followed the IMU (:meth:`_follow_slips`)."""
         self.floor_z = 0.0
         self.state: EstimatedState | None = None
 
@@ -157,6 +164,7 @@ class FloatingBaseEstimator:
         self.gyro_bias = np.zeros(3)
         self.v_world = np.zeros(3)
         self.R = np.eye(3)
+        self._slip_reference.clear()
         return self._tick(obs, first=True)
 
     def update(self, obs: Observation) -> EstimatedState:
@@ -208,6 +216,8 @@ class FloatingBaseEstimator:
         for foot in released:
             del self.pinned[foot]
         held = [f for f in FEET if f in self.pinned]
+        if prm.slip_yaw_gate is not None:
+            self._follow_slips(obs, held, R_bs, first)
         if first:  # the first foot's kinematics: the filter's error below stays small (no Log near pi)
             R_pred = self.pinned[held[0]][0].dot(R_bs[held[0]].T)
         else:
@@ -300,6 +310,35 @@ class FloatingBaseEstimator:
             q=obs.q, v=obs.dq, com=com, com_vel=com_vel, lfoot=feet["left"], rfoot=feet["right"],
             contacts=out_contacts, tau=obs.tau, lfoot_tilt=tilts["left"], rfoot_tilt=tilts["right"], q_pinocchio=q_pin, v_pinocchio=v_pin, gyro_bias=self.gyro_bias.copy())
         return self.state
+
+    def _follow_slips(self, obs: Observation, held: list[str], R_bs: dict[str, np.ndarray], first: bool) -> None:
+        """(4b) A pinned foot that turns on the floor: the vertical component of ``Log(R_kin R_imu^T)``, the
+        rotation from the IMU filter's base orientation ``R_imu = R_imuworld_imu R_base_imu^T`` to the foot's
+        ``R_kin = R_world_sole R_base_sole^T``, is compared with its value when the foot was pinned; beyond the
+        gate ``slip_yaw_gate + slip_yaw_walk sqrt(t - t_pinned)`` [rad] the foot is taken as turned by the excess
+        and its pinned yaw follows (about the sole origin). Within the gate the kinematic yaw stays the
+        measurement (the outlier test of Bloesch et al. 2013's kinematic-inertial filter, on the yaw alone); the
+        IMU filter's own yaw drift (its random walk, a constant offset cancels) enters only through a slip's
+        excess. The world z of the Log: the IMU's tilt errors are about horizontal axes and stay out of it.
+        """
+        w, x, y, z = obs.imu_quat_wxyz
+        R_imuworld_base = pin.Quaternion(w, x, y, z).toRotationMatrix().dot(self._R_base_imu.T)
+        gate0, walk = float(self.params.slip_yaw_gate or 0.0), self.params.slip_yaw_walk
+        for foot in [f for f in self._slip_reference if f not in held]:
+            del self._slip_reference[foot]
+        for foot in held:
+            R_ws, p_ws = self.pinned[foot]
+            difference = float(pin.log3(R_ws.dot(R_bs[foot].T).dot(R_imuworld_base.T))[2])
+            if first or foot not in self._slip_reference:
+                self._slip_reference[foot] = (difference, obs.t)
+                continue
+            reference, since = self._slip_reference[foot]
+            turn = math.remainder(difference - reference, math.tau)
+            gate = gate0 + walk * math.sqrt(max(obs.t - since, 0.0))
+            if abs(turn) > gate:
+                excess = turn - math.copysign(gate, turn)
+                self.pinned[foot] = (_rz(-excess).dot(R_ws), p_ws)
+                self.slip_corrections += 1
 
     @staticmethod
     def _weights(held: list[str], normal: dict[str, float]) -> list[float]:

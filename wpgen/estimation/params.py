@@ -46,6 +46,18 @@ class EstimatorParams:
     gyro_bias_time: float = param(2.0, "s", "time constant of the gyroscope bias estimate (gyro minus legged "
                                   "odometry's angular velocity while a foot stands); 0: no bias estimate",
                                   bounds=(0.0, 1e4, True))
+    slip_yaw_gate: float | None = param(None, "rad", "a pinned foot whose yaw, against the IMU filter's yaw, has "
+                                        "changed by more than this (plus slip_yaw_walk) since it was pinned is turning "
+                                        "on the floor: its pinned yaw follows the IMU beyond the gate (legged odometry "
+                                        "cannot see a stance foot's slip about the normal); None: never re-pinned. "
+                                        "Measured with 0.001 (icub, 10 ms, seeds 0-4): torque brisk_straight, whose "
+                                        "stance feet turn 0.6-5.4 deg a stance, walks 3 of 5 (1 of 5 without); "
+                                        "position mode drifts more (mean CoM RMS up on 11 of 12 walks, 3 of 60 runs "
+                                        "lost or fallen against 1), so off by default",
+                                        bounds=(0.0, 1.0, True))
+    slip_yaw_walk: float = param(0.0, "rad/sqrt(s)", "the slip gate grows by this times sqrt(time since the foot was "
+                                 "pinned [s]): room for the IMU filter's yaw random walk (measured with 0.002)",
+                                 bounds=(0.0, 1.0, True))
     pin_from_kinematics: bool = param(True, "-", "a foot making contact is pinned through the legs from the most "
                                       "loaded pinned foot (T_world_new = T_world_old T_old_new, BLF's switch); false: "
                                       "from the fused base estimate (the gyro's noise then enters the new foot's yaw)")
