@@ -293,3 +293,20 @@ def test_paper_claims_leave_out_other_robots_with_a_note(report) -> None:
     assert not alone.tables and "talos_walk (talos)" in alone.notes[0]
     both = paper_section([run, other], paper_set=False)
     assert both.tables[0].rows == paper_claims([run], every_claim=False).rows and "talos_walk" in both.notes[0]
+
+
+def test_sensing_study_refuses_bad_arguments_without_writing(tmp_path, capsys) -> None:
+    """``python -m wpgen.report.sensing_study``: --help prints the usage, an unknown option or a folder study without
+    folders exits 2, and none of them runs a study or writes a file (a --help once ran the push study and wrote over
+    reports/sensing/push_thresholds.json)."""
+    from wpgen.report.sensing_study import main
+
+    assert main(["push", "--help", "--out", str(tmp_path)]) == 0
+    assert "usage:" in capsys.readouterr().out
+    assert main(["seeds", "--bogus", "--out", str(tmp_path)]) == 2
+    assert "unknown option --bogus" in capsys.readouterr().err
+    assert main(["seeds", "--out", str(tmp_path)]) == 2
+    assert "needs at least one sweep folder" in capsys.readouterr().err
+    assert main(["push", "--out"]) == 2
+    assert main(["nonsense"]) == 2
+    assert list(tmp_path.iterdir()) == []

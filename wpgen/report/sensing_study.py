@@ -212,8 +212,32 @@ def acceptance_markdown(rows: list[dict[str, Any]]) -> str:
                                                 _number(r["commands_not_ok_max"], 1, 0)]) for r in rows])
 
 
+USAGE = ("usage: python -m wpgen.report.sensing_study push|steps|seeds|acceptance|frontier [SWEEP_DIR...] [--out DIR] "
+         "[--modes position,torque]")
+
+FOLDER_STUDIES = ("seeds", "frontier", "acceptance")
+"""The studies that sum up sweep folders (at least one needed)."""
+
+
 def main(argv: list[str]) -> int:
+    """Run or sum up one study; 2 on bad arguments (nothing run, nothing written)."""
+    if "-h" in argv or "--help" in argv:
+        print(USAGE)
+        return 0
+    options = {"--out", "--modes"}
+    unknown = [a for a in argv if a.startswith("-") and a not in options]
+    if unknown:
+        print(f"error: unknown option {unknown[0]} (valid: {', '.join(sorted(options))})\n{USAGE}", file=sys.stderr)
+        return 2
+    if any(argv.index(o) + 1 >= len(argv) for o in options if o in argv):
+        print(f"error: --out and --modes take a value\n{USAGE}", file=sys.stderr)
+        return 2
     study = argv[0] if argv else ""
+    values = {argv.index(o) + 1 for o in options if o in argv}
+    positional = [a for i, a in enumerate(argv) if i and i not in values and not a.startswith("--")]
+    if study in FOLDER_STUDIES and not [a for a in positional if Path(a).is_dir()]:
+        print(f"error: {study} needs at least one sweep folder\n{USAGE}", file=sys.stderr)
+        return 2
     out = Path(argv[argv.index("--out") + 1]) if "--out" in argv else ROOT / "reports" / "sensing"
     modes = tuple(argv[argv.index("--modes") + 1].split(",")) if "--modes" in argv else ("position", "torque")
     if study == "push":
@@ -221,12 +245,12 @@ def main(argv: list[str]) -> int:
     elif study == "steps":
         step_study(out, modes)
     elif study == "seeds":  # python -m wpgen.report.sensing_study seeds SWEEP_DIR... [--out DIR]
-        folders = [Path(a) for a in argv[1:] if not a.startswith("--") and Path(a).is_dir()]
+        folders = [Path(a) for a in positional if Path(a).is_dir()]
         data = seed_table(folders)
         _write(out / SEED_FILE, data)
         print(markdown(data["rows"]))
     elif study == "frontier":  # python -m wpgen.report.sensing_study frontier SWEEP_DIR... [--out DIR]
-        folders = [Path(a) for a in argv[1:] if not a.startswith("--") and Path(a).is_dir()]
+        folders = [Path(a) for a in positional if Path(a).is_dir()]
         data = frontier_table(folders)
         _write(out / FRONTIER_FILE, data)
         from wpgen.report.sensing import frontier_table as table
@@ -235,13 +259,12 @@ def main(argv: list[str]) -> int:
         t = table(data)
         print(as_markdown(list(t.header), list(t.rows)))
     elif study == "acceptance":  # python -m wpgen.report.sensing_study acceptance SWEEP_DIR... [--out DIR]
-        folders = [Path(a) for a in argv[1:] if not a.startswith("--") and Path(a).is_dir()]
+        folders = [Path(a) for a in positional if Path(a).is_dir()]
         data = seed_table(folders)
         _write(out / ACCEPTANCE_FILE, data)
         print(acceptance_markdown(data["rows"]))
     else:
-        print("usage: python -m wpgen.report.sensing_study push|steps|seeds|acceptance|frontier [SWEEP_DIR...] [--out DIR] "
-              "[--modes position,torque]")
+        print(USAGE, file=sys.stderr)
         return 2
     return 0
 
