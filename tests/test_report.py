@@ -310,3 +310,24 @@ def test_sensing_study_refuses_bad_arguments_without_writing(tmp_path, capsys) -
     assert main(["push", "--out"]) == 2
     assert main(["nonsense"]) == 2
     assert list(tmp_path.iterdir()) == []
+
+
+def test_sensing_push_study_pushes_sideways(tmp_path, monkeypatch) -> None:
+    """The push study's +1 / -1 are +y / -y: largest_push gets 90 / -90 deg from world x (it takes degrees since
+    issue 19; a bare 1 is a push 1 deg off +x, which a re-run measured as the frontal thresholds)."""
+    import json
+
+    import wpgen.loop.pushes as pushes
+    from wpgen.report import sensing_study
+
+    angles = []
+
+    def fake(scenario, mode, phase, angle, **kwargs):
+        angles.append(angle)
+        return pushes.PushResult(mode, "ik", phase, angle, 3.0, 50.0, 55.0, 3)
+
+    monkeypatch.setattr(pushes, "largest_push", fake)
+    sensing_study.push_study(tmp_path, ("position",))
+    assert sorted(set(angles)) == [-90.0, 90.0]
+    rows = json.loads((tmp_path / "push_thresholds.json").read_text())["results"]
+    assert {(r["direction"], r["angle"]) for r in rows} == {(1, 90.0), (-1, -90.0)}

@@ -28,6 +28,7 @@ ACCEPTANCE_FILE = "icub_acceptance.json"
 
 STEP_DURATIONS = (1.3, 1.0, 0.8, 0.7, 0.6, 0.5, 0.4)
 PUSH_CASES = (("double", 1), ("double", -1), ("single", 1), ("single", -1))
+"""Phase and lateral direction of the push study: +1 is +y (90 deg from world x), -1 is -y (-90 deg)."""
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -56,10 +57,11 @@ def push_study(out: Path, modes: tuple[str, ...] = ("position", "torque"), toler
         for phase, direction in PUSH_CASES:
             for world, sensing in WORLDS.items():
                 started = time.perf_counter()
-                result = largest_push(with_sensing(walk, **sensing), mode, phase, direction, high=200.0,
+                angle = 90.0 * direction  # largest_push takes degrees from world x (1 would be almost +x)
+                result = largest_push(with_sensing(walk, **sensing), mode, phase, angle, high=200.0,
                                       tolerance=tolerance)
                 data["results"].append({"world": world, "mode": mode, "feedback": result.feedback, "phase": phase,
-                                        "direction": direction, "t_push": result.t_push, "survived": result.survived,
+                                        "direction": direction, "angle": angle, "t_push": result.t_push, "survived": result.survived,
                                         "fell": result.fell, "trials": result.trials,
                                         "seconds": time.perf_counter() - started})
                 _write(out / PUSH_FILE, data)
