@@ -134,6 +134,7 @@ def test_a_short_walk_under_icub_sensing_estimated_and_delayed_walks(short_walk)
     assert info["metrics"]["com_rms"] < 0.01 and info["metrics"]["foot_landing_error_max"] < 0.02  # issue 17 acceptance
     estimator = info["estimator"]
     assert estimator["com_rms"] < 0.003 and estimator["base_drift_per_m"] < 0.03 and estimator["yaw_drift_per_m"] < 3.0
+    assert estimator["slip_corrections"] == 0  # the yaw slip gate is off by default
     assert set(info["sensors"]) >= {"preset", "gyro_noise_density", "ft_force_offset"} and info["sensors"]["preset"] == "icub"
 
 

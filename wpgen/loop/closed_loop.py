@@ -309,7 +309,8 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
         "pushes": [{"t": p.t, "body": p.body, "force": list(p.force), "duration": p.duration} for p in scenario.pushes],
         "metrics": {**sim_metrics(frame, plan, robot), **controller.metrics(),
                     "self_collisions": plant.self_collisions.count},
-        "estimator": estimator_metrics(frame) if estimator is not None else None,
+        "estimator": ({**estimator_metrics(frame), "slip_corrections": estimator.slip_corrections}
+                      if estimator is not None else None),
         "controller": controller.stats(),
         "timings": timings.summary(),
         "feet_corrections": loop.planner.corrections,
