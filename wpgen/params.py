@@ -218,6 +218,26 @@ class ControllerParams:
                                         "RMS; 30 ms topples it", bounds=(0.0, 1.0, True))
     feedback_max_correction: float = param(0.02, "m", "clamp of the IK-level correction (unclamped, a push makes the "
                                            "target jump further than the joint speed limits follow)", bounds=(0.0, 0.2, True))
+    foot_damping: bool = param(False, "-", "position mode: an ankle admittance on each stance foot's measured CoP "
+                               "(wpgen/control/foot_damping.py, Kajita 2010 / Caron 2019): d theta/dt = K fz (p_meas - "
+                               "p_des) x z - theta/T added to the ankle set-points, so that the sole yields instead of "
+                               "rolling onto its edge; p_des the MPC's ZMP clamped inside the sole")
+    foot_damping_gain: float = param(0.02, "rad/(N m s)", "foot damping: admittance K from the CoP's torque error "
+                                     "to the sole's roll / pitch rate", bounds=(0.0, 10.0, True))
+    foot_damping_leak: float = param(0.5, "s", "foot damping: time constant with which a regulated foot's ankle "
+                                     "offset returns to 0 (0: none kept)", bounds=(0.0, 100.0, True))
+    foot_damping_swing_leak: float = param(0.05, "s", "foot damping: the same while the foot is not regulated "
+                                           "(swing, unloaded), so that it lands flat", bounds=(0.0, 100.0, True))
+    foot_damping_max_angle: float = param(0.1, "rad", "foot damping: bound of the ankle offset per axis (roll, "
+                                          "pitch)", bounds=(0.0, 0.5, True))
+    foot_damping_cop_margin: float = param(0.01, "m", "foot damping: the desired CoP is kept this far inside the "
+                                           "sole", bounds=(0.0, 0.03, True))
+    foot_damping_double_support: bool = param(False, "-", "foot damping in double support too: each foot's desired "
+                                              "CoP the point of its sole nearest the MPC's ZMP (Kajita 2010's "
+                                              "distribution); off: single support only")
+    foot_damping_dcm_gain: float = param(0.0, "-", "foot damping: the desired ZMP shifted by this times the DCM "
+                                         "error xi_meas - xi_ref, xi = c + c'/omega (0: the MPC's ZMP)",
+                                         bounds=(0.0, 10.0, True))
     lost_com_error: float = param(0.05, "m", "a walk is lost (sim_<mode>.json lost: true; the run ends there like a "
                                   "fall) once MuJoCo's horizontal CoM stays farther than this from the planned CoM "
                                   "for lost_time. Measured max horizontal error of the unpushed public scenarios: "

@@ -5,11 +5,14 @@ the next sample's CoM target and sole poses into joint set-points for the positi
 CoM target is the MPC's, corrected by :class:`~wpgen.control.feedback.ComFeedback`. When the
 corrected target is out of the IK's reach (joint position or speed limits) the IK retries the
 MPC's own CoM, then holds the last command; both are counted. Closed loop, the feet standing on the
-ground are targeted where they are measured (:meth:`PositionController.feet_targets`).
+ground are targeted where they are measured (:meth:`PositionController.feet_targets`). With
+``controller.foot_damping`` the ankle set-points of the IK's solution yield to each stance foot's measured CoP
+(:class:`~wpgen.control.foot_damping.FootDamping`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections import Counter
@@ -20,6 +23,7 @@ import numpy as np
 from wpgen.architecture import BodyReferences
 from wpgen.control.base import PositionCommand
 from wpgen.control.feedback import ComFeedback
+from wpgen.control.foot_damping import FootDamping, FootDampingGains
 from wpgen.control.state import RobotState
 from wpgen.ik.whole_body import TaskErrors, UnreachableTargetError, WholeBodyIk
 from wpgen.params import DT, IkParams
@@ -42,6 +46,7 @@ class PositionController:
         ik_params: IK parameters.
         feedback: How the CoM loop is closed.
         dt: Control period [s].
+        foot_damping: Gains of the ankle admittance on the measured CoPs (None: off, the IK's set-points as they are).
     """
 
     mode = "position"
@@ -49,7 +54,8 @@ class PositionController:
     foot_motion = False
     leads_delay = True
 
-    def __init__(self, robot: Robot, ik_params: IkParams, feedback: ComFeedback, dt: float = DT) -> None:
+    def __init__(self, robot: Robot, ik_params: IkParams, feedback: ComFeedback, dt: float = DT,
+                 foot_damping: FootDampingGains | None = None) -> None:
         self.period = dt
         self.ik = WholeBodyIk(robot, ik_params, dt=dt)
         self.feedback = feedback
@@ -59,6 +65,7 @@ class PositionController:
         self.first_fallback_t: float | None = None
         self._stance_offset = {"left": np.zeros(3), "right": np.zeros(3)}
         self._offset_decay = math.exp(-dt / STANCE_OFFSET_DECAY)
+        self.foot_damping = FootDamping(robot, foot_damping, dt) if foot_damping is not None else None
 
     def _command(self, com_target: np.ndarray, status: str) -> PositionCommand:
         base_position, base_quat_wxyz, q = self.ik.configuration()
@@ -123,6 +130,8 @@ class PositionController:
         else:
             target = self.feedback.ik_target(refs_next.com, refs_now.com, refs_now.com_vel, measured.com, measured.com_vel)
         lfoot, rfoot = self.feet_targets(refs_next, measured)
+        if self.foot_damping is not None and measured is not None:
+            self.foot_damping.update(refs_now, measured)
         attempts = [(target, "ok")]
         if measured is not None and self.feedback.kind == "ik":
             attempts.append((refs_next.com, "uncorrected"))
@@ -135,6 +144,8 @@ class PositionController:
             if status != "ok" and self.first_fallback_t is None:
                 self.first_fallback_t = refs_next.t
             self._last = self._command(com_target, status)
+            if self.foot_damping is not None:
+                self._last = dataclasses.replace(self._last, q=self.foot_damping.apply(self._last.q))
             return self._last
         self._counts["held"] += 1
         if self.first_fallback_t is None:
@@ -149,12 +160,14 @@ class PositionController:
         return {}
 
     def stats(self) -> dict[str, Any]:
-        """Ticks solved with the corrected target, retried without it, and held."""
+        """Ticks solved with the corrected target, retried without it, and held (and the foot damping's, when on)."""
+        extra = {"foot_damping": self.foot_damping.stats()} if self.foot_damping is not None else {}
         return {
             "ticks": dict(self._counts),
             "ik_retried_uncorrected": int(self._counts.get("uncorrected", 0)),
             "ik_held_last_command": int(self._counts.get("held", 0)),
             "first_fallback_t": self.first_fallback_t,
+            **extra,
         }
 
 

@@ -34,6 +34,7 @@ import pandas as pd
 from wpgen.architecture import BodyReferences, PlanningLoop
 from wpgen.control.base import Controller
 from wpgen.control.feedback import ComFeedback
+from wpgen.control.foot_damping import FootDampingGains
 from wpgen.control.position import PositionController
 from wpgen.errors import InfeasibleError, InputError
 from wpgen.estimation import FloatingBaseEstimator
@@ -109,6 +110,16 @@ class Sensing:
         return info
 
 
+def foot_damping_gains(cparams: Any) -> FootDampingGains | None:
+    """The position controller's ankle admittance from ``controller.foot_damping_*`` (None: ``foot_damping`` off)."""
+    if not cparams.foot_damping:
+        return None
+    return FootDampingGains(gain=cparams.foot_damping_gain, leak=cparams.foot_damping_leak,
+                            swing_leak=cparams.foot_damping_swing_leak, max_angle=cparams.foot_damping_max_angle,
+                            cop_margin=cparams.foot_damping_cop_margin,
+                            double_support=cparams.foot_damping_double_support, dcm_gain=cparams.foot_damping_dcm_gain)
+
+
 def simulate(
     scenario: Scenario,
     mode: str = "position",
@@ -163,7 +174,7 @@ def simulate(
     timings = Timings()
     controller: Controller
     if mode == "position":
-        controller = PositionController(robot, params["ik"], com_feedback)
+        controller = PositionController(robot, params["ik"], com_feedback, foot_damping=foot_damping_gains(cparams))
     else:
         from wpgen.control.torque import TorqueController
 
