@@ -26,7 +26,8 @@ from wpgen.params import DT, ControllerParams, IkParams, build_params
 from wpgen.robot import load_robot
 from wpgen.sim.mujoco_model import load_scene, mujoco_index, standing_state
 
-CONTROL_MODULES = ("wpgen.control", "wpgen.control.torque", "wpgen.control.position", "wpgen.control.torque_qp")
+CONTROL_MODULES = ("wpgen.control", "wpgen.control.torque", "wpgen.control.position", "wpgen.control.torque_qp",
+                   "wpgen.control.foot_damping")
 ROOT = Path(__file__).resolve().parent.parent
 
 

@@ -222,21 +222,31 @@ class ControllerParams:
                                "(wpgen/control/foot_damping.py, Kajita 2010 / Caron 2019): d theta/dt = K fz (p_meas - "
                                "p_des) x z - theta/T added to the ankle set-points, so that the sole yields instead of "
                                "rolling onto its edge; p_des the MPC's ZMP clamped inside the sole")
-    foot_damping_gain: float = param(0.02, "rad/(N m s)", "foot damping: admittance K from the CoP's torque error "
-                                     "to the sole's roll / pitch rate", bounds=(0.0, 10.0, True))
+    foot_damping_gain: float = param(0.003, "rad/(N m s)", "foot damping: admittance K from the CoP's torque error "
+                                     "to the sole's roll / pitch rate. The servos' 10000 N m/rad make the CoP loop's "
+                                     "time constant 1/(K position_kp): HRP-4's 0.02 (5 ms, below the 10 ms tick) "
+                                     "doubled the CoP-ZMP error of a short straight walk; measured on brisk_straight "
+                                     "(icub sensing, 10 ms, seeds 0-9, dcm_gain 1.5): 0.002 9 walk, 0.003 10, 0.004 9",
+                                     bounds=(0.0, 10.0, True))
     foot_damping_leak: float = param(0.5, "s", "foot damping: time constant with which a regulated foot's ankle "
-                                     "offset returns to 0 (0: none kept)", bounds=(0.0, 100.0, True))
+                                     "offset returns to 0 (0: none kept); measured as the gain: 0.2 s 10 walk, 0.5 10, "
+                                     "1.0 9", bounds=(0.0, 100.0, True))
     foot_damping_swing_leak: float = param(0.05, "s", "foot damping: the same while the foot is not regulated "
                                            "(swing, unloaded), so that it lands flat", bounds=(0.0, 100.0, True))
-    foot_damping_max_angle: float = param(0.1, "rad", "foot damping: bound of the ankle offset per axis (roll, "
-                                          "pitch)", bounds=(0.0, 0.5, True))
+    foot_damping_max_angle: float = param(0.02, "rad", "foot damping: bound of the ankle offset per axis (roll, "
+                                          "pitch); 0.02 rad is 200 N m of the servos, beyond any sole's moment (the "
+                                          "offsets measured stay below 0.01)", bounds=(0.0, 0.5, True))
     foot_damping_cop_margin: float = param(0.01, "m", "foot damping: the desired CoP is kept this far inside the "
-                                           "sole", bounds=(0.0, 0.03, True))
+                                           "sole (measured: 0.02 lost 1 of brisk_straight's 10 icub seeds that 0.01 walks)", bounds=(0.0, 0.03, True))
     foot_damping_double_support: bool = param(False, "-", "foot damping in double support too: each foot's desired "
                                               "CoP the point of its sole nearest the MPC's ZMP (Kajita 2010's "
-                                              "distribution); off: single support only")
-    foot_damping_dcm_gain: float = param(0.0, "-", "foot damping: the desired ZMP shifted by this times the DCM "
-                                         "error xi_meas - xi_ref, xi = c + c'/omega (0: the MPC's ZMP)",
+                                              "distribution); off: single support only. Measured: on, brisk_straight "
+                                              "under icub sensing is lost on 6 of seeds 0-9 (off: 0)")
+    foot_damping_dcm_gain: float = param(1.5, "-", "foot damping: the desired ZMP shifted by this times the DCM "
+                                         "error xi_meas - xi_ref, xi = c + c'/omega (0: the MPC's ZMP). Measured "
+                                         "(brisk_straight, icub sensing, seeds 0-9, walks of 10): gain 0.004 with 0 "
+                                         "4 (the yielding ankles let the CoM drift: 5 lost), 1.0 8, 1.5 9, 2.0 9; gain "
+                                         "0.003 with 1.0 6, 1.5 10, 2.0 10",
                                          bounds=(0.0, 10.0, True))
     lost_com_error: float = param(0.05, "m", "a walk is lost (sim_<mode>.json lost: true; the run ends there like a "
                                   "fall) once MuJoCo's horizontal CoM stays farther than this from the planned CoM "

@@ -59,13 +59,13 @@ class FootDampingGains:
         dcm_gain: k_dcm [-], shift of the desired ZMP by the DCM error (0: the MPC's ZMP).
     """
 
-    gain: float = 0.02
+    gain: float = 0.003
     leak: float = 0.5
     swing_leak: float = 0.05
-    max_angle: float = 0.1
+    max_angle: float = 0.02
     cop_margin: float = 0.01
     double_support: bool = False
-    dcm_gain: float = 0.0
+    dcm_gain: float = 1.5
 
 
 def ankle_map(robot: Robot, sole_frame: str) -> tuple[np.ndarray, np.ndarray]:
