@@ -60,7 +60,7 @@ def test_the_control_package_imports_neither_mujoco_nor_the_simulator() -> None:
 
 @pytest.mark.parametrize(("cls", "names"), [
     (TorqueController, ["robot", "params", "ik_params", "dt"]),
-    (PositionController, ["robot", "ik_params", "feedback", "dt"]),
+    (PositionController, ["robot", "ik_params", "feedback", "dt", "foot_damping"]),
     (TorqueQp, ["robot", "params", "dt", "rebuild"]),
 ])
 def test_controllers_are_built_without_a_mujoco_argument(cls, names) -> None:
