@@ -221,7 +221,12 @@ class ControllerParams:
     foot_damping: bool = param(False, "-", "position mode: an ankle admittance on each stance foot's measured CoP "
                                "(wpgen/control/foot_damping.py, Kajita 2010 / Caron 2019): d theta/dt = K fz (p_meas - "
                                "p_des) x z - theta/T added to the ankle set-points, so that the sole yields instead of "
-                               "rolling onto its edge; p_des the MPC's ZMP clamped inside the sole")
+                               "rolling onto its edge; p_des the MPC's ZMP clamped inside the sole. Measured (defaults below): brisk_straight "
+                               "under icub sensing and 10 ms, seeds 0-9, walks 10 (off: 7, seed 4 lost, 6 and 7 fell), "
+                               "CoM RMS 7.8-9.1 mm (off 9.3-20.7 for those that walk); the unpushed ideal public walks "
+                               "pass wpgen regress (CoP-ZMP RMS 38 -> 26 mm on straight, CoM RMS +0.05 mm); the pushes "
+                               "do not change: straight single support +y 31 -> 34 N, -y 44 -> 41 N, double support "
+                               "+y 75 -> 78 N, the random-push campaign 68 -> 69 % (step adjustment off), 61 -> 60 % (on)")
     foot_damping_gain: float = param(0.003, "rad/(N m s)", "foot damping: admittance K from the CoP's torque error "
                                      "to the sole's roll / pitch rate. The servos' 10000 N m/rad make the CoP loop's "
                                      "time constant 1/(K position_kp): HRP-4's 0.02 (5 ms, below the 10 ms tick) "
