@@ -26,7 +26,8 @@ from wpgen.params import DT, ControllerParams, IkParams, build_params
 from wpgen.robot import load_robot
 from wpgen.sim.mujoco_model import load_scene, mujoco_index, standing_state
 
-CONTROL_MODULES = ("wpgen.control", "wpgen.control.torque", "wpgen.control.position", "wpgen.control.torque_qp")
+CONTROL_MODULES = ("wpgen.control", "wpgen.control.torque", "wpgen.control.position", "wpgen.control.torque_qp",
+                   "wpgen.control.foot_damping")
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -59,7 +60,7 @@ def test_the_control_package_imports_neither_mujoco_nor_the_simulator() -> None:
 
 @pytest.mark.parametrize(("cls", "names"), [
     (TorqueController, ["robot", "params", "ik_params", "dt"]),
-    (PositionController, ["robot", "ik_params", "feedback", "dt"]),
+    (PositionController, ["robot", "ik_params", "feedback", "dt", "foot_damping"]),
     (TorqueQp, ["robot", "params", "dt", "rebuild"]),
 ])
 def test_controllers_are_built_without_a_mujoco_argument(cls, names) -> None:
