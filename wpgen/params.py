@@ -227,6 +227,10 @@ class ControllerParams:
                                "pass wpgen regress (CoP-ZMP RMS 38 -> 26 mm on straight, CoM RMS +0.05 mm); the pushes "
                                "do not change: straight single support +y 31 -> 34 N, -y 44 -> 41 N, double support "
                                "+y 75 -> 78 N, the random-push campaign 68 -> 69 % (step adjustment off), 61 -> 60 % (on)")
+    estimated_foot_damping: bool = param(True, "-", "foot_damping of a robot's loop (as estimated_feedback_kc: the "
+                                         "controllers on the estimate, or a delay > 0); the ideal world keeps foot_damping "
+                                         "(off), its figures unchanged. Measured under icub sensing, the estimator and "
+                                         "10 ms: see foot_damping and README \"Ideal vs iCub-like sensing\"")
     foot_damping_gain: float = param(0.003, "rad/(N m s)", "foot damping: admittance K from the CoP's torque error "
                                      "to the sole's roll / pitch rate. The servos' 10000 N m/rad make the CoP loop's "
                                      "time constant 1/(K position_kp): HRP-4's 0.02 (5 ms, below the 10 ms tick) "

@@ -22,6 +22,7 @@ tick at ``controller.torque_qp_period`` 5 ms), ``estimation`` (the estimator, on
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections import deque
@@ -110,9 +111,10 @@ class Sensing:
         return info
 
 
-def foot_damping_gains(cparams: Any) -> FootDampingGains | None:
-    """The position controller's ankle admittance from ``controller.foot_damping_*`` (None: ``foot_damping`` off)."""
-    if not cparams.foot_damping:
+def foot_damping_gains(cparams: Any, robots_loop: bool = False) -> FootDampingGains | None:
+    """The position controller's ankle admittance from ``controller.foot_damping_*`` (None: off): ``foot_damping``
+    on the ground truth, ``estimated_foot_damping`` in a robot's loop (on the estimate, or with a delay)."""
+    if not (cparams.estimated_foot_damping if robots_loop else cparams.foot_damping):
         return None
     return FootDampingGains(gain=cparams.foot_damping_gain, leak=cparams.foot_damping_leak,
                             swing_leak=cparams.foot_damping_swing_leak, max_angle=cparams.foot_damping_max_angle,
@@ -173,8 +175,9 @@ def simulate(
                                cparams.feedback_blend, DT, cparams.feedback_filter_time)
     timings = Timings()
     controller: Controller
+    damping = foot_damping_gains(cparams, robots_loop) if mode == "position" else None
     if mode == "position":
-        controller = PositionController(robot, params["ik"], com_feedback, foot_damping=foot_damping_gains(cparams))
+        controller = PositionController(robot, params["ik"], com_feedback, foot_damping=damping)
     else:
         from wpgen.control.torque import TorqueController
 
@@ -317,6 +320,8 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
                            "max_correction": com_feedback.max_correction, "blend": com_feedback.blend,
                            "filter_time": com_feedback.filter_time},
         "delay_lead": lead,
+        "foot_damping": (dataclasses.asdict(damping.gains) if (damping := getattr(controller, "foot_damping", None))
+                         else None),
         "pushes": [{"t": p.t, "body": p.body, "force": list(p.force), "duration": p.duration} for p in scenario.pushes],
         "metrics": {**sim_metrics(frame, plan, robot), **controller.metrics(),
                     "self_collisions": plant.self_collisions.count},
