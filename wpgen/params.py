@@ -244,6 +244,12 @@ class ControllerParams:
                                bounds=(0.0, 10.0, True))
     torso_weight: float = param(0.1, "-", "torque QP: weight of the chest orientation task (WBC w_rot)",
                                 bounds=(0.0, 1e6, True))
+    torque_momentum_weight: float = param(0.0, "-", "torque QP: weight of the centroidal angular momentum task "
+                                          "A_g,ang nu_dot = -A'_g,ang nu - K_L L (Herzog et al. 2016, Wensing & Orin "
+                                          "2013; wpgen/control/torque_qp.py); 0: no such rows, the QP of before",
+                                          bounds=(0.0, 1e6, True))
+    torque_momentum_kd: float = param(10.0, "1/s", "torque QP angular momentum task: K_L, the rate at which the "
+                                      "centroidal angular momentum L is driven to 0", bounds=(0.0, 1e4, True))
     torque_weight: float = param(0.1, "-", "torque QP: torque regularisation w_tau (WBC)", bounds=(0.0, 1e6, True))
     force_weight: float = param(0.01, "-", "torque QP: w_f of the contact-switching cost (WBC w_fL = w_fR)",
                                 bounds=(0.0, 1e6, True))

@@ -14,6 +14,12 @@ The Pinocchio model is a copy of ``robot.model`` with
 Velocities and accelerations are "world" quantities at a frame's origin, linear then
 angular (Pinocchio's ``LOCAL_WORLD_ALIGNED``); drifts are the classical accelerations
 ``J'nu`` of the frame origin (or of the CoM) at zero ``nu_dot``.
+
+On request (``compute(..., centroidal=True)``), the angular part of the centroidal momentum about
+the CoM (Orin, Goswami & Lee 2013, "Centroidal dynamics of a humanoid robot"), in world axes:
+``L = A_g,ang(q) nu`` [kg m^2/s] and its rate ``L_dot = A_g,ang nu_dot + A'_g,ang nu`` [N m], from
+Pinocchio's ``computeCentroidalMapTimeVariation`` (A_g and its time derivative, rows linear then
+angular, with the free-flyer's velocity convention of ``nu``).
 """
 
 from __future__ import annotations
@@ -54,6 +60,21 @@ class FrameTerms:
 
 
 @dataclass(frozen=True)
+class CentroidalTerms:
+    """Angular part of the centroidal momentum about the CoM, world axes: L_dot = A nu_dot + drift.
+
+    Attributes:
+        momentum: (3,) L = A nu [kg m^2/s].
+        jacobian: (3, nv) A = A_g,ang, the angular rows of the centroidal momentum matrix [kg m^2].
+        drift: (3,) A'_g,ang nu, the rate of L at zero nu_dot [N m].
+    """
+
+    momentum: np.ndarray
+    jacobian: np.ndarray
+    drift: np.ndarray
+
+
+@dataclass(frozen=True)
 class DynamicsTerms:
     """Eq. 12 and the task kinematics of eq. 20-22 at one state.
 
@@ -63,6 +84,7 @@ class DynamicsTerms:
         com, com_vel: (3,) CoM [m] and its velocity [m/s]; com_jacobian: (3, nv); com_drift: (3,) J'_G nu.
         feet: {"left", "right"}: the contact frames.
         chest: the torso frame.
+        centroidal: the angular momentum terms, None unless asked for (``compute(..., centroidal=True)``).
     """
 
     mass_matrix: np.ndarray
@@ -73,6 +95,7 @@ class DynamicsTerms:
     com_drift: np.ndarray
     feet: dict[str, FrameTerms]
     chest: FrameTerms
+    centroidal: CentroidalTerms | None = None
 
 
 def with_contact_frames(robot: Robot, depth: float) -> pin.Model:
@@ -107,8 +130,9 @@ class WholeBodyDynamics:
         self._lower = np.tril_indices(self.model.nv, -1)
         """Below the diagonal: CRBA fills the upper triangle of M only."""
 
-    def compute(self, q: np.ndarray, v: np.ndarray) -> DynamicsTerms:
-        """The model terms at configuration ``q`` (nq,) and velocity ``v`` (nv,) (Pinocchio conventions)."""
+    def compute(self, q: np.ndarray, v: np.ndarray, centroidal: bool = False) -> DynamicsTerms:
+        """The model terms at configuration ``q`` (nq,) and velocity ``v`` (nv,) (Pinocchio conventions);
+        `centroidal`: also the angular momentum terms (:class:`CentroidalTerms`)."""
         model, data = self.model, self.data
         # Kinematics with nu_dot = 0 first: data.a is then J'nu (RNEA below overwrites it).
         pin.centerOfMass(model, data, q, v, self._zero)
@@ -121,6 +145,7 @@ class WholeBodyDynamics:
         M = pin.crba(model, data, q)  # a copy of data.M, upper triangle filled
         M[self._lower] = M.T[self._lower]
         h = pin.nonLinearEffects(model, data, q, v) + self.damping * v
+        momentum = self._centroidal(q, v) if centroidal else None
         return DynamicsTerms(
             mass_matrix=M,
             bias=h,
@@ -130,7 +155,14 @@ class WholeBodyDynamics:
             com_drift=com_drift,
             feet={foot: frames[fid] for foot, fid in self.frame_ids.items()},
             chest=frames[self.chest_id],
+            centroidal=momentum,
         )
+
+    def _centroidal(self, q: np.ndarray, v: np.ndarray) -> CentroidalTerms:
+        """L, A_g,ang and A'_g,ang nu at (q, v): Pinocchio's A_g (data.Ag) and its time derivative (returned)."""
+        dAg = pin.computeCentroidalMapTimeVariation(self.model, self.data, q, v)
+        A = self.data.Ag[3:].copy()
+        return CentroidalTerms(momentum=A @ v, jacobian=A, drift=dAg[3:] @ v)
 
     def _motion(self, frame_id: int) -> tuple[np.ndarray, np.ndarray]:
         """(velocity, drift) of a frame from the current kinematics (world axes, linear then angular)."""
@@ -151,4 +183,4 @@ class WholeBodyDynamics:
         )
 
 
-__all__ = ["CONTACT_FRAMES", "FEET", "DynamicsTerms", "FrameTerms", "WholeBodyDynamics", "with_contact_frames"]
+__all__ = ["CONTACT_FRAMES", "FEET", "CentroidalTerms", "DynamicsTerms", "FrameTerms", "WholeBodyDynamics", "with_contact_frames"]

@@ -26,6 +26,15 @@ size. The dynamics therefore hold exactly at every solution.
   posture (PD; the gravity compensation of "PD + gravity compensation" comes from the
   dynamics: the torque realising s_ddot* includes g), ``torque_weight`` ||tau||^2 and the
   load-switching term w_f (F_r ||f_l||^2 + F_l ||f_r||^2), all halved.
+- Optional, cost: the centroidal angular momentum task (``torque_momentum_weight`` > 0; Herzog et al. 2016,
+  "Momentum control with hierarchical inverse dynamics on a torque-controlled humanoid", Wensing & Orin 2013),
+  the momentum-based regulation of L, the angular momentum about the CoM in world axes [kg m^2/s]:
+
+      A_g,ang nu_dot = -A'_g,ang nu - K_L (L - L_ref),   L_ref = 0,
+
+  A_g,ang the angular rows of the centroidal momentum matrix (:class:`~wpgen.control.dynamics.CentroidalTerms`),
+  K_L = ``torque_momentum_kd`` [1/s]. Its 3 rows follow the posture's; at weight 0 they do not exist (nor are the
+  centroidal terms computed): the QP is the one without the task.
 - Constraints: eq. 27 per foot in contact (:mod:`wpgen.control.contacts`), with
   ``controller.torque_joint_limits`` the joints' position limits as bounds on their accelerations
   (:mod:`wpgen.control.joint_limits`, rows ``a_min <= (N x + n0)_joints <= a_max`` after the contact rows), and the motors'
@@ -117,6 +126,8 @@ TASK_ROWS = {"com": slice(0, 3), "left": slice(3, 9), "right": slice(9, 15), "to
 """Rows of the stacked tasks (CoM, feet, chest orientation); the posture's follow from POSTURE_ROW."""
 
 POSTURE_ROW = 18
+MOMENTUM_ROWS = 3
+"""The angular momentum task's rows, after the posture's (only with ``torque_momentum_weight`` > 0)."""
 
 
 class QpLayout:
@@ -126,8 +137,8 @@ class QpLayout:
         nv: Velocity dimension (the joints are nv - 6).
         feet: The feet in contact, in FEET order (a wrench of 6 variables each, after the joint torques).
         strict: Per task of TASKS, held as an equality (else in the cost with ``torque_relaxed_weight``).
-        params: The weights (``torso_weight``, ``torque_posture_weight``, ``torque_relaxed_weight``,
-            ``torque_weight``).
+        params: The weights (``torso_weight``, ``torque_posture_weight``, ``torque_momentum_weight``,
+            ``torque_relaxed_weight``, ``torque_weight``).
     """
 
     def __init__(self, nv: int, feet: tuple[str, ...], strict: dict[str, bool], params: ControllerParams) -> None:
@@ -141,10 +152,13 @@ class QpLayout:
         self.rhs[BASE_NV:, :nj] = np.eye(nj)
         posture = np.arange(POSTURE_ROW, POSTURE_ROW + nj)
         soft = [(np.arange(15, 18), params.torso_weight), (posture, params.torque_posture_weight)]
+        if params.torque_momentum_weight > 0:  # the angular momentum rows, after the posture's
+            momentum = np.arange(POSTURE_ROW + nj, POSTURE_ROW + nj + MOMENTUM_ROWS)
+            soft.append((momentum, params.torque_momentum_weight))
         soft += [(np.arange(TASK_ROWS[t].start, TASK_ROWS[t].stop), params.torque_relaxed_weight)
                  for t in TASKS if not strict[t]]
         self.soft = np.concatenate([rows for rows, _ in soft])
-        """Stacked task rows in the cost: chest, posture, then the relaxed tasks."""
+        """Stacked task rows in the cost: chest, posture, angular momentum (weight > 0), then the relaxed tasks."""
         self.root = np.concatenate([np.full(len(rows), np.sqrt(weight)) for rows, weight in soft])
         """Square root of each soft row's weight."""
         hard = [np.arange(TASK_ROWS[t].start, TASK_ROWS[t].stop) for t in TASKS if strict[t]]
@@ -190,8 +204,10 @@ class TorqueQp:
         self._zero = np.zeros(6)
         for constant in (*self._contact_gains, *self._swing_gains, self._below_sole, self._touchdown, self._zero):
             constant.setflags(write=False)
+        self.momentum = params.torque_momentum_weight > 0
+        """The angular momentum task is in the cost (its rows after the posture's)."""
         self._task_J = np.zeros((POSTURE_ROW, self.nv))
-        self._task_r = np.zeros(POSTURE_ROW + self.nj)
+        self._task_r = np.zeros(POSTURE_ROW + self.nj + (MOMENTUM_ROWS if self.momentum else 0))
         self._layouts: dict[tuple[bool, ...], QpLayout] = {}
         self._inequality_cache: dict[tuple[str | float, ...], tuple[np.ndarray, ...]] = {}
         self._solvers: dict[tuple[bool | int, ...], DenseQp] = {}
@@ -213,7 +229,7 @@ class TorqueQp:
             The command; never NaN, within the torque limits (see the module docstring for fallbacks).
         """
         start = time.perf_counter()
-        terms = self.dynamics.compute(q, v)
+        terms = self.dynamics.compute(q, v, centroidal=self.momentum)
         model_time = time.perf_counter() - start
         self.timings.add("model", model_time)
         loaded = {foot: float(measured_fz.get(foot, 0.0)) > self.params.contact_force_min for foot in FEET}
@@ -279,7 +295,8 @@ class TorqueQp:
 
     def task_rows(self, terms: DynamicsTerms, ref: TorqueReference, active: dict[str, bool], q_joints: np.ndarray,
                   v_joints: np.ndarray) -> dict[str, TaskRow]:
-        """Every task as ``J nu_dot = r``: "com", "left", "right" (high priority), "torso", "posture"."""
+        """Every task as ``J nu_dot = r``: "com", "left", "right" (high priority), "torso", "posture", and
+        "momentum" when ``torque_momentum_weight`` > 0 (``terms.centroidal`` then required)."""
         p = self.params
         com_acc = linear_pd(ref.com_acc, ref.com_vel, ref.com, terms.com_vel, terms.com, p.torque_com_kp,
                             p.torque_com_kd)
@@ -303,6 +320,12 @@ class TorqueQp:
         rows["torso"] = TaskRow(chest.jacobian[3:], torso_acc - chest.drift[3:])
         posture_acc = p.torque_posture_kp * (ref.posture - q_joints) - p.torque_posture_kd * v_joints
         rows["posture"] = TaskRow(self._joint_selection, posture_acc)
+        if self.momentum:  # A_g,ang nu_dot = -A'_g,ang nu - K_L L  (L_ref = 0)
+            centroidal = terms.centroidal
+            if centroidal is None:
+                raise ValueError("the angular momentum task needs the centroidal terms: compute(..., centroidal=True)")
+            rows["momentum"] = TaskRow(centroidal.jacobian,
+                                       -p.torque_momentum_kd * centroidal.momentum - centroidal.drift)
         return rows
 
     # -------------------------------------------------------------------- QP
@@ -325,14 +348,18 @@ class TorqueQp:
         N, n0 = solved[:, :n], solved[:, n]
 
         # Every task at once: J nu_dot(x) = r  <=>  (J N) x = r - J n0 (the posture's J selects the joints): the
-        # rows of [J N, J n0] in TASK_ROWS order, the posture's last.
+        # rows of [J N, J n0] in TASK_ROWS order, then the posture's, then (weight > 0) the angular momentum's.
         J, r = self._task_J, self._task_r
         for name, rows in TASK_ROWS.items():
             J[rows], r[rows] = tasks[name].J, tasks[name].r
-        r[POSTURE_ROW:] = tasks["posture"].r
+        end = POSTURE_ROW + self.nj
+        r[POSTURE_ROW:end] = tasks["posture"].r
         JN = np.empty((len(r), n + 1))
         JN[:POSTURE_ROW] = J @ solved
-        JN[POSTURE_ROW:] = solved[BASE_NV:]
+        JN[POSTURE_ROW:end] = solved[BASE_NV:]
+        if self.momentum:
+            r[end:] = tasks["momentum"].r
+            JN[end:] = tasks["momentum"].J @ solved
         target = r - JN[:, n]
         G = JN[layout.soft, :n] * layout.root[:, None]
         P = G.T @ G
@@ -419,4 +446,4 @@ class TorqueQp:
         return out
 
 
-__all__ = ["QpLayout", "QpProblem", "TASK_ROWS", "TORQUE_LIMIT_TOLERANCE", "TaskRow", "TorqueQp"]
+__all__ = ["MOMENTUM_ROWS", "POSTURE_ROW", "QpLayout", "QpProblem", "TASK_ROWS", "TORQUE_LIMIT_TOLERANCE", "TaskRow", "TorqueQp"]
