@@ -285,8 +285,19 @@ class ControllerParams:
                                 bounds=(0.0, 1e6, True))
     torque_momentum_weight: float = param(0.0, "-", "torque QP: weight of the centroidal angular momentum task "
                                           "A_g,ang nu_dot = -A'_g,ang nu - K_L L (Herzog et al. 2016, Wensing & Orin "
-                                          "2013; wpgen/control/torque_qp.py); 0: no such rows, the QP of before",
+                                          "2013; wpgen/control/torque_qp.py); 0: no such rows, the QP of before. "
+                                          "Measured (kd 10): brisk_straight ideal, the stance feet's yaw turn per stance "
+                                          "1.37 -> 0.06 deg mean, the QP's CoP off the toe margin from weight 10, m_z off "
+                                          "its bound from 30; wpgen regress passes straight_torque and turn_right at 30 "
+                                          "(turn_right cop_zmp_rms 8.9 -> 2.6 mm), fails brisk_straight's cop_zmp_max "
+                                          "(107.8 -> 127.3 mm: single samples of a swing foot loaded at its touchdown)",
                                           bounds=(0.0, 1e6, True))
+    estimated_torque_momentum_weight: float = param(30.0, "-", "torque_momentum_weight of a robot's loop (as "
+                                                    "estimated_feedback_kc: the controllers on the estimate, or a delay "
+                                                    "> 0); the ideal world keeps torque_momentum_weight (0), its figures "
+                                                    "unchanged. Measured (icub sensing, 10 ms, seeds 0-4): brisk_straight "
+                                                    "walks 5 of 5 at 4.0-4.3 mm CoM RMS (off: 1 of 5, 4 lost); turn_right "
+                                                    "seed 0 0.63 -> 1.16 mm", bounds=(0.0, 1e6, True))
     torque_momentum_kd: float = param(10.0, "1/s", "torque QP angular momentum task: K_L, the rate at which the "
                                       "centroidal angular momentum L is driven to 0", bounds=(0.0, 1e4, True))
     torque_weight: float = param(0.1, "-", "torque QP: torque regularisation w_tau (WBC)", bounds=(0.0, 1e6, True))

@@ -181,7 +181,9 @@ def simulate(
     else:
         from wpgen.control.torque import TorqueController
 
-        controller = TorqueController(robot, cparams, params["ik"])
+        torque_params = (dataclasses.replace(cparams, torque_momentum_weight=cparams.estimated_torque_momentum_weight)
+                         if robots_loop else cparams)  # a robot's loop regulates the angular momentum
+        controller = TorqueController(robot, torque_params, params["ik"])
     sensing = Sensing(scenario, robot, params, controller.period)
     plant = MujocoPlant(robot, cast(Literal["position", "torque"], mode), cparams, controller.period, sensing.sensors,
                         sensing.seed, timings, plant=sensing.plant, preset=sensing.plant_preset)
@@ -320,6 +322,8 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
                            "max_correction": com_feedback.max_correction, "blend": com_feedback.blend,
                            "filter_time": com_feedback.filter_time},
         "delay_lead": lead,
+        "torque_momentum": ({"weight": qp.params.torque_momentum_weight, "kd": qp.params.torque_momentum_kd}
+                            if (qp := getattr(controller, "qp", None)) is not None else None),
         "foot_damping": (dataclasses.asdict(damping.gains) if (damping := getattr(controller, "foot_damping", None))
                          else None),
         "pushes": [{"t": p.t, "body": p.body, "force": list(p.force), "duration": p.duration} for p in scenario.pushes],
