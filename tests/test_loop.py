@@ -188,3 +188,18 @@ def test_a_delayed_or_estimated_loop_takes_the_robots_feedback_gains(short_walk)
                                                      defaults.estimated_feedback_ki))):
         gains = simulate(with_sensing(short_walk, **sensing), "position", should_stop=stop_at(0.05)).info["feedback_gains"]
         assert (gains["kc"], gains["kd"], gains["ki"]) == expected, sensing
+
+
+@pytest.mark.parametrize("robot", ["g1", "talos"])
+def test_icub_sensing_on_a_robot_without_its_sensor_frames_is_refused_clearly(robot: str) -> None:
+    """The sensor model and the estimator read iCub's IMU and feet F/T frames: on Talos or the G1 ``--sensors icub``
+    is an input error naming what is missing and the way out (it was a ModelError, exit 1)."""
+    from wpgen.loop.closed_loop import Sensing
+    from wpgen.robot import load_robot
+    from wpgen.scenario import stage_params
+
+    scenario = load_scenario(Path(__file__).parents[1] / "scenarios" / "robots" / f"{robot}_straight.yaml")
+    scenario = with_sensing(scenario, sensors="icub", delay=10.0, estimation="estimated")
+    robot_model = load_robot(robot)
+    with pytest.raises(InputError, match=f"IMU and feet F/T frames .* for robot '{robot}' use plant.sensors: ideal"):
+        Sensing(scenario, robot_model, stage_params(scenario, robot_model.defaults), 0.01)
