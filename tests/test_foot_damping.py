@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 import pytest
+from short_walk import short_steps
 
 from wpgen.architecture import BodyReferences
 from wpgen.control.foot_damping import FootDamping, FootDampingGains, ankle_map, desired_zmp
@@ -144,18 +145,7 @@ def test_the_dcm_term_moves_the_desired_zmp_towards_the_dcm_error() -> None:
     np.testing.assert_allclose(desired_zmp(refs(), dataclasses.replace(gains, dcm_gain=0.0), ahead), [0.02, -0.06])
 
 
-WALK = """
-name: short_steps
-robot: icub
-duration: 7.0
-reference:
-  kind: steps
-  count: 2
-  length: 0.08
-  duration: 1.3
-  double_support: 0.4
-  turn: 0.0
-"""
+WALK = short_steps("short_steps")
 
 MAIN_BEFORE_ISSUE_17 = {"com_rms": 0.00045938947550538777, "com_max": 0.0010698582681704968,
                         "foot_landing_error_max": 0.001577023580608421, "cop_zmp_rms": 0.011525399600159162}

@@ -10,24 +10,14 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from short_walk import short_steps
 from typer.testing import CliRunner
 
 from wpgen.cli import app
 from wpgen.loop.lost import LostDetector, horizontal_com_error, lost_time_of
 from wpgen.params import DT, ControllerParams
 
-WALK = """
-name: short_lost
-robot: icub
-duration: 7.0
-reference:
-  kind: steps
-  count: 2
-  length: 0.08
-  duration: 1.3
-  double_support: 0.4
-  turn: 0.0
-controller:
+WALK = short_steps("short_lost") + """controller:
   lost_com_error: 0.0003
   lost_time: 0.05
 """

@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 import pinocchio as pin
 import pytest
+from short_walk import short_steps
 from typer.testing import CliRunner
 
 from wpgen.cli import app
@@ -25,18 +26,7 @@ from wpgen.scenario import parse_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 
-WALK = """
-name: short_steps
-robot: icub
-duration: 7.0
-reference:
-  kind: steps
-  count: 2
-  length: 0.08
-  duration: 1.3
-  double_support: 0.4
-  turn: 0.0
-"""
+WALK = short_steps("short_steps")
 
 STAND = """
 name: pushed_over

@@ -37,7 +37,7 @@ from wpgen.control.base import Controller
 from wpgen.control.feedback import ComFeedback
 from wpgen.control.foot_damping import FootDampingGains
 from wpgen.control.position import PositionController
-from wpgen.errors import InfeasibleError, InputError, ModelError
+from wpgen.errors import InfeasibleError, InputError
 from wpgen.estimation import FloatingBaseEstimator
 from wpgen.loop.delay import DelayLine, delay_ticks
 from wpgen.loop.estimator_metrics import estimator_metrics
@@ -46,7 +46,7 @@ from wpgen.loop.lost import LostDetector
 from wpgen.loop.metrics import sim_metrics
 from wpgen.params import DT, to_dict
 from wpgen.robot import Robot, load_robot
-from wpgen.robot_sensors import sensor_frames
+from wpgen.robot_sensors import FOOT_FT_FRAMES, IMU_FRAME
 from wpgen.scenario import Scenario, stage_params
 from wpgen.scenario.validation import estimator_settings, plant_settings, sensor_settings
 from wpgen.sim.plant import MujocoPlant
@@ -101,14 +101,14 @@ class Sensing:
         run on it; with ideal sensors on the ground truth (the default) it is left out (0.3 ms a tick, measured)."""
         self.delay = cparams.delay
         self.ticks = delay_ticks(cparams.delay * 1e-3, period)
-        if self.estimates or self.preset != "ideal":
-            try:
-                sensor_frames(robot)
-            except ModelError as error:
-                raise InputError(f"plant.sensors '{self.preset}' / controller.state_estimation '{self.estimation}' "
-                                 f"need the robot's IMU and feet F/T frames (iCub's, wpgen/robot_sensors.py): {error}; "
-                                 f"for robot '{robot.name}' use plant.sensors: ideal (--sensors ideal) and "
-                                 "controller.state_estimation: ground_truth") from None
+        sensed = self.estimates or self.preset != "ideal"  # the sensor model and the estimator read these frames
+        missing = [f for f in (IMU_FRAME, *FOOT_FT_FRAMES.values()) if not robot.model.existFrame(f)] if sensed else []
+        if missing:
+            raise InputError(f"plant.sensors '{self.preset}' / controller.state_estimation '{self.estimation}' "
+                             f"need the robot's IMU and feet F/T frames (iCub's, wpgen/robot_sensors.py): robot "
+                             f"'{robot.name}' has no frame {', '.join(repr(f) for f in missing)}; for robot "
+                             f"'{robot.name}' use plant.sensors: ideal (--sensors ideal) and "
+                             "controller.state_estimation: ground_truth")
 
     def info(self) -> dict[str, Any]:
         """The ``sim_<mode>.json`` keys: ``sensors`` (preset and every value), ``seed``, ``delay`` [ms],
