@@ -4,9 +4,11 @@ named per test, to which a test appends its own sections (``controller:`` ...)."
 from __future__ import annotations
 
 
-def short_steps(name: str = "short_steps") -> str:
-    """The walk's scenario YAML under ``name``."""
-    return f"""
+def short_steps(name: str = "short_steps", sensors: str | None = "ideal") -> str:
+    """The walk's scenario YAML under ``name``, in the world of ``plant.sensors`` `sensors` (ideal: the tests that
+    pin the deterministic loop's figures; None: the iCub's default, icub)."""
+    plant = f"plant: {{sensors: {sensors}}}\n" if sensors else ""
+    return plant + f"""
 name: {name}
 robot: icub
 duration: 7.0

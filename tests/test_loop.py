@@ -76,7 +76,7 @@ def test_a_delay_shifts_the_applied_command_by_as_many_ticks(monkeypatch, short_
     _spy(monkeypatch, TorqueController, "command", computed)
     original = MujocoPlant.actuate  # ideal sensors on the truth: the loop actuates without reading the sensors
     monkeypatch.setattr(MujocoPlant, "actuate", lambda self, command: (applied.append(command.tau), original(self, command))[1])
-    result = simulate(with_sensing(short_walk, delay=20.0), "torque", should_stop=stop_at(0.2))
+    result = simulate(with_sensing(short_walk, sensors="ideal", delay=20.0), "torque", should_stop=stop_at(0.2))
     assert result.info["delay"] == 20.0 and result.info["delay_periods"] == 2
     taus = [r.tau for _, r in computed]
     assert len(taus) == len(applied) == 20
@@ -181,11 +181,11 @@ def test_a_delayed_or_estimated_loop_takes_the_robots_feedback_gains(short_walk)
     from wpgen.params import ControllerParams
 
     defaults = ControllerParams()
-    for sensing, expected in (({}, (defaults.feedback_kc, defaults.feedback_kd, defaults.feedback_ki)),
-                              ({"delay": 10.0}, (defaults.estimated_feedback_kc, defaults.estimated_feedback_kd,
-                                                 defaults.estimated_feedback_ki)),
-                              ({"sensors": "icub"}, (defaults.estimated_feedback_kc, defaults.estimated_feedback_kd,
-                                                     defaults.estimated_feedback_ki))):
+    robots = (defaults.estimated_feedback_kc, defaults.estimated_feedback_kd, defaults.estimated_feedback_ki)
+    for sensing, expected in (({"sensors": "ideal"}, (defaults.feedback_kc, defaults.feedback_kd, defaults.feedback_ki)),
+                              ({"sensors": "ideal", "delay": 10.0}, robots),
+                              ({"sensors": "icub", "delay": 0.0}, robots),
+                              ({}, robots)):  # the iCub's default world: icub sensing, the estimate, 10 ms
         gains = simulate(with_sensing(short_walk, **sensing), "position", should_stop=stop_at(0.05)).info["feedback_gains"]
         assert (gains["kc"], gains["kd"], gains["ki"]) == expected, sensing
 

@@ -126,6 +126,20 @@ def test_an_unreadable_baseline_or_an_unknown_scenario_is_bad_input(tmp_path: Pa
     assert "nope.yaml" in result.output and "Traceback" not in result.output
 
 
+def test_a_baseline_of_another_world_is_refused_saying_which(recorded: Path, tmp_path: Path) -> None:
+    """A baseline records its world (plant.sensors); a run in another is not compared with it (exit 2)."""
+    assert json.loads((recorded / "short_walk.json").read_text())["sensors"] == "icub"  # the iCub's default
+    folder = tmp_path / "baselines"
+    shutil.copytree(recorded, folder)
+    path = folder / "short_walk.json"
+    path.write_text(path.read_text().replace('"sensors": "icub"', '"sensors": "ideal"'))
+    result = invoke(WALK, "--baselines", folder, "--jobs", "1", *FAST)
+    assert result.exit_code == 2, result.output
+    assert "measured with plant.sensors ideal" in result.output and "--sensors ideal" in result.output
+    other = invoke(WALK, "--baselines", recorded, "--sensors", "ideal", "--jobs", "1", *FAST)
+    assert other.exit_code == 2 and "measured with plant.sensors icub" in other.output
+
+
 def test_a_fall_is_a_regression(tmp_path: Path) -> None:
     args = (FALL, "--baselines", tmp_path, "--stage", "position", "--jobs", "1", "--quiet")
     recorded = invoke(*args, "--update")
@@ -222,11 +236,13 @@ def test_the_readme_table_is_the_code_table() -> None:
     assert tolerance_table() in readme, "regenerate the README's table: wpgen.regress.metrics.tolerance_table()"
 
 
-def test_the_committed_baselines_cover_every_public_scenario() -> None:
+@pytest.mark.parametrize("world, folder", [("icub", "tests/baselines"), ("ideal", "tests/baselines/ideal")])
+def test_the_committed_baselines_cover_every_public_scenario(world: str, folder: str) -> None:
+    """In both worlds: the default (icub, .ci/run's `wpgen regress`) and the ideal one (`--sensors ideal`)."""
     for path in sorted((ROOT / "scenarios").glob("*.yaml")):
         name = load_scenario(path).name
-        baseline = read_baseline(ROOT / "tests" / "baselines" / f"{name}.json")
-        assert baseline.scenario == name
+        baseline = read_baseline(ROOT / folder / f"{name}.json")
+        assert baseline.scenario == name and baseline.sensors == world
         for stage, entry in baseline.stages.items():
             if entry["status"] == "ok":
                 assert set(entry["metrics"]) == set(METRICS[stage]), f"{name}: {stage}: rerun wpgen regress --update"

@@ -43,7 +43,7 @@ def report(tmp_path_factory):
     scenario.write_text(WALK)
     lines: list[str] = []
     out = build_report([(scenario, MODES)], root / "out", runs_dir=root / "runs", video_seconds=1.0,
-                       progress=lines.append, sensing=("position",))  # the iCub twin of position only: cheaper
+                       progress=lines.append, sensing=("position",))  # the twin of position only: cheaper
     return root, scenario, out, lines
 
 
@@ -197,11 +197,15 @@ def test_push_survived_only_when_the_run_walked_to_its_end(report) -> None:
     assert comparison_table([stopped]).rows[0][column] == "unknown (interrupted at 1.20 s)"
 
 
-def test_the_sensing_section_puts_the_icub_twin_beside_the_ideal_walk(report, tmp_path) -> None:
+def test_the_sensing_section_puts_the_ideal_twin_beside_the_icub_walk(report, tmp_path) -> None:
+    """The iCub walks in the icub world by default (issue 17): its twin is the ideal world's, and the other way."""
     root, scenario, out, _ = report
-    twin = json.loads((root / "runs" / "report_walk-icub" / "sim_position.json").read_text())
-    assert twin["sensors"]["preset"] == "icub" and twin["delay"] == 10 and twin["state_estimation"] == "estimated"
-    assert twin["estimator"]["com_rms"] is not None
+    own = json.loads((root / "runs" / "report_walk" / "sim_position.json").read_text())
+    assert own["sensors"]["preset"] == "icub" and own["delay"] == 10 and own["state_estimation"] == "estimated"
+    assert own["estimator"]["com_rms"] is not None
+    twin = json.loads((root / "runs" / "report_walk-ideal" / "sim_position.json").read_text())
+    assert twin["sensors"]["preset"] == "ideal" and twin["delay"] == 0 and twin["state_estimation"] == "ground_truth"
+    assert not (root / "runs" / "report_walk-icub").exists()
     html = (out / "index.html").read_text()
     assert "Ideal vs iCub-like sensing" in html
     run = gather_run(scenario, root / "runs", MODES)
@@ -211,7 +215,7 @@ def test_the_sensing_section_puts_the_icub_twin_beside_the_ideal_walk(report, tm
     rows = {(r[1], r[2]): r for r in table.rows}
     assert set(rows) == {(m, w) for m in ("position", "torque") for w in ("ideal", "icub")}
     assert rows[("position", "ideal")][7] == "—" and rows[("position", "icub")][9] != "—"
-    assert rows[("torque", "icub")][6] == "not simulated"  # the fixture asked for the position twin only
+    assert rows[("torque", "ideal")][6] == "not simulated"  # the fixture asked for the position twin only
     studies = tmp_path / "studies"
     studies.mkdir()
     (studies / "push_thresholds.json").write_text(json.dumps({"command": "wpgen push", "results": [
@@ -221,6 +225,18 @@ def test_the_sensing_section_puts_the_icub_twin_beside_the_ideal_walk(report, tm
     push = next(t for t in section.tables if t.title.startswith("Push"))
     assert [r[:3] for r in push.rows] == [("position", "ideal", "90"), ("position", "icub", "60")]
     assert any("step_time.json not found" in n for n in section.notes)
+
+
+def test_a_simulation_knows_its_world() -> None:
+    """The twin is the other world of the two compared; a run in neither (another delay or seed) is compared with
+    icub and labelled as simulated."""
+    from wpgen.report.sensing import world_of
+
+    icub = {"sensors": {"preset": "icub"}, "seed": 0, "delay": 10.0, "state_estimation": "estimated"}
+    ideal = {"sensors": {"preset": "ideal"}, "seed": 4, "delay": 0.0, "state_estimation": "ground_truth"}
+    assert world_of(icub) == "icub" and world_of(ideal) == "ideal"
+    assert world_of({**icub, "delay": 20.0}) is None and world_of({**icub, "seed": 3}) is None
+    assert world_of({**ideal, "state_estimation": "estimated"}) is None
 
 
 def test_cli_report_of_a_run_folder(report, tmp_path) -> None:

@@ -62,8 +62,8 @@ MAIN_BEFORE_ISSUE_17 = {"com_rms": 0.00045938947550538777, "com_max": 0.00106985
 
 
 def test_ideal_sensing_on_the_ground_truth_is_the_loop_before_the_boundary(walk) -> None:
-    """The defaults (``plant.sensors: ideal``, ``controller.state_estimation: auto`` = ground_truth, no delay)
-    reproduce the loop as it was (the estimator is not run: its est_ columns are NaN)."""
+    """The ideal world (``plant.sensors: ideal``, whose ``controller.state_estimation: auto`` is ground_truth and
+    whose delay is 0) reproduces the loop as it was (the estimator is not run: its est_ columns are NaN)."""
     info = walk.info
     assert (info["sensors"]["preset"], info["state_estimation"], info["delay"], info["seed"]) == ("ideal", "ground_truth", 0.0, 0)
     # issue 18: the ideal plant is the MJCF as built (plant_model.py), passed through its drives unchanged

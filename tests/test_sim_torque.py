@@ -23,6 +23,7 @@ from wpgen.timing import CONTROLLER_MODULES
 WALK = """
 name: torque_walk
 robot: icub
+plant: {sensors: ideal}   # the ideal world: the deterministic loop's figures (tests/test_loop.py: the icub world)
 duration: 9.0
 reference:
   kind: joystick

@@ -129,8 +129,10 @@ def walk(push: float | None, adjust: bool, until: float, planner: dict | None = 
     from wpgen.loop.pushes import with_planner
     from wpgen.pipeline import plan_scenario
     from wpgen.scenario.schema import ControllerOverrides, Push
+    from wpgen.scenario.sensing import with_sensing
 
-    scenario = with_step_adjustment(load_scenario(SCENARIOS / "straight.yaml"), adjust)
+    # the ideal world, where the layer's pushes were measured (README "Push recovery by step adjustment")
+    scenario = with_step_adjustment(with_sensing(load_scenario(SCENARIOS / "straight.yaml"), sensors="ideal"), adjust)
     if planner:
         scenario = with_planner(scenario, **planner)
     if controller:

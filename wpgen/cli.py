@@ -263,14 +263,14 @@ class Estimation(str, Enum):
 
 SENSING = {
     "sensors": typer.Option(None, "--sensors", help="Sensor preset: ideal (exact, immediate) | icub (noise, biases, "
-                            "100 Hz IMU and F/T); default plant.sensors (ideal)."),
+                            "100 Hz IMU and F/T); default plant.sensors (the iCub's icub, Talos' and the G1's ideal)."),
     "seed": typer.Option(None, "--seed", min=0, max=2**32 - 1, help="Seed of the sensor noise and of the plant's "
                          "draws (default plant.seed, 0)."),
     "plant": typer.Option(None, "--plant", help="Plant preset: ideal (the controllers' own model) | icub (friction, "
                           "rotor inertia, torque limits and lag, link mismatch, floor, sole, leg collisions); "
                           "default plant.preset (ideal)."),
     "delay": typer.Option(None, "--delay", min=0.0, max=1000.0, help="Measurement-to-actuation delay [ms], a whole "
-                          "number of 10 ms ticks (default controller.delay, 0)."),
+                          "number of 10 ms ticks (default controller.delay, else 0 with ideal sensors and 10 with icub)."),
     "estimation": typer.Option(None, "--estimation", help="What the controllers run on: ground_truth | estimated | "
                                "auto (estimated unless the sensors are ideal; default controller.state_estimation)."),
 }
@@ -333,6 +333,7 @@ def simulate(
         import signal
 
         from wpgen.loop.session import prepare_run, sim_name, simulate_into
+        from wpgen.scenario.sensing import sensing_text
         from wpgen.sim.render import check_snapshot_times, check_video_path
 
         if video is not None:
@@ -344,8 +345,9 @@ def simulate(
         previous = {sig: signal.signal(sig, lambda signum, _frame: received.append(signum))
                     for sig in (signal.SIGINT, signal.SIGTERM)}
         progress = SimProgress(quiet, scenario.duration)
+        walk = _sensing(scenario, sensors, seed, delay, estimation, plant)
         try:
-            info = simulate_into(_sensing(scenario, sensors, seed, delay, estimation, plant), folder, mode.value,
+            info = simulate_into(walk, folder, mode.value,
                                  feedback=feedback.value if feedback else None,
                                  on_progress=progress, should_stop=lambda: bool(received),
                                  video=video, snapshots=times)
@@ -361,7 +363,8 @@ def simulate(
         com = metrics.get("com_rms")
         landing = metrics.get("foot_landing_error_max")
         if not quiet or stopped:
-            err.print(f"{folder}: {mode.value} ({info['feedback']}), {state}; {info['simulated_time']:.2f} s at "
+            err.print(f"{folder}: {mode.value} ({info['feedback']}; {sensing_text(walk)}), {state}; "
+                      f"{info['simulated_time']:.2f} s at "
                       f"{info['real_time_factor']:.1f}x real time"
                       + (f"; CoM RMS {1e3 * com:.2f} mm" if com is not None else "")
                       + (f", landing max {1e3 * landing:.1f} mm" if landing is not None else ""), soft_wrap=True)
@@ -447,6 +450,7 @@ def push(
     with _errors():
         from wpgen.loop.pushes import direction_angle, direction_name, largest_push
         from wpgen.scenario import load_scenario
+        from wpgen.scenario.sensing import sensing_text
 
         angle = direction_angle(direction)
         walk = _sensing(load_scenario(scenario), sensors, seed, delay, estimation, plant)
@@ -456,8 +460,8 @@ def push(
         fell = f", falls at {result.fell:.1f} N" if result.fell is not None else " (the most tried)"
         out.print(f"{result.mode} ({result.feedback}), step adjustment {'on' if result.step_adjustment else 'off'}, "
                   f"{result.phase} support at t={result.t_push:.2f} s, {direction_name(angle)}, {result.duration:g} s: "
-                  f"survives {result.survived:.1f} N ({result.impulse:.2f} N s){fell}; {result.trials} simulations",
-                  soft_wrap=True)
+                  f"survives {result.survived:.1f} N ({result.impulse:.2f} N s){fell}; {result.trials} simulations; "
+                  f"{sensing_text(walk)}", soft_wrap=True)
 
 
 @app.command()
@@ -471,8 +475,10 @@ def report(
                               help="Simulations of each target, among position, open-loop, torque."),
     video_seconds: float = typer.Option(6.0, "--video-seconds", help="Length of each video [s]; 0: no videos."),
     sensing: str = typer.Option("position,torque", "--sensing",
-                                help="Simulations that also run with iCub-like sensors, the estimator and a 10 ms delay "
-                                     "(<runs>/<run>-icub/), for the section \"ideal vs iCub-like sensing\"; none: skip it."),
+                                help="Simulations that also run in the other world, for the section \"ideal vs "
+                                     "iCub-like sensing\": ideal (exact state, no delay; <runs>/<run>-ideal/) for a run "
+                                     "in the icub world (the iCub's default), else icub (iCub-like sensors, the "
+                                     "estimator, 10 ms; <runs>/<run>-icub/); none: skip it."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress, no summary."),
 ) -> None:
     """Build the HTML report and the figures that reproduce the paper's (plans and simulates what is missing).
@@ -628,13 +634,17 @@ def regress(
     stages: Optional[list[RegressStage]] = typer.Option(None, "--stage",
                                                         help="Run only this stage (repeatable): plan | position | torque."),
     show_all: bool = typer.Option(False, "--all", help="List every metric (with --update: every change, timings too)."),
+    sensors: Optional[SensorPreset] = typer.Option(None, "--sensors", help="Run every scenario with this sensor preset "
+                                                   "(ideal | icub; default: each scenario's plant.sensors, the iCub's "
+                                                   "icub); a baseline records its world and is compared only in it."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
 ) -> None:
     """Scenario regression for CI: plan and simulate every scenario, compare its metrics with the baselines.
 
     Exit 1 on any regression beyond the metric's tolerance, fall, or failed stage, naming the
-    scenario and the metric; exit 2 on bad input (a scenario file, a missing or unreadable baseline).
-    The stages run in parallel on worker processes (--jobs 1: in this process).
+    scenario and the metric; exit 2 on bad input (a scenario file, a missing or unreadable baseline, a
+    baseline measured in another world). The stages run in parallel on worker processes (--jobs 1: in this
+    process). The ideal world's baselines: `wpgen regress --sensors ideal --baselines tests/baselines/ideal`.
     """
     with _errors():
         from wpgen.regress import STAGES, run_regression
@@ -650,6 +660,7 @@ def regress(
                 files, baselines=baselines, update=update, jobs=jobs or default_jobs(),
                 stages=tuple(s.value for s in stages) if stages else STAGES,
                 on_done=lambda outcome, done, total: progress("regress", done / total),
+                sensors=sensors.value if sensors else None,
             )
         finally:
             progress.close()

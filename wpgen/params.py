@@ -348,10 +348,12 @@ class ControllerParams:
                                         bounds=(0.1, 1e4, True))
     torque_joint_limit_margin: float = param(0.02, "rad", "torque QP joint limits: kept this far inside the URDF "
                                              "range", bounds=(0.0, 0.5, True))
-    delay: float = param(0.0, "ms", "measurement-to-actuation delay: the command computed from the observation "
-                         "of tick k acts from tick k + delay / period (a whole number of command periods: 10 ms, "
-                         "or controller.torque_qp_period in torque mode; realism: 20 ms topples both modes today)",
-                         bounds=(0.0, 1000.0, True))
+    delay: float | None = param(None, "ms", "measurement-to-actuation delay: the command computed from the "
+                                "observation of tick k acts from tick k + delay / period (a whole number of command "
+                                "periods: 10 ms, or controller.torque_qp_period in torque mode); unset: derived from "
+                                "plant.sensors, DELAY_BY_SENSORS: 0 with ideal (exact, immediate), 10 with icub "
+                                "(realism.md: the robot's measurement-to-actuation latency)",
+                                bounds=(0.0, 1000.0, True))
     delay_compensation: bool = param(True, "-", "with a delay of d ticks, the position controller's set-points "
                                      "for the sample they act on: the planner and the MPC run d ticks ahead of the "
                                      "plant (the command of observation k targets sample k + 1 + d), the CoM feedback "
@@ -367,15 +369,41 @@ class ControllerParams:
 class PlantParams:
     """The simulated robot's sensing (``plant:`` section; per-field overrides in ``plant.sensor_params``)."""
 
-    sensors: str = param("ideal", "-", "sensor preset (wpgen/sim/sensor_params.py): ideal (exact, immediate: "
-                         "every figure before issue 17) or icub (realism: IMU, F/T, encoder noise, biases, "
-                         "100 Hz IMU and F/T)", choices=("ideal", "icub"))
+    sensors: str = param("icub", "-", "sensor preset (wpgen/sim/sensor_params.py): icub (realism: IMU, F/T, "
+                         "encoder noise, biases, 100 Hz IMU and F/T; with it, by default, the estimator and a 10 ms "
+                         "delay: the iCub's default since issue 17) or ideal (exact, immediate: every figure before "
+                         "issue 17; Talos' and the G1's default, robot.yaml)", choices=("ideal", "icub"))
     seed: int = param(0, "-", "seed of every sensor noise stream and of the plant's draws (link masses, CoMs, "
                       "inertias, torque gains; same seed, same run)", bounds=(0, 2**32 - 1, True))
     preset: str = param("ideal", "-", "plant preset (wpgen/sim/plant_params.py; per-field overrides in "
                         "plant.params): ideal (the MJCF as built, the controllers' own model) or icub (realism: "
                         "joint friction, rotor inertia, torque limits and tracking, link mismatch, floor friction, "
                         "sole, leg self-collision)", choices=("ideal", "icub"))
+
+
+DELAY_BY_SENSORS: dict[str, float] = {"ideal": 0.0, "icub": 10.0}
+"""``controller.delay`` [ms] when the scenario leaves it unset, by ``plant.sensors``: the ideal world is exact and
+immediate; the iCub's walking loop runs its YARP devices at 100 Hz, so its command acts one 10 ms tick after the
+measurement (realism.md: estimator and F/T filtering add lag on top)."""
+
+
+def controller_delay(controller: ControllerParams, plant: PlantParams) -> float:
+    """The measurement-to-actuation delay of a run [ms]: ``controller.delay``, else :data:`DELAY_BY_SENSORS`."""
+    return DELAY_BY_SENSORS[plant.sensors] if controller.delay is None else controller.delay
+
+
+def state_estimation_of(choice: str, sensors: str) -> str:
+    """``controller.state_estimation`` resolved: "auto" is "ground_truth" with ``ideal`` sensors, else "estimated"."""
+    if choice != "auto":
+        return choice
+    return "ground_truth" if sensors == "ideal" else "estimated"
+
+
+def world_text(controller: ControllerParams, plant: PlantParams) -> str:
+    """The run's world in a line: "sensors icub (seed 0), estimated, 10 ms delay, plant ideal"."""
+    seed = "" if plant.sensors == "ideal" and plant.preset == "ideal" else f" (seed {plant.seed})"
+    return (f"sensors {plant.sensors}{seed}, {state_estimation_of(controller.state_estimation, plant.sensors)}, "
+            f"{controller_delay(controller, plant):g} ms delay, plant {plant.preset}")
 
 
 P = TypeVar("P", bound="DataclassInstance")
@@ -480,6 +508,7 @@ def to_dict(params: Any) -> dict[str, Any]:
 
 
 __all__ = [
+    "DELAY_BY_SENSORS",
     "DT",
     "GRAVITY",
     "ControllerParams",
@@ -488,9 +517,12 @@ __all__ = [
     "PlantParams",
     "PlannerParams",
     "build_params",
+    "controller_delay",
     "field_kind",
     "field_problems",
     "param",
     "parameter_table",
+    "state_estimation_of",
     "to_dict",
+    "world_text",
 ]

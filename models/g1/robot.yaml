@@ -133,3 +133,9 @@ joint_groups:
   torso: [waist_yaw_joint, waist_roll_joint, waist_pitch_joint]
   arms: [left_shoulder_pitch_joint, left_shoulder_roll_joint, left_shoulder_yaw_joint, left_elbow_joint,
          right_shoulder_pitch_joint, right_shoulder_roll_joint, right_shoulder_yaw_joint, right_elbow_joint]
+
+# Sensing: the ideal world (exact state, no delay). The iCub's default, plant.sensors icub, models the iCub's IMU
+# and feet F/T sensors by their URDF frames (wpgen/robot_sensors.py), which this URDF does not have; so this robot's
+# controllers run on MuJoCo's exact state (wpgen/params.py PlantParams).
+plant:
+  sensors: ideal

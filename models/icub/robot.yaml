@@ -107,6 +107,7 @@ mpc: {}
 ik: {}
 
 controller: {}  # defaults and their sources: wpgen/params.py ControllerParams
-# sensing: wpgen/params.py PlantParams (sensors, seed); per-field sensor values in plant.sensor_params
+# sensing: wpgen/params.py PlantParams (sensors icub by default: with it the estimator and a 10 ms delay; seed);
+# per-field sensor values in plant.sensor_params
 # (wpgen/sim/sensor_params.py SensorParams, whose defaults are the icub preset)
 plant: {}

@@ -126,3 +126,9 @@ joint_groups:
   torso: [torso_1_joint, torso_2_joint]
   arms: [arm_left_1_joint, arm_left_2_joint, arm_left_3_joint, arm_left_4_joint, arm_right_1_joint, arm_right_2_joint,
          arm_right_3_joint, arm_right_4_joint]
+
+# Sensing: the ideal world (exact state, no delay). The iCub's default, plant.sensors icub, models the iCub's IMU
+# and feet F/T sensors by their URDF frames (wpgen/robot_sensors.py), which this URDF does not have; so this robot's
+# controllers run on MuJoCo's exact state (wpgen/params.py PlantParams).
+plant:
+  sensors: ideal

@@ -6,6 +6,8 @@ description: >
   allowed faster (0.6 s) and longer (0.3 m) than the gait's eq. 16-17 limits, and on over two swings with the double
   support between them cut to 0.1 s (recovery steps of 0.4 s and 0.3 m); a push is survived when the robot has not
   fallen 2.5 s later.
+set:
+  plant.sensors: ideal   # the ideal world (exact state, no delay), as measured before the iCub's default became icub
 scenarios:
   straight: ../straight.yaml
   turn_right: ../turn_right.yaml

@@ -5,6 +5,8 @@ description: >
   the whole sole during a recovery (planner.step_adjustment_sole_margin 0: the MPC's ZMP and the QP's CoP may reach
   the sole's edge) and the torque QP's joint-limit bounds (controller.torque_joint_limits, Del Prete 2018); a push is
   survived when the robot has neither fallen nor got lost 2.5 s later.
+set:
+  plant.sensors: ideal   # the ideal world (exact state, no delay), as measured before the iCub's default became icub
 scenarios:
   straight: ../straight.yaml
   turn_right: ../turn_right.yaml

@@ -5,6 +5,8 @@ description: >
   the step adjustment off and on; the foot damping off is push_campaign.yaml's position rows (its walks are
   byte-identical). Measured 2026-12-22 (one worker): survived 69 / 100 (off 68) without step adjustment, 60 / 100
   (off 61) with it.
+set:
+  plant.sensors: ideal   # the ideal world (exact state, no delay), as measured before the iCub's default became icub
 scenarios:
   straight: ../straight.yaml
   turn_right: ../turn_right.yaml

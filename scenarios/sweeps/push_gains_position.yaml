@@ -7,6 +7,7 @@ description: >
 base: ../straight.yaml
 modes: [position]
 set:
+  plant.sensors: ideal   # the ideal world (exact state, no delay), as measured before the iCub's default became icub
   pushes: [{t: 3.62, body: chest, force: [0.0, 0.0, 0.0], duration: 0.1}]
 vary:
   controller.position_kp: [5000, 20000]

@@ -7,6 +7,7 @@ description: >
 base: ../straight.yaml
 modes: [torque]
 set:
+  plant.sensors: ideal   # the ideal world (exact state, no delay), as measured before the iCub's default became icub
   pushes: [{t: 3.62, body: chest, force: [0.0, 0.0, 0.0], duration: 0.1}]
 vary:
   controller.torque_com_kp: [60, 400]

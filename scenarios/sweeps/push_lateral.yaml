@@ -6,6 +6,7 @@ description: >
 base: ../straight.yaml
 modes: [position, torque]
 set:
+  plant.sensors: ideal   # the ideal world (exact state, no delay), as measured before the iCub's default became icub
   pushes: [{t: 3.62, body: chest, force: [0.0, 0.0, 0.0], duration: 0.1}]
 vary:
   pushes[0].t: [3.62, 4.25]

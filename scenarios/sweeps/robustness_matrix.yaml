@@ -6,6 +6,8 @@ description: >
   randomness enters (sensor noise, drawn link mismatch, torque gains; the other cases run seed 0 only). The cases
   are wpgen.sweep.robustness.robustness_cases() (a test keeps them the same); `wpgen report` of the sweep folder
   draws one heatmap per metric and the table of the largest level of each knob that walks every seed.
+set:
+  plant.sensors: ideal   # the ideal world (exact state, no delay), as measured before the iCub's default became icub
 scenarios:
   straight: ../straight.yaml
   turn_right: ../turn_right.yaml
@@ -16,8 +18,8 @@ seeds: 10
 metrics: [com_rms, foot_landing_error_max, commands_not_ok, self_collisions, t_fall, torque_clipped_ticks]
 cases:
   - {knob: ideal, level: ideal, seeded: false}
-  - {knob: sensor_noise, level: icub, set: {plant.sensors: icub}}
-  - {knob: sensor_noise, level: 2x, set: {plant.sensors: icub, plant.sensor_params.encoder_noise: 0.0002, plant.sensor_params.joint_velocity_noise: 0.02, plant.sensor_params.joint_torque_noise: 1.0, plant.sensor_params.imu_orientation_offset: 0.0174532925, plant.sensor_params.imu_orientation_noise: 0.0034906585, plant.sensor_params.imu_yaw_offset: 0.6, plant.sensor_params.imu_yaw_drift: 0.002, plant.sensor_params.gyro_noise_density: 0.0034906585, plant.sensor_params.gyro_bias: 0.01, plant.sensor_params.gyro_bias_walk: 0.0002, plant.sensor_params.acc_noise_density: 0.004, plant.sensor_params.acc_bias: 0.04, plant.sensor_params.acc_bias_walk: 0.002, plant.sensor_params.ft_force_noise: 0.5, plant.sensor_params.ft_torque_noise: 0.01, plant.sensor_params.ft_force_offset: 4.0, plant.sensor_params.ft_torque_offset: 0.1}}
+  - {knob: sensor_noise, level: icub, set: {plant.sensors: icub, controller.delay: 0}}
+  - {knob: sensor_noise, level: 2x, set: {plant.sensors: icub, controller.delay: 0, plant.sensor_params.encoder_noise: 0.0002, plant.sensor_params.joint_velocity_noise: 0.02, plant.sensor_params.joint_torque_noise: 1.0, plant.sensor_params.imu_orientation_offset: 0.0174532925, plant.sensor_params.imu_orientation_noise: 0.0034906585, plant.sensor_params.imu_yaw_offset: 0.6, plant.sensor_params.imu_yaw_drift: 0.002, plant.sensor_params.gyro_noise_density: 0.0034906585, plant.sensor_params.gyro_bias: 0.01, plant.sensor_params.gyro_bias_walk: 0.0002, plant.sensor_params.acc_noise_density: 0.004, plant.sensor_params.acc_bias: 0.04, plant.sensor_params.acc_bias_walk: 0.002, plant.sensor_params.ft_force_noise: 0.5, plant.sensor_params.ft_torque_noise: 0.01, plant.sensor_params.ft_force_offset: 4.0, plant.sensor_params.ft_torque_offset: 0.1}}
   - {knob: delay_ms, level: 10, set: {controller.delay: 10}, seeded: false}
   - {knob: delay_ms, level: 20, set: {controller.delay: 20}, seeded: false}
   - {knob: joint_friction, level: 1x, set: {plant.params.friction_hip_pitch: 1.0, plant.params.friction_legs: 1.0, plant.params.friction_torso: 1.0, plant.params.friction_arms: 0.5}, seeded: false}
@@ -43,4 +45,4 @@ cases:
   - {knob: servo_kp_lag, level: 1000/2ms, set: {plant.params.servo_kp: 1000.0, plant.params.servo_lag: 0.002}, seeded: false, modes: [position]}
   - {knob: servo_kp_lag, level: 10000/4ms, set: {plant.params.servo_kp: 10000.0, plant.params.servo_lag: 0.004}, seeded: false, modes: [position]}
   - {knob: icub_plant, level: icub, set: {plant.preset: icub}}
-  - {knob: icub_all, level: icub, set: {plant.preset: icub, plant.sensors: icub}}
+  - {knob: icub_all, level: icub, set: {plant.preset: icub, plant.sensors: icub, controller.delay: 0}}

@@ -6,6 +6,7 @@ description: >
 base: ../brisk_straight.yaml
 modes: [position]
 set:
+  plant.sensors: ideal   # the ideal world (exact state, no delay), as measured before the iCub's default became icub
   duration: 16.0
   planner.t_min: 0.5
   planner.d_max: 0.32

@@ -2,6 +2,8 @@ name: timing_torque
 description: >
   Timing sensitivity of torque control: CoM RMS, landing error and real-time factor over the MuJoCo physics
   timestep from 2 kHz to 200 Hz (1 kHz is the default; the control period stays 10 ms) on the paper's IV-A steps (straight.yaml).
+set:
+  plant.sensors: ideal   # the ideal world (exact state, no delay), as measured before the iCub's default became icub
 base: ../straight.yaml
 modes: [torque]
 vary:

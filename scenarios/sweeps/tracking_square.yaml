@@ -5,6 +5,7 @@ description: >
 base: ../tracking/square.yaml
 modes: [plan, position]
 set:
+  plant.sensors: ideal   # the ideal world (exact state, no delay), as measured before the iCub's default became icub
   planner.d_max: 0.2
 vary:
   planner.t_min: [1.3, 1.0, 0.8, 0.6, 0.5]

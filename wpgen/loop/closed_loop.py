@@ -44,7 +44,7 @@ from wpgen.loop.estimator_metrics import estimator_metrics
 from wpgen.loop.log import STATUS_CODES, SimLog
 from wpgen.loop.lost import LostDetector
 from wpgen.loop.metrics import sim_metrics
-from wpgen.params import DT, to_dict
+from wpgen.params import DT, controller_delay, state_estimation_of, to_dict
 from wpgen.robot import Robot, load_robot
 from wpgen.robot_sensors import FOOT_FT_FRAMES, IMU_FRAME
 from wpgen.scenario import Scenario, stage_params
@@ -70,9 +70,7 @@ class SimResult:
 
 def state_estimation(choice: str, preset: str) -> str:
     """``controller.state_estimation`` resolved: "auto" is "ground_truth" with ``ideal`` sensors, else "estimated"."""
-    if choice != "auto":
-        return choice
-    return "ground_truth" if preset == "ideal" else "estimated"
+    return state_estimation_of(choice, preset)
 
 
 class Sensing:
@@ -99,8 +97,8 @@ class Sensing:
         self.estimates = self.estimation == "estimated" or self.preset != "ideal"
         """The estimator runs (the log's ``est_*`` columns): whenever the sensors are not ideal or the controllers
         run on it; with ideal sensors on the ground truth (the default) it is left out (0.3 ms a tick, measured)."""
-        self.delay = cparams.delay
-        self.ticks = delay_ticks(cparams.delay * 1e-3, period)
+        self.delay = controller_delay(cparams, plant)
+        self.ticks = delay_ticks(self.delay * 1e-3, period)
         sensed = self.estimates or self.preset != "ideal"  # the sensor model and the estimator read these frames
         missing = [f for f in (IMU_FRAME, *FOOT_FT_FRAMES.values()) if not robot.model.existFrame(f)] if sensed else []
         if missing:
@@ -177,7 +175,7 @@ def simulate(
                          "torque mode takes none (default) or mpc-blend")
     # a robot's loop (on the estimate, or with a delay) takes the estimated_feedback_* gains
     robots_loop = (state_estimation(cparams.state_estimation, params["plant"].sensors) == "estimated"
-                   or cparams.delay > 0.0)
+                   or controller_delay(cparams, params["plant"]) > 0.0)
     kc, kd, ki = ((cparams.estimated_feedback_kc, cparams.estimated_feedback_kd, cparams.estimated_feedback_ki)
                   if robots_loop else (cparams.feedback_kc, cparams.feedback_kd, cparams.feedback_ki))
     com_feedback = ComFeedback(feedback_kind, kc, kd, ki, cparams.feedback_max_correction,

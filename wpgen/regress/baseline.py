@@ -4,11 +4,13 @@ A baseline holds, per stage, its status (``ok``, or ``unavailable`` for a stage 
 not build) and its metrics::
 
     {"format_version": 1, "scenario": "turn_right", "scenario_file": "scenarios/turn_right.yaml",
-     "scenario_sha256": "...", "wpgen_version": "0.1.0", "git_commit": "...",
+     "scenario_sha256": "...", "wpgen_version": "0.1.0", "git_commit": "...", "sensors": "icub",
      "stages": {"plan": {"status": "ok", "metrics": {"steps": 15, ...}},
                 "position": {"status": "ok", "metrics": {...}},
                 "torque": {"status": "unavailable", "reason": "..."}}}
 
+``sensors`` is the world the metrics were measured in (``plant.sensors`` of the runs: the scenario's, its robot's
+default, or ``wpgen regress --sensors``); a run in another world is not compared with it (exit 2).
 The tolerances are not in the file: they are code (:data:`wpgen.regress.metrics.METRICS`).
 """
 
@@ -24,6 +26,8 @@ from wpgen.errors import InputError
 from wpgen.regress.metrics import METRICS, STAGES, Metric, format_value
 
 FORMAT_VERSION = 1
+SENSOR_PRESETS = ("ideal", "icub")
+"""The worlds a baseline may record (``plant.sensors``)."""
 STATUSES = ("ok", "unavailable")
 """Stage statuses a baseline records (a failed stage is never recorded)."""
 
@@ -46,6 +50,8 @@ class Baseline:
     scenario_sha256: str | None = None
     wpgen_version: str | None = None
     git_commit: str | None = None
+    sensors: str | None = None
+    """The world the metrics were measured in (``plant.sensors`` of the runs; None: not recorded)."""
 
     def stage(self, stage: str) -> dict[str, Any] | None:
         return self.stages.get(stage)
@@ -58,6 +64,7 @@ class Baseline:
             "scenario_sha256": self.scenario_sha256,
             "wpgen_version": self.wpgen_version,
             "git_commit": self.git_commit,
+            **({"sensors": self.sensors} if self.sensors is not None else {}),
             "stages": {s: self.stages[s] for s in STAGES if s in self.stages},
         }
 
@@ -89,6 +96,8 @@ def read_baseline(path: Path) -> Baseline:
     if data.get("format_version") != FORMAT_VERSION:
         raise BaselineError(f"{path}: baseline format_version {data.get('format_version')!r} is not {FORMAT_VERSION}; "
                             "rewrite it with `wpgen regress --update`")
+    if data.get("sensors") not in (None, *SENSOR_PRESETS):
+        raise BaselineError(f"{path}: sensors must be one of {', '.join(SENSOR_PRESETS)}, got {data.get('sensors')!r}")
     for stage, entry in data["stages"].items():
         if stage not in STAGES:
             raise BaselineError(f"{path}: unknown stage '{stage}' (stages: {', '.join(STAGES)})")
@@ -103,7 +112,7 @@ def read_baseline(path: Path) -> Baseline:
     return Baseline(
         scenario=data["scenario"], stages=data["stages"], scenario_file=data.get("scenario_file"),
         scenario_sha256=data.get("scenario_sha256"), wpgen_version=data.get("wpgen_version"),
-        git_commit=data.get("git_commit"),
+        git_commit=data.get("git_commit"), sensors=data.get("sensors"),
     )
 
 

@@ -81,24 +81,39 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def prepare(paths: list[Path], baselines: Path, update: bool) -> list[tuple[Any, Path, Baseline | None]]:
+@dataclass(frozen=True)
+class Prepared:
+    """One scenario ready to run: the scenario (``--sensors`` applied), its file, its world and its baseline."""
+
+    scenario: Any
+    path: Path
+    sensors: str
+    baseline: Baseline | None
+
+
+def prepare(paths: list[Path], baselines: Path, update: bool, sensors: str | None = None) -> list[Prepared]:
     """Load every scenario and its baseline, before anything runs.
 
+    Args:
+        sensors: ``plant.sensors`` for every scenario (None: each scenario's own, or its robot's default).
+
     Returns:
-        (scenario, file, baseline or None) per scenario. Without ``update`` every baseline must exist.
+        One :class:`Prepared` per scenario. Without ``update`` every baseline must exist, made in the same world.
 
     Raises:
         InputError: A bad scenario file, two scenarios with one name, a missing baselines folder, a missing or
-            unreadable baseline (the message says how to create or fix it).
+            unreadable baseline, a baseline measured in another world (the message says how to create or fix it).
     """
     from wpgen.scenario import load_scenario
+    from wpgen.scenario.sensing import with_sensing
+    from wpgen.scenario.validation import scenario_sensors
 
     loaded = []
     names: dict[str, Path] = {}
     if not paths:
         raise InputError("no scenario files to run")
     for path in paths:
-        scenario = load_scenario(path)
+        scenario = with_sensing(load_scenario(path), sensors=sensors)
         if scenario.name in names:
             raise InputError(f"{path}: scenario name '{scenario.name}' is also the name of {names[scenario.name]}; "
                              "each baseline is named after its scenario")
@@ -111,16 +126,21 @@ def prepare(paths: list[Path], baselines: Path, update: bool) -> list[tuple[Any,
     out = []
     for scenario, path in loaded:
         file = baseline_path(baselines, scenario.name)
+        world = scenario_sensors(scenario)
         baseline = None
         if file.exists():
             baseline = read_baseline(file)
             if baseline.scenario != scenario.name:
                 raise BaselineError(f"{file}: holds the baseline of scenario '{baseline.scenario}', "
                                     f"not '{scenario.name}'")
+            if baseline.sensors is not None and baseline.sensors != world and not update:
+                raise BaselineError(f"{file}: measured with plant.sensors {baseline.sensors}, but {path} runs with "
+                                    f"{world}; compare it in its own world (--sensors {baseline.sensors}) or with "
+                                    f"a baseline of this one (--baselines DIR; `wpgen regress --update` rewrites)")
         elif not update:
             raise BaselineError(f"{file}: no baseline for scenario '{scenario.name}' ({path}); "
                                 f"create it with `wpgen regress --update {path}`")
-        out.append((scenario, path, baseline))
+        out.append(Prepared(scenario, path, world, baseline))
     return out
 
 
@@ -132,8 +152,12 @@ def run_regression(
     jobs: int = 1,
     stages: tuple[str, ...] = STAGES,
     on_done: DoneCallback | None = None,
+    sensors: str | None = None,
 ) -> RegressionReport:
     """Run `stages` of every scenario and compare with (or, with `update`, rewrite) the baselines.
+
+    `sensors`: ``plant.sensors`` of every run (None: each scenario's own, or its robot's default); a baseline
+    records its world and is compared only with runs in that world.
 
     Raises:
         InputError: Bad input, before anything runs (see :func:`prepare`), or a baseline that cannot be written.
@@ -142,19 +166,20 @@ def run_regression(
 
     started = time.perf_counter()
     stages = tuple(s for s in STAGES if s in stages)
-    prepared = prepare(paths, baselines, update)
-    tasks = [Task(scenario.name, path, stage, scenario.duration) for scenario, path, _ in prepared for stage in stages]
+    prepared = prepare(paths, baselines, update, sensors)
+    tasks = [Task(p.scenario.name, p.path, stage, p.scenario.duration, sensors) for p in prepared for stage in stages]
     outcomes = run_tasks(tasks, jobs, on_done)
     by_scenario: dict[str, dict[str, StageOutcome]] = {}
     for outcome in outcomes:
         by_scenario.setdefault(outcome.scenario, {})[outcome.stage] = outcome
     reports = []
     to_write: dict[Path, Baseline] = {}
-    for scenario, path, baseline in prepared:
-        report = ScenarioReport(scenario.name, path, baseline_path(baselines, scenario.name), by_scenario[scenario.name])
-        _judge(report, baseline, stages, update)
+    for p in prepared:
+        name = p.scenario.name
+        report = ScenarioReport(name, p.path, baseline_path(baselines, name), by_scenario[name])
+        _judge(report, p.baseline, stages, update)
         if update:
-            new = _updated_baseline(report, scenario.name, path, baseline, stages)
+            new = _updated_baseline(report, name, p.path, p.baseline, stages, p.sensors)
             if new is not None:
                 to_write[report.baseline_file] = new
                 report.written = True
@@ -198,12 +223,13 @@ def _judge(report: ScenarioReport, baseline: Baseline | None, stages: tuple[str,
 
 
 def _updated_baseline(report: ScenarioReport, name: str, path: Path, old: Baseline | None,
-                      stages: tuple[str, ...]) -> Baseline | None:
-    """The new baseline: the stages that ran replace theirs, the others (not run, or failed) are kept."""
+                      stages: tuple[str, ...], sensors: str) -> Baseline | None:
+    """The new baseline: the stages that ran replace theirs, the others (not run, or failed) are kept; a baseline
+    of another world (`sensors`) is replaced whole."""
     import wpgen
     from wpgen.provenance import source_commit
 
-    entries = dict(old.stages) if old is not None else {}
+    entries = dict(old.stages) if old is not None and old.sensors in (None, sensors) else {}
     for stage in stages:
         outcome = report.outcomes[stage]
         if outcome.status == "ok":
@@ -216,7 +242,7 @@ def _updated_baseline(report: ScenarioReport, name: str, path: Path, old: Baseli
         entries[stage] = new
     if not entries:
         return None
-    return Baseline(name, entries, str(path), _sha256(path), wpgen.__version__, source_commit())
+    return Baseline(name, entries, str(path), _sha256(path), wpgen.__version__, source_commit(), sensors)
 
 
-__all__ = ["DEFAULT_BASELINES", "DEFAULT_SCENARIOS", "RegressionReport", "ScenarioReport", "prepare", "run_regression"]
+__all__ = ["DEFAULT_BASELINES", "DEFAULT_SCENARIOS", "Prepared", "RegressionReport", "ScenarioReport", "prepare", "run_regression"]

@@ -31,6 +31,7 @@ class Task:
     path: Path
     stage: str
     duration: float  # of the scenario [s]
+    sensors: str | None = None  # plant.sensors over the scenario's (wpgen regress --sensors); None: its own
 
     @property
     def cost(self) -> float:
@@ -85,6 +86,10 @@ def _run_stage(task: Task) -> tuple[dict[str, Any], str]:
     from wpgen.scenario import load_scenario
 
     scenario = load_scenario(task.path)
+    if task.sensors is not None:
+        from wpgen.scenario.sensing import with_sensing
+
+        scenario = with_sensing(scenario, sensors=task.sensors)
     if task.stage == PLAN_STAGE:
         from wpgen.pipeline import plan_scenario
 

@@ -96,7 +96,7 @@ def paper_section(runs: list[Run], *, paper_set: bool) -> Section:
 
 def build_sections(runs: list[Run], folder: Path, *, paper_set: bool, video_seconds: float,
                    progress: Progress, sensing: "SensingRuns | None" = None) -> list[Section]:
-    """Every section of the report, drawing its figures into `folder` (`sensing`: the runs' iCub-sensing twins,
+    """Every section of the report, drawing its figures into `folder` (`sensing`: the runs' twins in the other world,
     for the section "ideal vs iCub-like sensing"; None: no such section)."""
     sims = lambda run, modes: [run.sims[m] for m in modes if m in run.sims]  # noqa: E731
     sections = [
@@ -197,8 +197,9 @@ def build_report(targets: list[Target], out: Path, *, runs_dir: Path = Path("run
                  sensing: tuple[str, ...] = SENSING_MODES) -> Path:
     """Gather `targets` (planning and simulating what is missing) and write the report folder `out`.
 
-    Each run's position and torque simulations among `sensing` get an iCub-sensing twin in
-    ``<runs>/<label>-icub/`` (:mod:`wpgen.report.sensing`); ``sensing=()``: no section "ideal vs iCub-like sensing".
+    Each run's position and torque simulations among `sensing` get a twin in the other world, ideal or icub, in
+    ``<runs>/<label>-ideal/`` or ``<runs>/<label>-icub/`` (:mod:`wpgen.report.sensing`); ``sensing=()``: no section
+    "ideal vs iCub-like sensing".
 
     Raises:
         InputError: A bad target, or `out` is not a report folder.

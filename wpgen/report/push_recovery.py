@@ -71,11 +71,12 @@ def demo_study(out: Path, force: float = DEMO_FORCE) -> dict[str, Any]:
     from wpgen.params import GRAVITY
     from wpgen.pipeline import plan_scenario
     from wpgen.provenance import SOURCE_ROOT
+    from wpgen.report.sensing import world_scenario
     from wpgen.robot import load_robot
     from wpgen.scenario import load_scenario, stage_params
     from wpgen.scenario.schema import Push
 
-    base = load_scenario(SOURCE_ROOT / DEMO_SCENARIO)
+    base = world_scenario(load_scenario(SOURCE_ROOT / DEMO_SCENARIO), "ideal")  # measured in the ideal world
     com_height = stage_params(base, load_robot(base.robot).defaults)["mpc"].com_height
     plan = plan_scenario(with_step_adjustment(base, False)).plan
     t_push = push_time(plan, "single")
@@ -119,8 +120,8 @@ def threshold_study(out: Path, world: str = "ideal", modes: tuple[str, ...] = ("
     from wpgen.scenario.sensing import with_sensing
 
     scenario = load_scenario(SOURCE_ROOT / DEMO_SCENARIO)
-    if world == "icub":
-        scenario = with_sensing(scenario, **WORLDS["icub"], plant="icub")
+    scenario = (with_sensing(scenario, **WORLDS["icub"], plant="icub") if world == "icub"
+                else with_sensing(scenario, **WORLDS["ideal"]))
     adjustments: tuple[bool, ...] = (False, True)
     label = world
     if recovery_limits is not None:

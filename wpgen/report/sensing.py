@@ -1,10 +1,12 @@
 """The report's section "ideal vs iCub-like sensing" (issue 17): each run's walk beside the same walk simulated
-with iCub-like sensors, the floating-base estimator and a 10 ms delay.
+in the other world, the ideal one (exact state, no delay) or the iCub's (iCub-like sensors, the floating-base
+estimator, a 10 ms delay: the iCub's default since issue 17).
 
-For every run of the report with a position or torque simulation, the same scenario with
-:data:`WORLDS` ``icub`` (``plant.sensors icub``, ``plant.seed 0``, ``controller.delay
-10``, ``controller.state_estimation estimated``) is planned and simulated in the sibling ``<runs>/<label>-icub/``
-(reused while current: the same scenario, this wpgen version, and a simulation made with those sensing settings).
+For every run of the report with a position or torque simulation, the same scenario in the other world of
+:data:`WORLDS` (``ideal``: ``plant.sensors ideal``, no delay, ground truth; ``icub``: ``plant.sensors icub``,
+``plant.seed 0``, ``controller.delay 10``, ``controller.state_estimation estimated``; a run in neither is compared
+with icub) is planned and simulated in the sibling ``<runs>/<label>-ideal/`` or ``<runs>/<label>-icub/``
+(reused while current: the same scenario, this wpgen version, and a simulation made in that world).
 The section's tables: tracking, landing, outcome and the estimator's error side by side; the push thresholds and
 the fastest step duration of both worlds when the studies of :mod:`wpgen.report.sensing_study` wrote their JSON
 (``reports/sensing/``), else a note naming the command.
@@ -33,72 +35,95 @@ STEP_FILE = "step_time.json"
 SEED_FILE = "seed_study.json"
 FRONTIER_FILE = "speed_frontier.json"
 
-ICUB_SUFFIX = "-icub"
-"""Run folder of a run's iCub-sensing simulations: ``<runs>/<label><suffix>/``."""
+TWIN_SUFFIX = {"ideal": "-ideal", "icub": "-icub"}
+"""Run folder of a run's twin simulations in the other world: ``<runs>/<label><suffix>/``."""
+ICUB_SUFFIX = TWIN_SUFFIX["icub"]
 
 SENSING_MODES = ("position", "torque")
-"""The simulations a run gets an iCub-sensing twin of (open loop has none: it is the ideal world's ablation)."""
+"""The simulations a run gets a twin of (open loop has none: it is the ideal world's ablation)."""
 
 
 @dataclasses.dataclass(frozen=True)
 class SensingRuns:
-    """The iCub-sensing twins of a report's runs: simulations by run label and mode, and why any is missing."""
+    """The twins of a report's runs in the other world: simulations by run label and mode, and why any is missing."""
 
     sims: dict[str, dict[str, Simulation]]
     missing: dict[str, dict[str, str]]
 
 
-def icub_scenario(scenario: Any) -> Any:
+def world_scenario(scenario: Any, world: str) -> Any:
+    """`scenario` in one of :data:`WORLDS`."""
     from wpgen.scenario.sensing import with_sensing
 
-    return with_sensing(scenario, **WORLDS["icub"])
+    return with_sensing(scenario, **WORLDS[world])
 
 
-def _matches(sim: Simulation) -> bool:
-    """The simulation was made in the icub world of WORLDS (preset, seed, delay, estimation)."""
-    world, info = WORLDS["icub"], sim.info
-    preset = (info.get("sensors") or {}).get("preset") if isinstance(info.get("sensors"), dict) else info.get("sensors")
-    return (preset == world["sensors"] and info.get("seed") == world["seed"]
-            and float(info.get("delay") or 0.0) == world["delay"] and info.get("state_estimation") == world["estimation"])
+def icub_scenario(scenario: Any) -> Any:
+    return world_scenario(scenario, "icub")
 
 
-def gather_icub(run: Run, runs_dir: Path, modes: tuple[str, ...] = SENSING_MODES,
-                progress: Progress = lambda _line: None) -> tuple[dict[str, Simulation], dict[str, str]]:
-    """Simulate (unless current) `run`'s walk under iCub sensing in ``<runs>/<label>-icub/``, for each of `modes`
-    the run has a simulation of; (simulations by mode, why a mode is missing)."""
+def world_of(info: dict[str, Any]) -> str | None:
+    """Which of :data:`WORLDS` a simulation ran in (``sim_<mode>.json``: preset, delay, estimation, and the noise seed
+    for icub); None: neither (other sensing settings)."""
+    sensors = info.get("sensors")
+    preset = sensors.get("preset") if isinstance(sensors, dict) else sensors
+    for name, world in WORLDS.items():
+        if (preset == world["sensors"] and float(info.get("delay") or 0.0) == world["delay"]
+                and info.get("state_estimation") == world["estimation"]
+                and (name == "ideal" or info.get("seed") == world["seed"])):
+            return name
+    return None
+
+
+def twin_world(sim: Simulation) -> str:
+    """The world a run's simulation is compared in: ideal for a simulation in the icub world, else icub."""
+    return "ideal" if world_of(sim.info) == "icub" else "icub"
+
+
+def gather_twins(run: Run, runs_dir: Path, modes: tuple[str, ...] = SENSING_MODES,
+                 progress: Progress = lambda _line: None) -> tuple[dict[str, Simulation], dict[str, str]]:
+    """Simulate (unless current) `run`'s walk in the other world (:func:`twin_world`) in
+    ``<runs>/<label><TWIN_SUFFIX>/``, for each of `modes` the run has a simulation of; (simulations by mode, why
+    a mode is missing)."""
     from wpgen.loop.session import simulate_into
 
-    scenario = icub_scenario(run.scenario)
-    folder = Path(runs_dir) / f"{run.label}{ICUB_SUFFIX}"
     sims: dict[str, Simulation] = {}
     missing: dict[str, str] = {}
     wanted = [m for m in modes if m in run.sims]
-    if not wanted:
-        return sims, missing
-    try:
-        _ensure_plan(scenario, folder, progress, f"{run.label} (iCub-sensing copy)", run.meta.get("scenario_file"))
-    except WpgenError as exc:
-        return sims, {m: f"iCub-sensing plan not available: {exc}" for m in wanted}
+    planned: dict[str, str | None] = {}  # twin world -> why its plan is not available (None: planned)
     for mode in wanted:
+        world = twin_world(run.sims[mode])
+        scenario = world_scenario(run.scenario, world)
+        folder = Path(runs_dir) / f"{run.label}{TWIN_SUFFIX[world]}"
+        if world not in planned:
+            try:
+                _ensure_plan(scenario, folder, progress, f"{run.label} ({world}-sensing copy)",
+                             run.meta.get("scenario_file"))
+                planned[world] = None
+            except WpgenError as exc:
+                planned[world] = f"{world}-sensing plan not available: {exc}"
+        if planned[world] is not None:
+            missing[mode] = str(planned[world])
+            continue
         state, why = _sim_state(folder, mode, wanted_feedback(scenario, mode, None))
         if state == "current":
             try:
                 sim = _load_sim(folder, mode, mode)
-                if _matches(sim):
+                if world_of(sim.info) == world:
                     sims[mode] = sim
                     continue
             except (RunFolderError, OSError, ValueError):
                 pass
-        progress(f"simulate {run.label} ({mode}, iCub sensing)")
+        progress(f"simulate {run.label} ({mode}, {world} sensing)")
         try:
             simulate_into(scenario, folder, mode)
             sims[mode] = _load_sim(folder, mode, mode)
         except WpgenError as exc:
             if exc.exit_code == 2:
                 raise
-            missing[mode] = f"{mode} iCub-sensing simulation not available: {exc}"
+            missing[mode] = f"{mode} {world}-sensing simulation not available: {exc}"
         except (OSError, ValueError) as exc:
-            missing[mode] = f"{mode} iCub-sensing simulation not readable: {exc}"
+            missing[mode] = f"{mode} {world}-sensing simulation not readable: {exc}"
     return sims, missing
 
 
@@ -106,8 +131,17 @@ def gather_sensing(runs: list[Run], runs_dir: Path, modes: tuple[str, ...] = SEN
                    progress: Progress = lambda _line: None) -> SensingRuns:
     sims, missing = {}, {}
     for run in runs:
-        sims[run.label], missing[run.label] = gather_icub(run, runs_dir, modes, progress)
+        sims[run.label], missing[run.label] = gather_twins(run, runs_dir, modes, progress)
     return SensingRuns(sims, missing)
+
+
+def _world_label(sim: Simulation) -> str:
+    world = world_of(sim.info)
+    if world is not None:
+        return world
+    sensors = sim.info.get("sensors")
+    preset = sensors.get("preset") if isinstance(sensors, dict) else sensors
+    return f"as simulated ({preset}, {float(sim.info.get('delay') or 0.0):g} ms, {sim.info.get('state_estimation')})"
 
 
 def _per_m(value: Any, scale: float, digits: int) -> str:
@@ -119,9 +153,12 @@ def sensing_table(runs: list[Run], sensing: SensingRuns) -> Table:
     rows = []
     for run in runs:
         for mode in SENSING_MODES:
-            pairs = (("ideal", run.sims.get(mode)), ("icub", sensing.sims.get(run.label, {}).get(mode)))
-            if pairs[0][1] is None:
+            own = run.sims.get(mode)
+            if own is None:
                 continue
+            twin, own_world = sensing.sims.get(run.label, {}).get(mode), _world_label(own)
+            pairs = ((("ideal", twin), (own_world, own)) if twin_world(own) == "ideal"
+                     else ((own_world, own), ("icub", twin)))
             for world, sim in pairs:
                 if sim is None:
                     why = sensing.missing.get(run.label, {}).get(mode, "not simulated")
@@ -278,6 +315,7 @@ def sensing_section(runs: list[Run], sensing: SensingRuns, studies: Path | None 
                    "metrics alone.", tables=tuple(tables), notes=tuple(notes))
 
 
-__all__ = ["ICUB_SUFFIX", "SENSING_MODES", "SensingRuns", "gather_icub", "gather_sensing", "icub_scenario",
+__all__ = ["ICUB_SUFFIX", "SENSING_MODES", "TWIN_SUFFIX", "SensingRuns", "gather_sensing", "gather_twins",
+           "icub_scenario", "twin_world", "world_of", "world_scenario",
            "frontier_table", "push_table", "seed_table", "sensing_section", "sensing_table", "step_table", "FRONTIER_FILE", "PUSH_FILE", "SEED_FILE",
            "STEP_FILE", "WORLDS"]

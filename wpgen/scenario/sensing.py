@@ -26,4 +26,15 @@ def with_sensing(scenario: Scenario, *, sensors: str | None = None, seed: int | 
                                        "controller": sections[1].model_copy(update=controller)})
 
 
-__all__ = ["with_sensing"]
+def sensing_text(scenario: Scenario) -> str:
+    """The world a run of `scenario` is in, in a line (:func:`wpgen.params.world_text`: sensors, estimation, delay,
+    plant), from its own keys and its robot's defaults."""
+    from wpgen.params import world_text
+    from wpgen.robot import read_robot_yaml
+    from wpgen.scenario.validation import stage_params
+
+    params = stage_params(scenario, read_robot_yaml(scenario.robot))
+    return world_text(params["controller"], params["plant"])
+
+
+__all__ = ["sensing_text", "with_sensing"]

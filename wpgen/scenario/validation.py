@@ -220,6 +220,12 @@ def load_scenario(path: str | Path) -> Scenario:
     return parse_scenario(text, str(p))
 
 
+def scenario_sensors(scenario: Scenario) -> str:
+    """``plant.sensors`` of a run of `scenario`: its own, else its robot.yaml's, else :class:`PlantParams`'."""
+    spec = read_robot_yaml(scenario.robot)
+    return build_params(PlantParams, _defaults(spec, "plant"), scenario.overrides("plant"), where="plant").sensors
+
+
 def stage_params(scenario: Scenario, robot_defaults: dict[str, dict[str, Any]]) -> dict[str, Any]:
     """The parameter objects actually used: robot defaults overridden by the scenario."""
     return {
@@ -229,5 +235,5 @@ def stage_params(scenario: Scenario, robot_defaults: dict[str, dict[str, Any]]) 
 
 
 __all__ = ["MAX_FILE_BYTES", "STAGES", "estimator_settings", "load_scenario", "parse_scenario", "plant_settings", "push_problems", "robot_bodies",
-           "sensor_settings", "stage_params",
+           "scenario_sensors", "sensor_settings", "stage_params",
            "stage_problems"]

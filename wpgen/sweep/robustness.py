@@ -165,8 +165,9 @@ def robustness_cases() -> list[dict[str, Any]]:
         return {f"plant.params.{k}": round(v * scale, 10) for k, v in values.items()}
 
     cases: list[dict[str, Any]] = [{"knob": "ideal", "level": "ideal", "seeded": False}]
-    cases += [{"knob": "sensor_noise", "level": "icub", "set": {"plant.sensors": "icub"}},
-              {"knob": "sensor_noise", "level": "2x", "set": {"plant.sensors": "icub",
+    # the matrix starts from the ideal world (its top-level set: plant.sensors ideal); a sensing case keeps no delay
+    cases += [{"knob": "sensor_noise", "level": "icub", "set": {"plant.sensors": "icub", "controller.delay": 0}},
+              {"knob": "sensor_noise", "level": "2x", "set": {"plant.sensors": "icub", "controller.delay": 0,
                                                               **{f"plant.sensor_params.{k}": round(2 * v, 10)
                                                                  for k, v in sensors.items()}}}]
     cases += [{"knob": "delay_ms", "level": d, "set": {"controller.delay": d}, "seeded": False} for d in (10, 20)]
@@ -189,7 +190,8 @@ def robustness_cases() -> list[dict[str, Any]]:
                "modes": ["position"]}
               for kp, lag in ((10000, 0.002), (5000, 0.002), (2000, 0.002), (1000, 0.002), (10000, 0.004))]
     cases += [{"knob": "icub_plant", "level": "icub", "set": {"plant.preset": "icub"}},
-              {"knob": "icub_all", "level": "icub", "set": {"plant.preset": "icub", "plant.sensors": "icub"}}]
+              {"knob": "icub_all", "level": "icub", "set": {"plant.preset": "icub", "plant.sensors": "icub",
+                                                            "controller.delay": 0}}]
     return cases
 
 __all__ = ["METRICS", "column_of", "heatmaps", "markdown", "matrix", "robustness_cases", "walk_limits"]
