@@ -102,6 +102,23 @@ def desired_zmp(refs: BodyReferences, gains: FootDampingGains, state: RobotState
     return zmp
 
 
+def _desired_zmp_list(refs: BodyReferences, gains: FootDampingGains, state: RobotState) -> list[float]:
+    """:func:`desired_zmp` on Python floats (the same float operations in the same order)."""
+    cx, cy, height = np.asarray(refs.com, float).tolist()[:3]
+    ax, ay = np.asarray(refs.com_acc, float).tolist()[:2]
+    k = height / GRAVITY
+    zx, zy = cx - k * ax, cy - k * ay
+    if gains.dcm_gain != 0.0:
+        omega = math.sqrt(GRAVITY / height)
+        vx, vy = np.asarray(refs.com_vel, float).tolist()[:2]
+        sx, sy = np.asarray(state.com, float).tolist()[:2]
+        svx, svy = np.asarray(state.com_vel, float).tolist()[:2]
+        xi_ref_x, xi_ref_y = cx + vx / omega, cy + vy / omega
+        xi_x, xi_y = sx + svx / omega, sy + svy / omega
+        zx, zy = zx + gains.dcm_gain * (xi_x - xi_ref_x), zy + gains.dcm_gain * (xi_y - xi_ref_y)
+    return [zx, zy]
+
+
 def clamp_to_sole(point_sole: np.ndarray, sole: SoleRectangle) -> np.ndarray:
     """(2,) the point of the rectangle nearest a point, both in the sole frame [m]."""
     return np.array([min(max(point_sole[0], sole.x_min), sole.x_max), min(max(point_sole[1], sole.y_min), sole.y_max)])
@@ -135,26 +152,43 @@ class FootDamping:
         return clamp_to_sole(np.array([c * dx + s * dy, -s * dx + c * dy]), self.soles[foot])
 
     def update(self, refs: BodyReferences, state: RobotState) -> None:
-        """Integrate theta over one period from the state measured at refs.t (the sample's plan and ZMP)."""
+        """Integrate theta over one period from the state measured at refs.t (the sample's plan and ZMP).
+
+        On Python floats (``tolist``): the same float operations in the same order as :func:`desired_zmp`,
+        :meth:`desired_cop` and numpy's on the (2,) arrays (``np.clip`` as ``min(max(x, -m), m)``), so the
+        same bits, at a fraction of numpy's per-call cost on such small arrays.
+        """
         planned = {"left": refs.lfoot_contact, "right": refs.rfoot_contact}
         double = planned["left"] and planned["right"]
-        zmp = desired_zmp(refs, self.gains, state)
+        gains = self.gains
+        zmp: list[float] | None = None
         for foot in FEET:
             contact = state.contacts[foot]
-            cop = np.asarray(contact.cop, float)
-            regulate = (planned[foot] and contact.loaded and contact.fz > 0.0 and bool(np.all(np.isfinite(cop)))
-                        and (self.gains.double_support or not double))
+            cop = np.asarray(contact.cop, float).tolist()
+            loaded = contact.loaded
+            fz = float(contact.fz)
+            regulate = (planned[foot] and loaded and fz > 0.0 and math.isfinite(cop[0]) and math.isfinite(cop[1])
+                        and (gains.double_support or not double))
             if not regulate:
-                leak = self._leak if planned[foot] and contact.loaded else self._swing_leak
+                leak = self._leak if planned[foot] and loaded else self._swing_leak
                 self.theta[foot] = self.theta[foot] * leak
                 continue
-            pose = np.asarray(state.lfoot if foot == "left" else state.rfoot, float)
+            if zmp is None:
+                zmp = _desired_zmp_list(refs, gains, state)
+            pose = np.asarray(state.lfoot if foot == "left" else state.rfoot, float).tolist()
             c, s = math.cos(pose[3]), math.sin(pose[3])
             dx, dy = cop[0] - pose[0], cop[1] - pose[1]
-            error = np.array([c * dx + s * dy, -s * dx + c * dy]) - self.desired_cop(foot, pose, zmp)
-            torque_error = float(contact.fz) * np.array([error[1], -error[0]])  # (roll, pitch) [N m]
-            theta = self.theta[foot] * self._leak + self.gains.gain * self.dt * torque_error
-            self.theta[foot] = np.clip(theta, -self.gains.max_angle, self.gains.max_angle)
+            zx, zy = zmp[0] - pose[0], zmp[1] - pose[1]
+            sole = self.soles[foot]  # desired_cop: the ZMP's nearest point of the shrunk sole, in the sole frame
+            desired_x = min(max(c * zx + s * zy, sole.x_min), sole.x_max)
+            desired_y = min(max(-s * zx + c * zy, sole.y_min), sole.y_max)
+            error_x, error_y = (c * dx + s * dy) - desired_x, (-s * dx + c * dy) - desired_y
+            step = gains.gain * self.dt
+            limit = gains.max_angle
+            roll, pitch = self.theta[foot].tolist()
+            roll = roll * self._leak + step * (fz * error_y)  # torque error (roll, pitch) = fz (e_y, -e_x) [N m]
+            pitch = pitch * self._leak + step * (fz * -error_x)
+            self.theta[foot] = np.array([min(max(roll, -limit), limit), min(max(pitch, -limit), limit)])
             self.regulated_ticks[foot] += 1
 
     def apply(self, q: np.ndarray) -> np.ndarray:
