@@ -49,6 +49,13 @@ def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      for (a0, a1, a2), (b0, b1, b2) in zip(a.tolist(), b.tolist())])
 
 
+def _cross3(a: list[float], b: list[float]) -> list[float]:
+    """a x b of two 3-vectors given as Python floats (the operations of :func:`_cross_rows`)."""
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    return [a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0]
+
+
 def _tilt_yaw(yaw: float, roll: float, pitch: float) -> np.ndarray:
     """Rz(yaw) Rx(roll) Ry(pitch)."""
     cy, sy, cr, sr, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
@@ -131,7 +138,9 @@ class SensorModel:
         """(2, 1) the foot links' masses, negated [kg]: the inertial wrench is -m f_c."""
         self._soles = np.array([index.sole_sites["left"], index.sole_sites["right"]])
         self._gravity = np.array(model.opt.gravity)
-        self._last: tuple[float, np.ndarray, np.ndarray] | None = None
+        self._gravity_list: list[float] = self._gravity.tolist()
+        self._minus_ft_mass_list: list[float] = self._minus_ft_mass[:, 0].tolist()
+        self._last: tuple[float, list[list[float]], list[list[float]]] | None = None
         self.reset(seed)
 
     def reset(self, seed: int) -> None:
@@ -194,17 +203,23 @@ class SensorModel:
         p_wf = d.xpos.take(self._bodies, axis=0) + (R_wb @ self._p_body_frame)[:, :, 0]
         points = p_wf + (R_wf @ self._point_offset)[:, :, 0]
         cvel = d.cvel.take(self._bodies, axis=0)
-        omega = cvel[:, :3]
-        velocity = cvel[:, 3:] + _cross_rows(omega, points - d.subtree_com.take(self._roots, axis=0))
+        # the 3-vector arithmetic between the matrix products on Python floats: the same float operations in the
+        # same order as numpy's on the (k, 3) arrays (as _cross_rows), the same bits at a fraction of the calls
+        lever = (points - d.subtree_com.take(self._roots, axis=0)).tolist()
+        velocity = [[v0 + (w1 * l2 - w2 * l1), v1 + (w2 * l0 - w0 * l2), v2 + (w0 * l1 - w1 * l0)]
+                    for (w0, w1, w2, v0, v1, v2), (l0, l1, l2) in zip(cvel.tolist(), lever)]
         t = float(d.time)
-        if self._last is None:
-            acc = np.zeros((3, 3))
-        elif t > self._last[0]:
-            acc = (velocity - self._last[1]) / (t - self._last[0])
+        last = self._last
+        if last is None:
+            acc = [[0.0, 0.0, 0.0] for _ in range(3)]
+        elif t > last[0]:
+            elapsed = t - last[0]
+            acc = [[(a - b) / elapsed for a, b in zip(now, then)] for now, then in zip(velocity, last[1])]
         else:
-            acc = self._last[2]
+            acc = last[2]
         self._last = (t, velocity, acc)
-        specific = acc - self._gravity
+        gx, gy, gz = self._gravity_list
+        specific = [[ax - gx, ay - gy, az - gz] for ax, ay, az in acc]
         R_wi = R_wf[0]
         # F/T: the floor's wrench on the foot (moment about the sole origin) plus the foot link's -m f_c
         if measured is not None:
@@ -212,16 +227,24 @@ class SensorModel:
         else:
             contacts = self.sensors.foot_contacts()
         left, right = contacts["left"], contacts["right"]
-        force_contact = np.array([left.force, right.force])
-        torque_sole = np.array([left.torque, right.torque])
-        inertial = self._minus_ft_mass * specific[1:]
-        p_ws, R_ws = p_wf[1:], R_wf[1:]
-        force = force_contact + inertial
-        torque = (torque_sole + _cross_rows(d.site_xpos.take(self._soles, axis=0) - p_ws, force_contact)
-                  + _cross_rows(points[1:] - p_ws, inertial))
-        R_sw = R_ws.transpose(0, 2, 1)
-        wrench = np.concatenate([(R_sw @ force[:, :, None])[:, :, 0], (R_sw @ torque[:, :, None])[:, :, 0]], axis=1)
-        return R_wi, R_wi.T.dot(omega[0]), R_wi.T.dot(specific[0]), wrench
+        p_list = p_wf.tolist()
+        points_list = points.tolist()
+        soles = d.site_xpos.take(self._soles, axis=0).tolist()
+        force, torque = [], []
+        for i, contact in enumerate((left, right)):
+            f = contact.force.tolist()
+            minus_mass = self._minus_ft_mass_list[i]
+            inertial = [minus_mass * a for a in specific[i + 1]]
+            p_s = p_list[i + 1]
+            arm_sole = [a - b for a, b in zip(soles[i], p_s)]
+            arm_point = [a - b for a, b in zip(points_list[i + 1], p_s)]
+            force.append([a + b for a, b in zip(f, inertial)])
+            torque.append([(t_s + c_s) + c_p for t_s, c_s, c_p in zip(contact.torque.tolist(), _cross3(arm_sole, f),
+                                                                     _cross3(arm_point, inertial))])
+        R_sw = R_wf[1:].transpose(0, 2, 1)
+        wrench = np.concatenate([(R_sw @ np.array(force)[:, :, None])[:, :, 0],
+                                 (R_sw @ np.array(torque)[:, :, None])[:, :, 0]], axis=1)
+        return R_wi, R_wi.T.dot(cvel[0, :3]), R_wi.T.dot(np.array(specific[0])), wrench
 
     def truth(self, measured: Measurement | None = None) -> Observation:
         """What perfect sensors read now (no noise, no bias, no hold): the ``ideal`` preset's observation.
