@@ -162,7 +162,7 @@ class WholeBodyDynamics:
         """L, A_g,ang and A'_g,ang nu at (q, v): Pinocchio's A_g (data.Ag) and its time derivative (returned)."""
         dAg = pin.computeCentroidalMapTimeVariation(self.model, self.data, q, v)
         A = self.data.Ag[3:].copy()
-        return CentroidalTerms(momentum=A @ v, jacobian=A, drift=dAg[3:] @ v)
+        return CentroidalTerms(momentum=A.dot(v), jacobian=A, drift=dAg[3:].dot(v))
 
     def _motion(self, frame_id: int) -> tuple[np.ndarray, np.ndarray]:
         """(velocity, drift) of a frame from the current kinematics (world axes, linear then angular)."""

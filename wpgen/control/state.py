@@ -100,7 +100,7 @@ def pinocchio_state(state: RobotState) -> tuple[np.ndarray, np.ndarray]:
     w, x, y, z = (float(c) for c in state.base_quat_wxyz)
     q = np.concatenate([state.base_position, [x, y, z, w], state.q])
     R_world_base = quat_wxyz_to_rotation(state.base_quat_wxyz)
-    v = np.concatenate([R_world_base.T @ state.base_velocity[:3], state.base_velocity[3:6], state.v])
+    v = np.concatenate([R_world_base.T.dot(state.base_velocity[:3]), state.base_velocity[3:6], state.v])
     return q, v
 
 

@@ -18,7 +18,7 @@ def yaw_rotation(yaw: float) -> np.ndarray:
 
 def rotation_error(R_world_ref: np.ndarray, R_world_frame: np.ndarray) -> np.ndarray:
     """(3,) rotation vector taking the frame to its reference, world axes [rad]."""
-    return pin.log3(R_world_ref @ R_world_frame.T)
+    return pin.log3(R_world_ref.dot(R_world_frame.T))
 
 
 def linear_pd(acc_ref: np.ndarray, vel_ref: np.ndarray, pos_ref: np.ndarray, vel: np.ndarray, pos: np.ndarray,

@@ -265,7 +265,7 @@ class TorqueQp:
             self.clipped_solves += int(excess > TORQUE_LIMIT_TOLERANCE)
             tau = np.minimum(np.maximum(x_tau, -self.tau_max), self.tau_max)  # np.clip, without its overhead
             N, n0 = problem.nu_dot_map
-            nu_dot = N @ result.x + n0
+            nu_dot = N.dot(result.x) + n0
             wrenches = self._world_wrenches(result.x, active, terms)
             iterations = result.iterations
             self.last_tau = tau
@@ -314,7 +314,7 @@ class TorqueQp:
             acc = pose_pd(acc_ff, vel_ref, position_ref, R_ref, frame.velocity, frame.position, frame.rotation, kp, kd)
             rows[foot] = TaskRow(frame.jacobian, acc - frame.drift)
         chest = terms.chest
-        R_chest_ref = yaw_rotation(ref.torso_yaw) @ self.R_upright_chest
+        R_chest_ref = yaw_rotation(ref.torso_yaw).dot(self.R_upright_chest)
         torso_acc = rotation_pd(self._zero[:3], self._zero[:3], R_chest_ref, chest.velocity[3:], chest.rotation,
                                 p.torque_torso_kp, p.torque_torso_kd)
         rows["torso"] = TaskRow(chest.jacobian[3:], torso_acc - chest.drift[3:])
@@ -355,15 +355,15 @@ class TorqueQp:
         end = POSTURE_ROW + self.nj
         r[POSTURE_ROW:end] = tasks["posture"].r
         JN = np.empty((len(r), n + 1))
-        JN[:POSTURE_ROW] = J @ solved
+        JN[:POSTURE_ROW] = J.dot(solved)
         JN[POSTURE_ROW:end] = solved[BASE_NV:]
         if self.momentum:
             r[end:] = tasks["momentum"].r
-            JN[end:] = tasks["momentum"].J @ solved
+            JN[end:] = tasks["momentum"].J.dot(solved)
         target = r - JN[:, n]
         G = JN[layout.soft, :n] * layout.root[:, None]
-        P = G.T @ G
-        g = -(G.T @ (target[layout.soft] * layout.root))
+        P = G.T.dot(G)
+        g = -(G.T.dot(target[layout.soft] * layout.root))
         diagonal = layout.diagonal.copy()
         loads = {"left": 1.0 - left_load, "right": left_load}  # F_r weighs ||f_l||^2, F_l weighs ||f_r||^2
         for foot, columns in layout.wrenches:
@@ -439,7 +439,7 @@ class TorqueQp:
             if active[foot]:
                 f = x[self.nj + WRENCH * i : self.nj + WRENCH * (i + 1)]
                 R = terms.feet[foot].rotation
-                out[foot] = np.concatenate([R @ f[:3], R @ f[3:]])
+                out[foot] = np.concatenate([R.dot(f[:3]), R.dot(f[3:])])
                 i += 1
             else:
                 out[foot] = np.zeros(WRENCH)

@@ -42,15 +42,9 @@ one sensor's noise or rate leaves the other groups' noise as it was; the per-run
 samples are drawn in blocks (:class:`_Normals`), the same numbers in the same order as one draw a sample."""
 
 
-def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise a x b of (k, 3) arrays, on Python floats (``numpy.cross`` and column gathers cost several times
-    more on such small arrays; the same float operations either way)."""
-    return np.array([[a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0]
-                     for (a0, a1, a2), (b0, b1, b2) in zip(a.tolist(), b.tolist())])
-
-
 def _cross3(a: list[float], b: list[float]) -> list[float]:
-    """a x b of two 3-vectors given as Python floats (the operations of :func:`_cross_rows`)."""
+    """a x b of two 3-vectors given as Python floats (``numpy.cross`` and column gathers cost several times more
+    on such small arrays; the same float operations either way)."""
     a0, a1, a2 = a
     b0, b1, b2 = b
     return [a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0]
@@ -204,7 +198,7 @@ class SensorModel:
         points = p_wf + (R_wf @ self._point_offset)[:, :, 0]
         cvel = d.cvel.take(self._bodies, axis=0)
         # the 3-vector arithmetic between the matrix products on Python floats: the same float operations in the
-        # same order as numpy's on the (k, 3) arrays (as _cross_rows), the same bits at a fraction of the calls
+        # same order as numpy's on the (k, 3) arrays, the same bits at a fraction of the calls
         lever = (points - d.subtree_com.take(self._roots, axis=0)).tolist()
         velocity = [[v0 + (w1 * l2 - w2 * l1), v1 + (w2 * l0 - w0 * l2), v2 + (w0 * l1 - w1 * l0)]
                     for (w0, w1, w2, v0, v1, v2), (l0, l1, l2) in zip(cvel.tolist(), lever)]
