@@ -196,7 +196,7 @@ class FootDamping:
         out = np.array(q, float)
         for foot in FEET:
             indices, M = self.maps[foot]
-            out[indices] += M @ self.theta[foot]
+            out[indices] += M.dot(self.theta[foot])
         return out
 
     def stats(self) -> dict[str, object]:

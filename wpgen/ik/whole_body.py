@@ -243,7 +243,7 @@ class WholeBodyIk:
         """The tasks' targets, kept here too (what placo holds, read back without a copy through the binding)."""
         T_l, T_r = sole_transform(lfoot), sole_transform(rfoot)
         com = np.array(com_world, dtype=float)
-        R_chest = yaw_rotation(mean_yaw(float(lfoot[3]), float(rfoot[3]))) @ self.R_upright_chest
+        R_chest = yaw_rotation(mean_yaw(float(lfoot[3]), float(rfoot[3]))).dot(self.R_upright_chest)
         self.lfoot_task.T_world_frame = T_l
         self.rfoot_task.T_world_frame = T_r
         self.com_task.target_world = com
@@ -280,17 +280,17 @@ class WholeBodyIk:
         d_com = self.wrapper.com_world() - target_com
         d_l, d_r = T_l[:3, 3] - target_l[:3, 3], T_r[:3, 3] - target_r[:3, 3]
         return (
-            math.sqrt(d_com @ d_com),
-            math.sqrt(d_l @ d_l),
-            math.sqrt(d_r @ d_r),
-            rotation_angle(target_l[:3, :3].T @ T_l[:3, :3]),
-            rotation_angle(target_r[:3, :3].T @ T_r[:3, :3]),
+            math.sqrt(d_com.dot(d_com)),
+            math.sqrt(d_l.dot(d_l)),
+            math.sqrt(d_r.dot(d_r)),
+            rotation_angle(target_l[:3, :3].T.dot(T_l[:3, :3])),
+            rotation_angle(target_r[:3, :3].T.dot(T_r[:3, :3])),
         )
 
     def errors(self, iterations: int, hard: tuple[float, float, float, float, float] | None = None) -> TaskErrors:
         """Task errors of the current configuration against the current targets (`hard`: known hard-task errors)."""
         R_chest = self.wrapper.get_T_world_frame(self.frames.chest)[:3, :3]
-        chest = rotation_angle(self._targets[3].T @ R_chest)
+        chest = rotation_angle(self._targets[3].T.dot(R_chest))
         return TaskErrors(*(hard or self._hard_errors()), chest=chest, iterations=iterations)
 
     def solve(

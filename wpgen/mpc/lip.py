@@ -50,7 +50,7 @@ class TableCart:
         Returns:
             (3, 2) next state.
         """
-        return self.A @ chi + np.outer(self.B, jerk)
+        return self.A.dot(chi) + np.outer(self.B, jerk)
 
     def zmp(self, chi: np.ndarray) -> np.ndarray:
         """ZMP C chi (eq. 7) of a (3, 2) state, or of a (..., 3, 2) stack [m]."""

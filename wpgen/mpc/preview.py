@@ -71,7 +71,7 @@ class PreviewController:
 
     def control(self, tick: TickData, t: float) -> tuple[np.ndarray, float]:
         """(jerk (2,) [m/s^3], polygon slack 0.0) at time t [s]."""
-        return -self.gains.state @ tick.chi0 + self.gains.preview @ tick.zmp_ref, 0.0
+        return (-self.gains.state).dot(tick.chi0) + self.gains.preview.dot(tick.zmp_ref), 0.0
 
     def stats(self) -> dict[str, Any]:
         """meta.json ``solver`` figures: the feedback gains (no solver runs)."""

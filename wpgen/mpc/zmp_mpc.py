@@ -206,7 +206,7 @@ def _check_balance(t: float, com: np.ndarray, tick: TickData, times: list[float]
     Raises:
         InfeasibleError: Names the time, the distance and since when the ZMP used slack.
     """
-    outside = -(tick.polygons.offsets[0] - tick.polygons.normals[0] @ com).min()
+    outside = -(tick.polygons.offsets[0] - tick.polygons.normals[0].dot(com)).min()
     if outside <= LOST_BALANCE_DISTANCE:
         return
     slack_arr = np.asarray(slack)

@@ -194,7 +194,7 @@ class Sensors:
             q=d.qpos[ix.qpos],  # index arrays: these are copies
             v=d.qvel[ix.qvel],
             com=d.subtree_com[ix.base_body].copy(),
-            com_vel=self._jac_com @ d.qvel,
+            com_vel=self._jac_com.dot(d.qvel),
             lfoot=sole_pose(d, ix.sole_sites["left"]),
             rfoot=sole_pose(d, ix.sole_sites["right"]),
             contacts=self.foot_contacts(),

@@ -80,12 +80,12 @@ class CondensedBackend(Backend):
         self._warm = None
 
     def solve(self, tick: TickData) -> QpSolution:
-        z_free = self._Fz @ tick.chi0 + self._Gz @ tick.zmp_ref
+        z_free = self._Fz.dot(tick.chi0) + self._Gz.dot(tick.zmp_ref)
         normals, offsets = tick.polygons.normals, tick.polygons.offsets
         violation = normals[:, :, 0] * z_free[:, :1] + normals[:, :, 1] * z_free[:, 1:] - offsets
         if violation.max() <= PRIMAL_TOLERANCE:  # the unconstrained optimum is feasible, hence optimal
             self._warm = None
-            u0 = self._ku @ tick.chi0 + self._kr @ tick.zmp_ref
+            u0 = self._ku.dot(tick.chi0) + self._kr.dot(tick.zmp_ref)
             return QpSolution(True, u0, z_free, np.zeros(len(z_free)), UNCONSTRAINED, 0)
         rows = _RowSet(tick, z_free, self._M, self._inv_ws, self._bound_lambda)
         warm = self._warm if self._warm is not None and len(self._warm) == rows.size else rows.guess(violation)
@@ -98,8 +98,8 @@ class CondensedBackend(Backend):
                               f"{MAX_STEPS} active-set steps spent", MAX_STEPS)
         zmp, slack = rows.primal()
         edges = rows.active_edges()
-        u0 = (self._ku @ tick.chi0 + self._kr @ tick.zmp_ref
-              - self._u0_per_lambda[rows.k[edges]] @ (rows.lam[edges, None] * rows.n[edges]))
+        u0 = (self._ku.dot(tick.chi0) + self._kr.dot(tick.zmp_ref)
+              - self._u0_per_lambda[rows.k[edges]].dot(rows.lam[edges, None] * rows.n[edges]))
         self._warm = rows.shifted_active()
         return QpSolution(True, u0, zmp, np.maximum(slack, 0.0), ACTIVE_SET, steps)
 
@@ -153,12 +153,12 @@ class _RowSet:
     def schur(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
         """S[i, j] = (n_i . n_j) M[k_i, k_j] + [k_i = k_j] / w_s."""
         ki, kj = self.k[i], self.k[j]
-        return (self.n[i] @ self.n[j].T) * self.M[np.ix_(ki, kj)] + (ki[:, None] == kj[None, :]) * self.inv_ws
+        return (self.n[i].dot(self.n[j].T)) * self.M[np.ix_(ki, kj)] + (ki[:, None] == kj[None, :]) * self.inv_ws
 
     def primal(self) -> tuple[np.ndarray, np.ndarray]:
         """ZMP (N, 2) and slack (N,) of the current multipliers."""
         edges = self.active_edges()
-        zmp = self.z_free - self.M[:, self.k[edges]] @ (self.lam[edges, None] * self.n[edges])
+        zmp = self.z_free - self.M[:, self.k[edges]].dot(self.lam[edges, None] * self.n[edges])
         lam_sum = np.bincount(self.k[edges], weights=self.lam[edges], minlength=self.samples)
         bounds = np.where(self.active[self.n_edges:], self.lam[self.n_edges:], 0.0)
         return zmp, (lam_sum + bounds - self.bound_lambda) * self.inv_ws
@@ -240,7 +240,7 @@ class _RowSet:
                     d = -np.linalg.solve(self.schur(rows, rows), s_wp)
                 except np.linalg.LinAlgError:
                     return None
-                curvature = s_pp + s_wp @ d
+                curvature = s_pp + s_wp.dot(d)
             else:
                 d, curvature = np.zeros(0), s_pp
             blocking = d < -1e-15
