@@ -49,6 +49,7 @@ COP_FORCE_MIN = 1.0
 """Below this normal force [N] a foot's centre of pressure is NaN."""
 E_Z = np.array([0.0, 0.0, 1.0])
 E_Z_LIST = E_Z.tolist()
+LWA = pin.LOCAL_WORLD_ALIGNED
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -131,6 +132,9 @@ class FloatingBaseEstimator:
             self._X_sole_ft[foot] = X
             # lift = m g (e_z^T R_world_base R_base_sole R_sole_ft)^T: K maps (e_z^T R_world_base R_base_sole)^T
             self._K_lift[foot] = ft.mass * GRAVITY * (X @ L @ R.T)
+        self._sole_ids = tuple(self._sole_id[foot] for foot in FEET)
+        self._X_list = tuple(self._X_sole_ft[foot] for foot in FEET)
+        self._K_list = tuple(self._K_lift[foot] for foot in FEET)
         self.detector = ContactDetector(self.params)
         self._q0 = pin.neutral(model)
         self._v0 = np.zeros(model.nv)
@@ -191,17 +195,17 @@ class FloatingBaseEstimator:
         com_base = pin.centerOfMass(model, data, q0, v0, False).copy()
         vcom_rel = self._vcom[0].tolist()
         R_bs, p_bs, v_rel, w_rel = {}, {}, {}, {}
-        for foot in FEET:
-            T = pin.updateFramePlacement(model, data, self._sole_id[foot])
-            R_bs[foot], p_bs[foot] = T.rotation, T.translation
-            # base at the origin: world-aligned = base axes; the sole's velocity relative to the base
-            twist = pin.getFrameVelocity(model, data, self._sole_id[foot], pin.LOCAL_WORLD_ALIGNED)
-            v_rel[foot], w_rel[foot] = twist.linear.tolist(), twist.angular.tolist()
-        # (2) contact wrenches in the sole frames (the foot link's weight removed, with the last orientation)
-        up_base = self.R[2]  # e_z^T R_world_base with the last orientation
         wrench, normal = {}, {}
-        for foot in FEET:
-            w = self._X_sole_ft[foot].dot(obs.foot_wrench(foot)) + self._K_lift[foot].dot(up_base.dot(R_bs[foot]))
+        up_base = self.R[2]  # e_z^T R_world_base with the last orientation
+        for foot, sole_id, X, K, reading in zip(FEET, self._sole_ids, self._X_list, self._K_list,
+                                                (obs.lfoot_wrench, obs.rfoot_wrench)):
+            T = pin.updateFramePlacement(model, data, sole_id)
+            R_bs[foot], p_bs[foot] = R_b, _ = T.rotation, T.translation
+            # base at the origin: world-aligned = base axes; the sole's velocity relative to the base
+            twist = pin.getFrameVelocity(model, data, sole_id, LWA)
+            v_rel[foot], w_rel[foot] = twist.linear.tolist(), twist.angular.tolist()
+            # (2) contact wrenches in the sole frames (the foot link's weight removed, with the last orientation)
+            w = X.dot(reading) + K.dot(up_base.dot(R_b))
             wrench[foot] = (w[:3], w[3:])
             normal[foot] = float(w[2])
         contacts = self.detector.update(obs.t, normal)
@@ -209,7 +213,8 @@ class FloatingBaseEstimator:
             contacts = {foot: self.detector.triggers[foot].state for foot in FEET}
         # (4) orientation predicted by the gyro
         gyro_base = self._R_base_imu.dot(obs.imu_gyro).tolist()
-        omega_gyro = [g - b for g, b in zip(gyro_base, self.gyro_bias.tolist())]
+        b0, b1, b2 = self.gyro_bias.tolist()
+        omega_gyro = [gyro_base[0] - b0, gyro_base[1] - b1, gyro_base[2] - b2]
         released = [f for f in self.pinned if not contacts[f].active]
         if prm.keep_last_stance and len(released) == len(self.pinned):
             released = []  # (3) no foot left: the last pinned feet stay (a walking robot does not fly)
@@ -228,11 +233,11 @@ class FloatingBaseEstimator:
             if first:
                 R = R_pred.dot(pin.exp3(np.array(error)))
             else:  # yaw and tilt (world z and the rest) pulled with their own time constants
-                error_world = R_pred.dot(np.array(error)).tolist()
-                yaw_part = [error_world[2] * e for e in E_Z_LIST]
-                tilt_part = [e - y for e, y in zip(error_world, yaw_part)]
-                pull = [self._k_kin * y + self._k_tilt * t for y, t in zip(yaw_part, tilt_part)]
-                R = pin.exp3(np.array(pull)).dot(R_pred)
+                e0, e1, e2 = R_pred.dot(np.array(error)).tolist()
+                y0, y1, y2 = e2 * E_Z_LIST[0], e2 * E_Z_LIST[1], e2 * E_Z_LIST[2]  # the yaw part, e_z e_z^T e
+                k_kin, k_tilt = self._k_kin, self._k_tilt
+                R = pin.exp3(np.array([k_kin * y0 + k_tilt * (e0 - y0), k_kin * y1 + k_tilt * (e1 - y1),
+                                       k_kin * y2 + k_tilt * (e2 - y2)])).dot(R_pred)
         else:
             R = R_pred
         if self._k_imu and not first:
@@ -241,8 +246,8 @@ class FloatingBaseEstimator:
             up_imu = self._R_base_imu.dot(R_imuworld_imu.T.dot(E_Z))
             R = R.dot(pin.exp3(self._k_imu * _cross(up_imu, R.T.dot(E_Z))))
         # (5) position
-        R_p_bs = {f: R.dot(p_bs[f]) for f in FEET}
-        R_p_bs_list = {f: v.tolist() for f, v in R_p_bs.items()}
+        R_p_bs = {"left": R.dot(p_bs["left"]), "right": R.dot(p_bs["right"])}
+        R_p_bs_list = {"left": R_p_bs["left"].tolist(), "right": R_p_bs["right"].tolist()}
         if held:
             p = np.array(_wsum3(weights, [[a - b for a, b in zip(self.pinned[f][1].tolist(), R_p_bs_list[f])]
                                           for f in held]))
