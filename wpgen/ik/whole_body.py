@@ -145,11 +145,11 @@ def yaw_rotation(yaw: float) -> np.ndarray:
 
 
 def rotation_angle(R_a_b: np.ndarray) -> float:
-    """Angle of a rotation matrix [rad], accurate near 0 (atan2 of sine and cosine)."""
-    sine = 0.5 * math.sqrt(
-        (R_a_b[2, 1] - R_a_b[1, 2]) ** 2 + (R_a_b[0, 2] - R_a_b[2, 0]) ** 2 + (R_a_b[1, 0] - R_a_b[0, 1]) ** 2
-    )
-    cosine = 0.5 * (R_a_b[0, 0] + R_a_b[1, 1] + R_a_b[2, 2] - 1.0)
+    """Angle of a rotation matrix (3, 3) [rad], accurate near 0 (atan2 of sine and cosine)."""
+    # on Python floats (tolist): the same float operations as on numpy's scalars, without their per-element cost
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R_a_b.tolist()
+    sine = 0.5 * math.sqrt((r21 - r12) ** 2 + (r02 - r20) ** 2 + (r10 - r01) ** 2)
+    cosine = 0.5 * (r00 + r11 + r22 - 1.0)
     return math.atan2(sine, cosine)
 
 
