@@ -311,6 +311,20 @@ def test_paper_claims_leave_out_other_robots_with_a_note(report) -> None:
     assert both.tables[0].rows == paper_claims([run], every_claim=False).rows and "talos_walk" in both.notes[0]
 
 
+def test_the_paper_comparison_shows_both_worlds(report) -> None:
+    """Issue 17's Defaults: the paper's figures checked on the runs (the iCub's default world, icub) and on their
+    twins in the ideal world, each table naming its world."""
+    root, scenario, _, _ = report
+    run = gather_run(scenario, root / "runs", MODES)
+    sensing = gather_sensing([run], root / "runs", ("position",))
+    section = paper_section([run], paper_set=False, sensing=sensing)
+    own, twin = section.tables
+    assert "under iCub-like sensing" in own.title and "in the ideal world" in twin.title
+    assert own.rows == paper_claims([run], every_claim=False).rows
+    loop = {r[2] for r in twin.rows if r[0] == "IV-A"}
+    assert loop and all("position control" in text for text in loop)  # the twin has the position simulation only
+
+
 def test_sensing_study_refuses_bad_arguments_without_writing(tmp_path, capsys) -> None:
     """``python -m wpgen.report.sensing_study``: --help prints the usage, an unknown option or a folder study without
     folders exits 2, and none of them runs a study or writes a file (a --help once ran the push study and wrote over

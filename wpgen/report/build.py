@@ -79,19 +79,30 @@ def _torque_notes(runs: list[Run]) -> tuple[str, ...]:
     return tuple(f"{run.label}: {run.missing['torque']}" for run in runs if "torque" in run.missing)
 
 
-def paper_section(runs: list[Run], *, paper_set: bool) -> Section:
-    """The paper's claims checked on the runs of its robot (:data:`~wpgen.report.paper.PAPER_ROBOT`) only.
+def paper_section(runs: list[Run], *, paper_set: bool, sensing: "SensingRuns | None" = None) -> Section:
+    """The paper's claims checked on the runs of its robot (:data:`~wpgen.report.paper.PAPER_ROBOT`) only, in the
+    runs' own world and, with `sensing`, once more on their twins in the other world (ideal or icub).
 
     Another robot's runs (Talos, the G1) have their own steps, timings and limits: they are named in a note,
     not judged against the iCub's figures.
     """
+    from wpgen.report.sensing import WORLD_TITLES, runs_world, twin_runs
+
     paper_runs = [run for run in runs if run.scenario.robot == PAPER_ROBOT]
     others = [f"{run.label} ({run.scenario.robot})" for run in runs if run.scenario.robot != PAPER_ROBOT]
     notes = ((f"Not compared with the paper, whose figures are the {PAPER_ROBOT}'s (its steps, timings and limits): "
               f"{', '.join(others)}; their tracking, timing and speed are in the sections below.",) if others else ())
+    tables = []
+    if paper_runs:
+        twins = twin_runs(paper_runs, sensing) if sensing is not None else []
+        own, other = runs_world(paper_runs), runs_world(twins) if any(t.sims for t in twins) else None
+        tables.append(paper_claims(paper_runs, every_claim=paper_set, world=WORLD_TITLES.get(own or "") if other else None))
+        if other:
+            tables.append(paper_claims(twins, every_claim=paper_set, world=WORLD_TITLES[other]))
     return Section("paper", "The paper's figures beside ours",
-                   "Each row compares a figure stated in Dafarra et al. 2018 with what these runs measured.",
-                   tables=(paper_claims(paper_runs, every_claim=paper_set),) if paper_runs else (), notes=notes)
+                   "Each row compares a figure stated in Dafarra et al. 2018 with what these runs measured"
+                   + (", in both worlds: the runs' own and their twins' (section \"Ideal vs iCub-like sensing\")."
+                      if len(tables) > 1 else "."), tables=tuple(tables), notes=notes)
 
 
 def build_sections(runs: list[Run], folder: Path, *, paper_set: bool, video_seconds: float,
@@ -100,7 +111,7 @@ def build_sections(runs: list[Run], folder: Path, *, paper_set: bool, video_seco
     for the section "ideal vs iCub-like sensing"; None: no such section)."""
     sims = lambda run, modes: [run.sims[m] for m in modes if m in run.sims]  # noqa: E731
     sections = [
-        paper_section(runs, paper_set=paper_set),
+        paper_section(runs, paper_set=paper_set, sensing=sensing),
         _pictures(runs, folder, video_seconds, progress),
         Section("footsteps", "Footsteps from above",
                 "Planned footholds, the unicycle they are placed around (eq. 14), the double-support polygons, the "

@@ -162,17 +162,18 @@ CLAIMS: tuple[Callable[[list[Run]], Claim | None], ...] = (
 """Every claim checked, in the order of the table."""
 
 
-def paper_claims(runs: Iterable[Run], *, every_claim: bool = True) -> Table:
+def paper_claims(runs: Iterable[Run], *, every_claim: bool = True, world: str | None = None) -> Table:
     """The paper's figures beside ours, each row matched / beaten / short.
 
     Args:
         runs: The runs of the report.
         every_claim: Keep the claims no run of the report speaks to (as short); False drops them.
+        world: The world the simulations ran in, named in the title (None: not named).
     """
     runs = list(runs)
     claims = [c for c in (check(runs) for check in CLAIMS) if c is not None and (every_claim or c.data)]
     rows = tuple((c.figure, c.paper, c.ours, c.status) for c in claims)
-    return Table("The paper's figures beside ours",
+    return Table("The paper's figures beside ours" + (f", {world}" if world else ""),
                  "Computed from the runs below: matched = ours meets the paper's figure; beaten = at least "
                  f"{BEATEN_FACTOR:g}x better; short = missed, or the data is missing (the row says why).",
                  ("paper", "the paper says", "ours", "verdict"), rows, status_column=3)

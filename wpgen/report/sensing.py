@@ -135,6 +135,28 @@ def gather_sensing(runs: list[Run], runs_dir: Path, modes: tuple[str, ...] = SEN
     return SensingRuns(sims, missing)
 
 
+WORLD_TITLES = {"ideal": "in the ideal world (exact state, no delay)",
+                "icub": "under iCub-like sensing (the estimator, 10 ms; the iCub's default)"}
+"""How a table names the world its simulations ran in."""
+
+
+def runs_world(runs: list[Run]) -> str | None:
+    """The world every closed-loop simulation of `runs` ran in, when they share one of :data:`WORLDS`."""
+    worlds = {world_of(sim.info) for run in runs for mode, sim in run.sims.items() if mode in SENSING_MODES}
+    return next(iter(worlds)) if len(worlds) == 1 and None not in worlds else None
+
+
+def twin_runs(runs: list[Run], sensing: SensingRuns) -> list[Run]:
+    """`runs` with their twins' simulations in place of their own (the same plans; a mode without a twin is
+    missing, with the reason)."""
+    out = []
+    for run in runs:
+        sims = dict(sensing.sims.get(run.label, {}))
+        missing = {m: "no twin in the other world" for m in run.sims if m not in sims}
+        out.append(dataclasses.replace(run, sims=sims, missing={**missing, **sensing.missing.get(run.label, {})}))
+    return out
+
+
 def _world_label(sim: Simulation) -> str:
     world = world_of(sim.info)
     if world is not None:
@@ -316,6 +338,6 @@ def sensing_section(runs: list[Run], sensing: SensingRuns, studies: Path | None 
 
 
 __all__ = ["ICUB_SUFFIX", "SENSING_MODES", "TWIN_SUFFIX", "SensingRuns", "gather_sensing", "gather_twins",
-           "icub_scenario", "twin_world", "world_of", "world_scenario",
+           "icub_scenario", "runs_world", "twin_runs", "twin_world", "world_of", "world_scenario", "WORLD_TITLES",
            "frontier_table", "push_table", "seed_table", "sensing_section", "sensing_table", "step_table", "FRONTIER_FILE", "PUSH_FILE", "SEED_FILE",
            "STEP_FILE", "WORLDS"]
