@@ -170,7 +170,8 @@ class PlanningLoop:
         self.recovery: PushRecovery | None = None
         self.recovery_from_measured = recovery_from_measured
         if params["planner"].step_adjustment:
-            self.recovery = PushRecovery(StepAdjuster(params["planner"], self.com_height, dt), self.planner, self.n)
+            self.recovery = PushRecovery(StepAdjuster(params["planner"], self.com_height, dt), self.planner, self.n,
+                                         robot.mass, self.com_height)
         self.recovery_margin: float | None = params["planner"].step_adjustment_sole_margin if self.recovery else None
         """[m] the sole margin of the MPC and the torque QP while a recovery lasts (None: theirs throughout)."""
         self._windows = (self.mpc.windows, None if self.recovery_margin is None else
@@ -204,7 +205,8 @@ class PlanningLoop:
         )
 
     def tick(self, k: int, *, mpc_state: np.ndarray | None = None, measured_feet: dict[str, Any] | None = None,
-             measured_com: tuple[np.ndarray, np.ndarray] | None = None) -> BodyReferences:
+             measured_com: tuple[np.ndarray, np.ndarray] | None = None,
+             measured_momentum: np.ndarray | None = None) -> BodyReferences:
         """Advance from sample k to k+1 and return the references of sample k+1.
 
         Args:
@@ -215,9 +217,11 @@ class PlanningLoop:
             measured_com: (position (3,) [m], velocity (3,) [m/s]) of the CoM the controllers see at t_k; with
                 step adjustment on, its DCM may move the swing in progress and the MPC then solves from it
                 (:class:`~wpgen.planner.recovery.PushRecovery`).
+            measured_momentum: (3,) angular momentum about the CoM [kg m^2/s], world axes, of the same state; the
+                recovery's DCM counts it with ``planner.step_adjustment_momentum`` (None: not measured).
         """
-        recovering = self.recovery is not None and measured_com is not None and self.recovery.tick(k, self.mpc.state,
-                                                                                                  *measured_com)
+        recovering = self.recovery is not None and measured_com is not None and self.recovery.tick(
+            k, self.mpc.state, *measured_com, measured_momentum)
         if recovering and self.recovery_from_measured:
             assert measured_com is not None
             mpc_state = self.mpc.state.copy()

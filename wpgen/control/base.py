@@ -57,6 +57,10 @@ class Controller(Protocol):
     """It needs the planned soles' velocities and accelerations (``BodyReferences.lfoot_motion``), and the planner
     replans its steps from the state's feet (paper III-A end, Fig. 8)."""
 
+    ik: Any
+    """Its whole-body IK (:class:`~wpgen.ik.whole_body.WholeBodyIk`: position mode's set-points, torque mode's
+    posture reference); its configuration is the reference motion (the push recovery's reference momentum)."""
+
     leads_delay: bool
     """With a measurement-to-actuation delay of d ticks, its commands target the sample they act on (k + 1 + d)
     rather than k + 1 (``controller.delay_compensation``): true for set-points that are mostly the plan's

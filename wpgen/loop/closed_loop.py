@@ -34,6 +34,7 @@ import pandas as pd
 
 from wpgen.architecture import BodyReferences, PlanningLoop
 from wpgen.control.base import Controller
+from wpgen.control.centroidal_momentum import CentroidalMomentum
 from wpgen.control.feedback import ComFeedback
 from wpgen.control.foot_damping import FootDampingGains
 from wpgen.control.position import PositionController
@@ -203,21 +204,24 @@ def simulate(
 
         zmp_shift = plan_scenario(scenario).com.zmp_shift
     shifted = zmp_shift is not None and bool(np.any(zmp_shift))
+    planner = params["planner"]
+    momentum = CentroidalMomentum(robot, DT) if planner.step_adjustment and planner.step_adjustment_momentum else None
     loop = PlanningLoop(scenario, robot, params, timings=timings, foot_motion=controller.foot_motion, plan_shift=shifted,
                         recovery_from_measured=mode == "torque")
     estimator = FloatingBaseEstimator(robot, sensing.estimator, controller.period) if sensing.estimates else None
     return _run(scenario, robot, params, loop, plant, controller, estimator, sensing, com_feedback, timings,
-                on_progress, should_stop, shifted)
+                on_progress, should_stop, shifted, momentum)
 
 
 def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: PlanningLoop, plant: MujocoPlant,
          controller: Controller, estimator: FloatingBaseEstimator | None, sensing: Sensing, com_feedback: ComFeedback,
          timings: Timings, on_progress: ProgressCallback | None, should_stop: Callable[[], bool] | None,
-         shifted: bool = False) -> SimResult:
+         shifted: bool = False, momentum: CentroidalMomentum | None = None) -> SimResult:
     """The loop of both modes (one controller interface, :class:`~wpgen.control.base.Controller`). Position: the
     IK's set-points for sample k+1, interpolated over the period. Torque: the QP's torques from the references and
     the state of sample k, held over the period; the planner replans at merge points from the state's feet
-    (paper III-A end, Fig. 8)."""
+    (paper III-A end, Fig. 8). `momentum`: the state's angular momentum less the reference motion's goes to the
+    push recovery's DCM (``planner.step_adjustment_momentum``)."""
     log = SimLog(robot.joints)
     refs = loop.references(0)
     start = controller.start(refs)
@@ -273,11 +277,14 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
             interrupted = True
             break
         feet = state.feet_xy_yaw() if controller.foot_motion else None
+        # the angular momentum a push gave the body: the state's minus the IK's reference motion's (sample k)
+        angular = (momentum.angular(state) - momentum.reference(*controller.ik.configuration())
+                   if momentum is not None else None)
         try:  # times "mpc" and (at merge points) "planner" itself
             while planned < min(k + 1 + lead, loop.n - 1):  # samples k+1 .. k+1+lead, the last ones once
                 mpc_state = com_feedback.mpc_state(loop.mpc.state, state.com, state.com_vel)
                 ahead.append(loop.tick(planned, mpc_state=mpc_state, measured_feet=feet,
-                                       measured_com=(state.com, state.com_vel)))
+                                       measured_com=(state.com, state.com_vel), measured_momentum=angular))
                 planned += 1
         except InfeasibleError as exc:  # e.g. a push the MPC cannot balance from the state: the run ends here
             failure = str(exc)

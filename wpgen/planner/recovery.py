@@ -18,6 +18,9 @@ While a recovery lasts, ``step_adjustment_sole_margin`` (unset by default) repla
 torque QP's ``torque_cop_margin`` (:class:`~wpgen.architecture.PlanningLoop`): a push towards the stance foot's side
 in single support (the DCM heads for that foot's outer edge, where no foothold of the swing foot can follow without
 crossing) is balanced on the stance sole up to its edge.
+With ``step_adjustment_momentum`` the measured DCM counts the centroidal angular momentum the body must shed
+(:func:`~wpgen.planner.momentum_dcm.momentum_dcm`), both for the threshold and for the capture: a push that the
+torque QP, holding its CoM task, takes into the body's rotation still starts a recovery.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ from typing import Any
 import numpy as np
 
 from wpgen.planner.adjusted_step import Swing
+from wpgen.planner.momentum_dcm import momentum_dcm
 from wpgen.planner.step_adjustment import CaptureProblem, StepAdjuster, plan_dcm
 from wpgen.planner.stepper import RecedingPlanner
 from wpgen.planner.timeline import Step
@@ -43,27 +47,34 @@ class PushRecovery:
         adjuster: The capture QP.
         planner: The receding planner whose swings it moves.
         n: Samples of the walk (no impact after the last one).
+        mass: Robot mass [kg], for the momentum DCM (``step_adjustment_momentum``).
+        height: CoM height z [m] of the momentum DCM (the MPC's table-cart height).
     """
 
-    def __init__(self, adjuster: StepAdjuster, planner: RecedingPlanner, n: int) -> None:
+    def __init__(self, adjuster: StepAdjuster, planner: RecedingPlanner, n: int, mass: float = float("nan"),
+                 height: float = float("nan")) -> None:
         self.adjuster = adjuster
         self.planner = planner
         self.n = n
         self.dt = planner.dt
         self.params = planner.params
+        self.mass, self.height = mass, height
         self._remaining = 0  # swings still to adjust (0: no recovery under way)
         self._active: tuple[str, int] | None = None  # (foot, lift) of the swing being adjusted
         self._armed: tuple[str, int] | None = None  # a swing seen with the DCM error below the threshold
 
-    def tick(self, k: int, chi: np.ndarray, com: np.ndarray, com_vel: np.ndarray) -> bool:
+    def tick(self, k: int, chi: np.ndarray, com: np.ndarray, com_vel: np.ndarray,
+             momentum: np.ndarray | None = None) -> bool:
         """Start, continue or end a recovery at sample k; True when the MPC should solve from the measured CoM.
 
         Args:
             k: Current sample.
             chi: (3, 2) the MPC's predicted state at k.
             com, com_vel: Measured CoM position [m] and velocity [m/s] at k.
+            momentum: (3,) measured angular momentum about the CoM [kg m^2/s], world axes; counted in the DCM
+                with ``step_adjustment_momentum`` (None: not measured, the CoM's DCM).
         """
-        xi = self.adjuster.dcm(com, com_vel)
+        xi = self.dcm(com, com_vel, momentum)
         found = self.planner.swing(k)
         key = None if found is None else (found[0].step.foot, found[0].step.lift)
         if self._remaining == 0:
@@ -85,6 +96,13 @@ class PushRecovery:
         if found is not None:
             self._adjust(k, *found, xi)
         return True
+
+    def dcm(self, com: np.ndarray, com_vel: np.ndarray, momentum: np.ndarray | None) -> np.ndarray:
+        """(2,) the measured DCM [m]: the momentum DCM with ``step_adjustment_momentum`` and L given, else c + c_dot / omega."""
+        if momentum is None or not self.params.step_adjustment_momentum:
+            return self.adjuster.dcm(com, com_vel)
+        return momentum_dcm(com, com_vel, momentum, self.mass, self.height, self.adjuster.omega,
+                            self.params.step_adjustment_momentum_gain)
 
     def _adjust(self, k: int, swing: Swing, nominal: Step, xi: np.ndarray) -> None:
         """Solve the capture QP for the swing at k and move it (unless within min_swing of its impact).
