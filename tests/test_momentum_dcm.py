@@ -62,3 +62,30 @@ def test_unpushed_walk_is_identical_with_the_momentum_dcm_on() -> None:
     planner = {**EDGE_RECOVERY["planner"], "step_adjustment_momentum": True}
     on = walk(None, True, 1.6, planner=planner, controller=EDGE_RECOVERY["controller"])
     assert off.frame.equals(on.frame) and on.info["adjustments"] == []
+
+
+def test_reference_momentum_of_the_ik_motion() -> None:
+    """The reference motion's L (finite differences of configurations): 0 at the first and for a standing robot,
+    0 for a translation of the whole body (momentum about the CoM), about +z for a turn to the left, and the
+    measured L of a state moving the same way."""
+    from types import SimpleNamespace
+
+    from wpgen.control.centroidal_momentum import CentroidalMomentum
+    from wpgen.params import DT
+    from wpgen.robot import load_robot
+
+    robot = load_robot("icub")
+    momentum = CentroidalMomentum(robot, DT)
+    upright, joints = np.array([1.0, 0.0, 0.0, 0.0]), robot.nominal_posture
+    base = np.array([0.0, 0.0, 0.6])
+    np.testing.assert_array_equal(momentum.reference(base, upright, joints), np.zeros(3))
+    np.testing.assert_allclose(momentum.reference(base, upright, joints), np.zeros(3), atol=1e-12)
+    np.testing.assert_allclose(momentum.reference(base + [0.003, -0.002, 0.0], upright, joints), np.zeros(3),
+                               atol=1e-9)
+    yaw = 0.01  # [rad] in one period: 1 rad/s about +z
+    turned = np.array([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
+    L = momentum.reference(base + [0.003, -0.002, 0.0], turned, joints)
+    assert L[2] > 0.1 and L[2] > 3 * np.abs(L[:2]).max(), L  # (the bent arms: a product of inertia I_xz)
+    state = SimpleNamespace(base_position=base, base_quat_wxyz=upright, q=joints, v=np.zeros(len(joints)),
+                            base_velocity=np.array([0.3, -0.2, 0.0, 0.0, 0.0, yaw / DT]))
+    np.testing.assert_allclose(momentum.angular(state), L, rtol=0.02, atol=2e-3)  # (the twist of a finite step)

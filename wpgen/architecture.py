@@ -217,8 +217,9 @@ class PlanningLoop:
             measured_com: (position (3,) [m], velocity (3,) [m/s]) of the CoM the controllers see at t_k; with
                 step adjustment on, its DCM may move the swing in progress and the MPC then solves from it
                 (:class:`~wpgen.planner.recovery.PushRecovery`).
-            measured_momentum: (3,) angular momentum about the CoM [kg m^2/s], world axes, of the same state; the
-                recovery's DCM counts it with ``planner.step_adjustment_momentum`` (None: not measured).
+            measured_momentum: (3,) angular momentum about the CoM [kg m^2/s], world axes, of the same state less
+                the reference motion's; the recovery's DCM counts it with ``planner.step_adjustment_momentum``
+                (None: not measured).
         """
         recovering = self.recovery is not None and measured_com is not None and self.recovery.tick(
             k, self.mpc.state, *measured_com, measured_momentum)

@@ -135,8 +135,9 @@ class PlannerParams:
                                                       "push towards the stance foot's side is balanced on its edge)",
                                                       bounds=(0.0, 0.03, True))
     step_adjustment_momentum: bool = param(False, "-", "the DCM the step adjustment compares and captures counts the "
-                                           "centroidal angular momentum L the body must shed: xi = c + (c_dot - k "
-                                           "(e_z x L) / (m z)) / omega (wpgen/planner/momentum_dcm.py; issue 19: a "
+                                           "centroidal angular momentum L the body must shed (measured less the IK "
+                                           "reference motion's): xi = c + (c_dot - k (e_z x L) / (m z)) / omega "
+                                           "(wpgen/planner/momentum_dcm.py; issue 19: a "
                                            "push the torque QP takes into L never moved c + c_dot / omega past the "
                                            "threshold)")
     step_adjustment_momentum_gain: float = param(1.0, "-", "share k of the angular momentum counted in the momentum "

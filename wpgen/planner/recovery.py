@@ -19,8 +19,9 @@ torque QP's ``torque_cop_margin`` (:class:`~wpgen.architecture.PlanningLoop`): a
 in single support (the DCM heads for that foot's outer edge, where no foothold of the swing foot can follow without
 crossing) is balanced on the stance sole up to its edge.
 With ``step_adjustment_momentum`` the measured DCM counts the centroidal angular momentum the body must shed
-(:func:`~wpgen.planner.momentum_dcm.momentum_dcm`), both for the threshold and for the capture: a push that the
-torque QP, holding its CoM task, takes into the body's rotation still starts a recovery.
+(:func:`~wpgen.planner.momentum_dcm.momentum_dcm`; the measured L less the reference motion's), both for the
+threshold and for the capture: a push that the torque QP, holding its CoM task, takes into the body's rotation
+still starts a recovery.
 """
 
 from __future__ import annotations
@@ -71,8 +72,9 @@ class PushRecovery:
             k: Current sample.
             chi: (3, 2) the MPC's predicted state at k.
             com, com_vel: Measured CoM position [m] and velocity [m/s] at k.
-            momentum: (3,) measured angular momentum about the CoM [kg m^2/s], world axes; counted in the DCM
-                with ``step_adjustment_momentum`` (None: not measured, the CoM's DCM).
+            momentum: (3,) angular momentum about the CoM [kg m^2/s], world axes, that the body must shed: the
+                measured one less the reference motion's (:class:`~wpgen.control.centroidal_momentum.
+                CentroidalMomentum`); counted in the DCM with ``step_adjustment_momentum`` (None: the CoM's DCM).
         """
         xi = self.dcm(com, com_vel, momentum)
         found = self.planner.swing(k)
