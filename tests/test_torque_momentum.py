@@ -8,11 +8,12 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 import pytest
+from torque_fixtures import reference_at
 
 from wpgen.control.dynamics import FEET
 from wpgen.control.state import pinocchio_state
 from wpgen.control.torque_qp import MOMENTUM_ROWS, POSTURE_ROW, TorqueQp
-from wpgen.control.torque_types import FootReference, TorqueReference
+from wpgen.control.torque_types import TorqueReference
 from wpgen.params import ControllerParams, build_params
 from wpgen.robot import load_robot
 from wpgen.sim.measure import Sensors
@@ -52,16 +53,8 @@ def swinging_arms(robot, q: np.ndarray) -> np.ndarray:
 
 
 def reference(qp: TorqueQp, q: np.ndarray, v: np.ndarray) -> TorqueReference:
-    """The measured CoM and soles as the reference, the current posture."""
-    terms = qp.dynamics.compute(q, v)
-    depth = np.array([0.0, 0.0, qp.dynamics.depth])
-    feet = {}
-    for foot in FEET:
-        frame = terms.feet[foot]
-        yaw = np.arctan2(frame.rotation[1, 0], frame.rotation[0, 0])
-        feet[foot] = FootReference(pose=np.array([*(frame.position - depth), yaw]))
-    return TorqueReference(com=terms.com, com_vel=terms.com_vel, com_acc=np.zeros(3), left=feet["left"],
-                           right=feet["right"], left_load=0.5, posture=q[7:].copy())
+    """The measured CoM (and its velocity) and soles as the reference, the current posture."""
+    return reference_at(qp, q, v, com_vel=qp.dynamics.compute(q, v).com_vel)
 
 
 def problem(qp: TorqueQp, q: np.ndarray, v: np.ndarray):

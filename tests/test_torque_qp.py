@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 import pytest
+from torque_fixtures import reference_at
 
 from wpgen.bench.torque import play_run
 from wpgen.control.contacts import contact_rows
@@ -16,7 +17,7 @@ from wpgen.control.dynamics import FEET
 from wpgen.control.qp import QpResult
 from wpgen.control.state import pinocchio_state
 from wpgen.control.torque_qp import TorqueQp
-from wpgen.control.torque_types import FootReference, TorqueReference
+from wpgen.control.torque_types import FootReference
 from wpgen.params import GRAVITY, ControllerParams, build_params
 from wpgen.pipeline import plan_to_folder
 from wpgen.robot import load_robot
@@ -67,21 +68,6 @@ def standing(robot, mj_model, index):
     data.qpos[:] = standing_state(robot, mj_model)
     mujoco.mj_forward(mj_model, data)
     return pinocchio_state(measure(mj_model, data, index))
-
-
-def reference_at(controller: TorqueQp, q: np.ndarray, v: np.ndarray, **changes) -> TorqueReference:
-    """A reference equal to the current state (no PD error): CoM, soles, nominal posture."""
-    terms = controller.dynamics.compute(q, v)
-    depth = np.array([0.0, 0.0, controller.dynamics.depth])
-    feet = {}
-    for foot in FEET:
-        frame = terms.feet[foot]
-        yaw = np.arctan2(frame.rotation[1, 0], frame.rotation[0, 0])
-        feet[foot] = FootReference(pose=np.array([*(frame.position - depth), yaw]))
-    fields = dict(com=terms.com, com_vel=np.zeros(3), com_acc=np.zeros(3), left=feet["left"], right=feet["right"],
-                  left_load=0.5, posture=q[7:].copy(), torso_yaw=0.0)
-    fields.update(changes)
-    return TorqueReference(**fields)
 
 
 def forward_accelerations(controller: TorqueQp, q: np.ndarray, v: np.ndarray, command) -> np.ndarray:

@@ -171,7 +171,7 @@ class PlanningLoop:
         self.recovery_from_measured = recovery_from_measured
         if params["planner"].step_adjustment:
             self.recovery = PushRecovery(StepAdjuster(params["planner"], self.com_height, dt), self.planner, self.n,
-                                         robot.mass, self.com_height)
+                                         robot.mass)
         self.recovery_margin: float | None = params["planner"].step_adjustment_sole_margin if self.recovery else None
         """[m] the sole margin of the MPC and the torque QP while a recovery lasts (None: theirs throughout)."""
         self._windows = (self.mpc.windows, None if self.recovery_margin is None else

@@ -69,11 +69,6 @@ class SimResult:
     plan: Any = None
 
 
-def state_estimation(choice: str, preset: str) -> str:
-    """``controller.state_estimation`` resolved: "auto" is "ground_truth" with ``ideal`` sensors, else "estimated"."""
-    return state_estimation_of(choice, preset)
-
-
 class Sensing:
     """What the controllers see of the plant in one run: the sensors, the seed, the estimate or the truth, the delay.
 
@@ -92,7 +87,7 @@ class Sensing:
         self.plant_preset = plant.preset
         self.plant = plant_settings(scenario, robot.defaults)
         """The plant's description (``plant.preset`` and ``plant.params``; the same seed draws it)."""
-        self.estimation = state_estimation(cparams.state_estimation, self.preset)
+        self.estimation = state_estimation_of(cparams.state_estimation, self.preset)
         self.estimator = estimator_settings(scenario, robot.defaults)
         """The floating-base estimator's settings (``controller.estimator``)."""
         self.estimates = self.estimation == "estimated" or self.preset != "ideal"
@@ -175,7 +170,7 @@ def simulate(
         raise InputError("--feedback ik corrects the IK's CoM target, which torque mode does not use; "
                          "torque mode takes none (default) or mpc-blend")
     # a robot's loop (on the estimate, or with a delay) takes the estimated_feedback_* gains
-    robots_loop = (state_estimation(cparams.state_estimation, params["plant"].sensors) == "estimated"
+    robots_loop = (state_estimation_of(cparams.state_estimation, params["plant"].sensors) == "estimated"
                    or controller_delay(cparams, params["plant"]) > 0.0)
     kc, kd, ki = ((cparams.estimated_feedback_kc, cparams.estimated_feedback_kd, cparams.estimated_feedback_ki)
                   if robots_loop else (cparams.feedback_kc, cparams.feedback_kd, cparams.feedback_ki))
@@ -353,4 +348,4 @@ def _run(scenario: Scenario, robot: Robot, params: dict[str, Any], loop: Plannin
     return SimResult(frame, info, plan)
 
 
-__all__ = ["MODES", "Sensing", "SimResult", "simulate", "state_estimation"]
+__all__ = ["MODES", "Sensing", "SimResult", "simulate"]

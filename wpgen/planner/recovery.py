@@ -48,18 +48,17 @@ class PushRecovery:
         adjuster: The capture QP.
         planner: The receding planner whose swings it moves.
         n: Samples of the walk (no impact after the last one).
-        mass: Robot mass [kg], for the momentum DCM (``step_adjustment_momentum``).
-        height: CoM height z [m] of the momentum DCM (the MPC's table-cart height).
+        mass: Robot mass [kg], for the momentum DCM (``step_adjustment_momentum``; its CoM height z is the
+            adjuster's).
     """
 
-    def __init__(self, adjuster: StepAdjuster, planner: RecedingPlanner, n: int, mass: float = float("nan"),
-                 height: float = float("nan")) -> None:
+    def __init__(self, adjuster: StepAdjuster, planner: RecedingPlanner, n: int, mass: float = float("nan")) -> None:
         self.adjuster = adjuster
         self.planner = planner
         self.n = n
         self.dt = planner.dt
         self.params = planner.params
-        self.mass, self.height = mass, height
+        self.mass = mass
         self._remaining = 0  # swings still to adjust (0: no recovery under way)
         self._active: tuple[str, int] | None = None  # (foot, lift) of the swing being adjusted
         self._armed: tuple[str, int] | None = None  # a swing seen with the DCM error below the threshold
@@ -103,7 +102,7 @@ class PushRecovery:
         """(2,) the measured DCM [m]: the momentum DCM with ``step_adjustment_momentum`` and L given, else c + c_dot / omega."""
         if momentum is None or not self.params.step_adjustment_momentum:
             return self.adjuster.dcm(com, com_vel)
-        return momentum_dcm(com, com_vel, momentum, self.mass, self.height, self.adjuster.omega,
+        return momentum_dcm(com, com_vel, momentum, self.mass, self.adjuster.com_height, self.adjuster.omega,
                             self.params.step_adjustment_momentum_gain)
 
     def _adjust(self, k: int, swing: Swing, nominal: Step, xi: np.ndarray) -> None:

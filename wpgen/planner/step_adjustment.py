@@ -109,6 +109,7 @@ class StepAdjuster:
 
     def __init__(self, params: PlannerParams, com_height: float, dt: float) -> None:
         self.params = params
+        self.com_height = com_height
         self.omega = math.sqrt(GRAVITY / com_height)
         self.dt = dt
         self.threshold = params.step_adjustment_threshold

@@ -20,13 +20,14 @@ from pathlib import Path
 from typing import Any
 
 from wpgen.errors import RunFolderError, WpgenError
+from wpgen.params import DELAY_BY_SENSORS
 from wpgen.report.html import Section
 from wpgen.report.runs import Progress, Run, Simulation, _ensure_plan, _load_sim, _sim_state, wanted_feedback
 from wpgen.report.tables import Table, mm, sim_outcome
 
 WORLDS: dict[str, dict[str, Any]] = {
-    "ideal": {"sensors": "ideal", "seed": 0, "delay": 0.0, "estimation": "ground_truth"},
-    "icub": {"sensors": "icub", "seed": 0, "delay": 10.0, "estimation": "estimated"},
+    "ideal": {"sensors": "ideal", "seed": 0, "delay": DELAY_BY_SENSORS["ideal"], "estimation": "ground_truth"},
+    "icub": {"sensors": "icub", "seed": 0, "delay": DELAY_BY_SENSORS["icub"], "estimation": "estimated"},
 }
 """The two worlds compared: the keyword arguments of :func:`wpgen.scenario.sensing.with_sensing`."""
 
@@ -37,7 +38,6 @@ FRONTIER_FILE = "speed_frontier.json"
 
 TWIN_SUFFIX = {"ideal": "-ideal", "icub": "-icub"}
 """Run folder of a run's twin simulations in the other world: ``<runs>/<label><suffix>/``."""
-ICUB_SUFFIX = TWIN_SUFFIX["icub"]
 
 SENSING_MODES = ("position", "torque")
 """The simulations a run gets a twin of (open loop has none: it is the ideal world's ablation)."""
@@ -58,15 +58,16 @@ def world_scenario(scenario: Any, world: str) -> Any:
     return with_sensing(scenario, **WORLDS[world])
 
 
-def icub_scenario(scenario: Any) -> Any:
-    return world_scenario(scenario, "icub")
+def _preset(info: dict[str, Any]) -> Any:
+    """``plant.sensors`` of a ``sim_<mode>.json``: ``sensors.preset`` (or ``sensors`` itself in older files)."""
+    sensors = info.get("sensors")
+    return sensors.get("preset") if isinstance(sensors, dict) else sensors
 
 
 def world_of(info: dict[str, Any]) -> str | None:
     """Which of :data:`WORLDS` a simulation ran in (``sim_<mode>.json``: preset, delay, estimation, and the noise seed
     for icub); None: neither (other sensing settings)."""
-    sensors = info.get("sensors")
-    preset = sensors.get("preset") if isinstance(sensors, dict) else sensors
+    preset = _preset(info)
     for name, world in WORLDS.items():
         if (preset == world["sensors"] and float(info.get("delay") or 0.0) == world["delay"]
                 and info.get("state_estimation") == world["estimation"]
@@ -161,9 +162,7 @@ def _world_label(sim: Simulation) -> str:
     world = world_of(sim.info)
     if world is not None:
         return world
-    sensors = sim.info.get("sensors")
-    preset = sensors.get("preset") if isinstance(sensors, dict) else sensors
-    return f"as simulated ({preset}, {float(sim.info.get('delay') or 0.0):g} ms, {sim.info.get('state_estimation')})"
+    return f"as simulated ({_preset(sim.info)}, {float(sim.info.get('delay') or 0.0):g} ms, {sim.info.get('state_estimation')})"
 
 
 def _per_m(value: Any, scale: float, digits: int) -> str:
@@ -337,7 +336,6 @@ def sensing_section(runs: list[Run], sensing: SensingRuns, studies: Path | None 
                    "metrics alone.", tables=tuple(tables), notes=tuple(notes))
 
 
-__all__ = ["ICUB_SUFFIX", "SENSING_MODES", "TWIN_SUFFIX", "SensingRuns", "gather_sensing", "gather_twins",
-           "icub_scenario", "runs_world", "twin_runs", "twin_world", "world_of", "world_scenario", "WORLD_TITLES",
+__all__ = ["SENSING_MODES", "TWIN_SUFFIX", "SensingRuns", "gather_sensing", "gather_twins", "runs_world", "twin_runs", "twin_world", "world_of", "world_scenario", "WORLD_TITLES",
            "frontier_table", "push_table", "seed_table", "sensing_section", "sensing_table", "step_table", "FRONTIER_FILE", "PUSH_FILE", "SEED_FILE",
            "STEP_FILE", "WORLDS"]

@@ -222,8 +222,7 @@ def load_scenario(path: str | Path) -> Scenario:
 
 def scenario_sensors(scenario: Scenario) -> str:
     """``plant.sensors`` of a run of `scenario`: its own, else its robot.yaml's, else :class:`PlantParams`'."""
-    spec = read_robot_yaml(scenario.robot)
-    return build_params(PlantParams, _defaults(spec, "plant"), scenario.overrides("plant"), where="plant").sensors
+    return str(stage_params(scenario, read_robot_yaml(scenario.robot))["plant"].sensors)
 
 
 def stage_params(scenario: Scenario, robot_defaults: dict[str, dict[str, Any]]) -> dict[str, Any]:
